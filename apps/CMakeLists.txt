@@ -1,0 +1,11 @@
+# Applications.
+add_executable(taylorc
+  taylorc/main.cpp
+  taylorc/backend_choice.cpp
+  taylorc/overrides.cpp
+  taylorc/cmd_inspect.cpp
+  taylorc/cmd_jet.cpp
+  taylorc/cmd_run.cpp
+)
+target_link_libraries(taylorc PRIVATE compiler runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
+taylorc_warnings(taylorc)

@@ -1,0 +1,64 @@
+// check, decompose, emit-cpp: the compiler's stages made visible.
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+
+#include "apps/taylorc/commands.hpp"
+#include "compiler/backend/cpp/emit_cpp.hpp"
+#include "compiler/check/load.hpp"
+
+namespace taylorc::cli {
+
+void add_check_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("check", "parse and check a model; print a summary");
+  auto file = std::make_shared<std::string>();
+  cmd->add_option("FILE", *file, "model file (.ode)")->required();
+  cmd->callback([file] {
+    const model::Model m = load_model_file(*file);
+    std::cout << *file << ": model " << m.name << " is valid: " << m.states.size() << " states, "
+              << m.params.size() << " params, " << m.outputs.size() << " outputs, " << m.events.size()
+              << " events, " << m.piecewise.size() << " piecewise, " << m.tables.size() << " tables, "
+              << m.modes.size() << " modes\n";
+  });
+}
+
+void add_decompose_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("decompose", "print the Taylor decomposition (auxiliary variables)");
+  auto file = std::make_shared<std::string>();
+  auto initial = std::make_shared<bool>(false);
+  cmd->add_option("FILE", *file, "model file (.ode)")->required();
+  cmd->add_flag("--initial", *initial, "also print the initial-value program");
+  cmd->callback([file, initial] {
+    const LoweredModel lowered = decompose(load_model_file(*file));
+    std::cout << to_string(lowered.dynamics);
+    if (*initial) std::cout << to_string(lowered.initial);
+  });
+}
+
+void add_emit_cpp_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("emit-cpp", "write the model's kernel as specialised C++ source");
+  auto file = std::make_shared<std::string>();
+  auto dir = std::make_shared<std::string>(".");
+  auto stem = std::make_shared<std::string>();
+  cmd->add_option("FILE", *file, "model file (.ode)")->required();
+  cmd->add_option("-o,--output-dir", *dir, "directory for <stem>.hpp and <stem>.cpp");
+  cmd->add_option("--stem", *stem, "file stem (default: the model name)");
+  cmd->callback([file, dir, stem] {
+    const model::Model m = load_model_file(*file);
+    const LoweredModel lowered = decompose(m);
+    const std::string name = stem->empty() ? cpp_identifier(m.name) : *stem;
+    const CppSource src = emit_cpp(m, lowered, std::filesystem::path(*file).filename().string(), name + ".hpp");
+    std::filesystem::create_directories(*dir);
+    for (auto [ext, text] : {std::pair{".hpp", &src.header}, std::pair{".cpp", &src.source}}) {
+      const auto path = std::filesystem::path(*dir) / (name + ext);
+      std::ofstream out(path);
+      out << *text;
+      if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
+    }
+    std::cout << "wrote " << (std::filesystem::path(*dir) / name).string() << ".{hpp,cpp} (namespace taylorc::generated::"
+              << src.name << ")\n";
+  });
+}
+
+}  // namespace taylorc::cli

@@ -1,0 +1,1 @@
+# Benchmarks: -O3 -march=native, Google Benchmark.

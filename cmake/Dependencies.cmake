@@ -1,0 +1,12 @@
+# Every dependency comes from Debian's apt (scripts/install-deps.sh).
+find_package(Boost 1.74 REQUIRED)                 # Spirit X3, odeint (header-only)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(Threads REQUIRED)
+if(TAYLORC_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(TAYLORC_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,18 @@
+# compiler: source text -> AST -> checked model -> decomposition -> backends.
+# Each stage lives in its own folder; one library target.
+add_library(compiler
+  source/diagnostic.cpp
+  # parse/ and check/: front end
+  # lower/, decompose/: decomposition
+  lower/dag.cpp
+  lower/lower.cpp
+  decompose/decompose.cpp
+  decompose/verify.cpp
+  # backend/: executors of one decomposition
+  backend/kernel_info.cpp
+  backend/interp/interpreter.cpp
+  backend/cpp/emit_cpp.cpp
+)
+target_include_directories(compiler PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(compiler PUBLIC runtime Boost::boost)
+taylorc_warnings(compiler)

@@ -1,0 +1,228 @@
+#include "compiler/backend/cpp/emit_cpp.hpp"
+
+#include <cctype>
+#include <cstdio>
+#include <sstream>
+
+#include "compiler/backend/kernel_info.hpp"
+
+namespace taylorc {
+
+namespace {
+
+std::string literal(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  std::string s = buf;
+  if (s.find_first_of(".einn") == std::string::npos) s += ".0";
+  return "T(" + s + ")";
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// Prints one decomposition as the body of a jet function.
+class BodyPrinter {
+ public:
+  explicit BodyPrinter(const Decomposition& d) : d_(d) {}
+
+  std::string row_name(int v) const {
+    return v < d_.n_states ? "x_" + cpp_identifier(d_.state_names[static_cast<std::size_t>(v)]) : "u" + std::to_string(v);
+  }
+
+  std::string scalar(const Scalar& s) const {
+    switch (s.kind) {
+      case Scalar::Kind::Const: return literal(s.value);
+      case Scalar::Kind::Param: return "in.params[" + std::to_string(s.index) + "]";
+      case Scalar::Kind::Mode: return "in.modes[" + std::to_string(s.index) + "]";
+      case Scalar::Kind::TableSegment: return "in.table_segments[" + std::to_string(s.index) + "]";
+    }
+    return "T(0)";
+  }
+
+  std::string statement(int v) const {
+    const AuxVar& a = d_.var(v);
+    auto arg = [&](std::size_t i) { return row_name(a.args[i]); };
+    const std::string w = row_name(v);
+    const std::string lhs = w + "[k] = ";
+    switch (a.op) {
+      case AuxOp::Time: return lhs + "rec::time(in.t, k);";
+      case AuxOp::FromScalar: return lhs + "rec::from_scalar(" + scalar(a.scalar) + ", k);";
+      case AuxOp::Add: return lhs + "rec::add(" + arg(0) + ", " + arg(1) + ", k);";
+      case AuxOp::AddScalar: return lhs + "rec::add_scalar(" + arg(0) + ", " + scalar(a.scalar) + ", k);";
+      case AuxOp::Sub: return lhs + "rec::sub(" + arg(0) + ", " + arg(1) + ", k);";
+      case AuxOp::SubScalar: return lhs + "rec::sub_scalar(" + arg(0) + ", " + scalar(a.scalar) + ", k);";
+      case AuxOp::ScalarSub: return lhs + "rec::scalar_sub(" + scalar(a.scalar) + ", " + arg(0) + ", k);";
+      case AuxOp::Neg: return lhs + "rec::neg(" + arg(0) + ", k);";
+      case AuxOp::Mul: return lhs + "rec::mul(" + arg(0) + ", " + arg(1) + ", k);";
+      case AuxOp::MulScalar: return lhs + "rec::mul_scalar(" + arg(0) + ", " + scalar(a.scalar) + ", k);";
+      case AuxOp::Div: return lhs + "rec::div(" + arg(0) + ", " + arg(1) + ", " + w + ", k);";
+      case AuxOp::DivScalar: return lhs + "rec::div_scalar(" + arg(0) + ", " + scalar(a.scalar) + ", k);";
+      case AuxOp::ScalarDiv: return lhs + "rec::scalar_div(" + scalar(a.scalar) + ", " + arg(0) + ", " + w + ", k);";
+      case AuxOp::Square: return lhs + "rec::square(" + arg(0) + ", k);";
+      case AuxOp::Pow: return lhs + "rec::pow(" + arg(0) + ", " + literal(a.exponent) + ", " + w + ", k);";
+      case AuxOp::Sqrt: return lhs + "rec::sqrt(" + arg(0) + ", " + w + ", k);";
+      case AuxOp::Exp: return lhs + "rec::exp(" + arg(0) + ", " + w + ", k);";
+      case AuxOp::Log: return lhs + "rec::log(" + arg(0) + ", " + w + ", k);";
+      case AuxOp::Sin: return "rec::sin_cos(" + arg(0) + ", " + w + ", " + row_name(a.partner) + ", k);";
+      case AuxOp::Sinh: return "rec::sinh_cosh(" + arg(0) + ", " + w + ", " + row_name(a.partner) + ", k);";
+      case AuxOp::Cos:
+      case AuxOp::Cosh: return "";
+      case AuxOp::Asin: return lhs + "rec::asin(" + arg(0) + ", " + arg(1) + ", " + w + ", k);";
+      case AuxOp::Acos: return lhs + "rec::acos(" + arg(0) + ", " + arg(1) + ", " + w + ", k);";
+      case AuxOp::Atan: return lhs + "rec::atan(" + arg(0) + ", " + arg(1) + ", " + w + ", k);";
+      case AuxOp::Atan2:
+        return lhs + "rec::atan2(" + arg(0) + ", " + arg(1) + ", " + arg(2) + ", " + w + ", k);";
+      case AuxOp::Select: {
+        std::string s = "switch (in.branches[" + std::to_string(a.index) + "]) {";
+        for (std::size_t i = 0; i < a.args.size(); ++i)
+          s += (i + 1 < a.args.size() ? " case " + std::to_string(i) + ": " : " default: ") + lhs + arg(i) +
+               "[k]; break;";
+        return s + " }";
+      }
+    }
+    return "";
+  }
+
+  // The body of `jet` (or of the initial-value function at order 0).
+  void print(std::ostringstream& o, const char* indent) const {
+    o << indent << "const int s = order + 1;\n";
+    for (int v = 0; v < d_.n_vars(); ++v) {
+      o << indent << "[[maybe_unused]] T* const " << row_name(v) << " = tape + " << v << " * s;";
+      if (v < d_.n_states) o << "  // state " << d_.state_names[static_cast<std::size_t>(v)];
+      o << "\n";
+    }
+    o << indent << "for (int k = 0; k <= order; ++k) {\n";
+    for (int v = d_.n_states; v < d_.n_vars(); ++v) {
+      const std::string st = statement(v);
+      if (st.empty()) {
+        o << indent << "  // " << row_name(v) << " = " << d_.var(v).text << " (with its pair)\n";
+        continue;
+      }
+      o << indent << "  " << st << "  // " << d_.var(v).text << "\n";
+    }
+    if (d_.n_states > 0) {
+      o << indent << "  if (k == order) break;\n";
+      o << indent << "  // Eq. 21: (x)_{k+1} = (f)_k / (k + 1)\n";
+      o << indent << "  const T inv = T(1) / T(k + 1);\n";
+      for (int i = 0; i < d_.n_states; ++i)
+        o << indent << "  " << row_name(i) << "[k + 1] = " << row_name(d_.der_var[static_cast<std::size_t>(i)])
+          << "[k] * inv;\n";
+    }
+    o << indent << "}\n";
+  }
+
+ private:
+  const Decomposition& d_;
+};
+
+template <class V>
+std::string list(const std::vector<V>& v, std::string (*f)(const V&)) {
+  std::string out = "{";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + f(v[i]);
+  return out + "}";
+}
+std::string int_text(const int& i) { return std::to_string(i); }
+std::string double_text(const double& d) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.17g", d);
+  return buf;
+}
+std::string string_text(const std::string& s) { return quoted(s); }
+
+}  // namespace
+
+std::string cpp_identifier(const std::string& name) {
+  std::string id;
+  for (char c : name) id += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  if (id.empty() || std::isdigit(static_cast<unsigned char>(id[0]))) id = "m_" + id;
+  return id;
+}
+
+CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std::string& origin,
+                   const std::string& header_name) {
+  const Decomposition& d = lowered.dynamics;
+  const KernelInfo info = make_kernel_info(m, d);
+  CppSource out;
+  out.name = cpp_identifier(m.name);
+
+  std::ostringstream h;
+  h << "// Generated by taylorc from " << origin << ". Do not edit: edit the model.\n"
+    << "// model " << m.name << ": " << d.n_states << " states, " << d.aux.size()
+    << " auxiliary variables. Tape layout: runtime/kernel/kernel.hpp.\n"
+    << "#pragma once\n\n#include <memory>\n\n"
+    << "#include \"runtime/kernel/kernel.hpp\"\n#include \"runtime/kernel/recurrences.hpp\"\n\n"
+    << "namespace taylorc::generated::" << out.name << " {\n\n"
+    << "inline constexpr int n_states = " << d.n_states << ";\n"
+    << "inline constexpr int n_vars = " << d.n_vars() << ";\n"
+    << "inline constexpr int n_outputs = " << d.output_var.size() << ";\n"
+    << "inline constexpr int n_events = " << d.event_var.size() << ";\n"
+    << "inline constexpr int n_params = " << info.n_params << ";\n\n"
+    << "struct Model {\n"
+    << "  template <class T>\n"
+    << "  static void jet(T* tape, int order, const StepInputs<T>& in) {\n";
+  BodyPrinter(d).print(h, "    ");
+  h << "  }\n\n"
+    << "  // Initial state from the parameters (order 0 of the initial-value program).\n"
+    << "  template <class T>\n"
+    << "  static void initial_state(const T* params, T* x) {\n"
+    << "    T tape[" << std::max(1, lowered.initial.n_vars()) << "] = {};\n"
+    << "    const int order = 0;\n"
+    << "    StepInputs<T> in;\n"
+    << "    in.params = params;\n    (void)in;\n";
+  if (!m.modes.empty()) {
+    h << "    const T modes[] = " << list(info.default_modes, double_text) << ";\n    in.modes = modes;\n";
+  }
+  BodyPrinter(lowered.initial).print(h, "    ");
+  for (std::size_t i = 0; i < lowered.initial.output_var.size(); ++i)
+    h << "    x[" << i << "] = tape[" << lowered.initial.output_var[i] << "];  // " << m.states[i].name << "\n";
+  h << "    (void)params;\n  }\n\n"
+    << "  static const KernelInfo& info();\n"
+    << "};\n\n"
+    << "template <class T>\nstd::unique_ptr<Kernel<T>> make_kernel();\n\n"
+    << "}  // namespace taylorc::generated::" << out.name << "\n";
+  out.header = h.str();
+
+  std::ostringstream c;
+  c << "// Generated by taylorc from " << origin << ". Do not edit: edit the model.\n"
+    << "#include \"" << header_name << "\"\n\n"
+    << "#include \"runtime/kernel/static_kernel.hpp\"\n\n"
+    << "namespace taylorc::generated::" << out.name << " {\n\n"
+    << "const KernelInfo& Model::info() {\n"
+    << "  static const KernelInfo info = [] {\n"
+    << "    KernelInfo i;\n"
+    << "    i.model_name = " << quoted(info.model_name) << ";\n"
+    << "    i.n_states = n_states;\n    i.n_vars = n_vars;\n"
+    << "    i.state_names = " << list(info.state_names, string_text) << ";\n"
+    << "    i.der_var = " << list(info.der_var, int_text) << ";\n"
+    << "    i.output_names = " << list(info.output_names, string_text) << ";\n"
+    << "    i.output_var = " << list(info.output_var, int_text) << ";\n";
+  for (const auto& p : info.params)
+    c << "    i.params.push_back({" << quoted(p.name) << ", " << p.offset << ", " << p.size << ", "
+      << (p.is_array ? "true" : "false") << "});\n";
+  c << "    i.n_params = n_params;\n"
+    << "    i.default_params = " << list(info.default_params, double_text) << ";\n"
+    << "    i.mode_names = " << list(info.mode_names, string_text) << ";\n"
+    << "    i.default_modes = " << list(info.default_modes, double_text) << ";\n"
+    << "    i.table_names = " << list(info.table_names, string_text) << ";\n"
+    << "    i.n_piecewise = " << info.n_piecewise << ";\n"
+    << "    return i;\n  }();\n  return info;\n}\n\n"
+    << "template <class T>\nstd::unique_ptr<Kernel<T>> make_kernel() {\n"
+    << "  return std::make_unique<StaticKernel<Model, T>>();\n}\n\n"
+    << "template std::unique_ptr<Kernel<double>> make_kernel<double>();\n"
+    << "template std::unique_ptr<Kernel<long double>> make_kernel<long double>();\n"
+    << "#ifdef TAYLORC_HAS_FLOAT128\n"
+    << "template std::unique_ptr<Kernel<__float128>> make_kernel<__float128>();\n"
+    << "#endif\n\n"
+    << "}  // namespace taylorc::generated::" << out.name << "\n";
+  out.source = c.str();
+  return out;
+}
+
+}  // namespace taylorc

@@ -1,0 +1,206 @@
+// Decomposition: the DAG's reachable nodes in evaluation order, as
+// auxiliary variables. Unreachable (dead) nodes are never emitted; sin/cos
+// and sinh/cosh are emitted as adjacent pairs however they were used.
+#include <charconv>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "compiler/decompose/decomposition.hpp"
+#include "compiler/lower/dag.hpp"
+#include "runtime/kernel/kernel.hpp"
+
+namespace taylorc {
+
+namespace {
+
+std::string number_text(double v) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+bool pair_first(AuxOp op) { return op == AuxOp::Sin || op == AuxOp::Sinh; }
+bool pair_second(AuxOp op) { return op == AuxOp::Cos || op == AuxOp::Cosh; }
+AuxOp pair_other(AuxOp op) {
+  switch (op) {
+    case AuxOp::Sin: return AuxOp::Cos;
+    case AuxOp::Cos: return AuxOp::Sin;
+    case AuxOp::Sinh: return AuxOp::Cosh;
+    default: return AuxOp::Sinh;
+  }
+}
+
+// Emits DAG nodes as rows of a Decomposition.
+class Emitter {
+ public:
+  Emitter(const model::Model& m, lower::Dag& dag, Decomposition& d) : model_(m), dag_(dag), d_(d) {}
+
+  int row(int node) {
+    if (auto it = rows_.find(node); it != rows_.end()) return it->second;
+    // Iterative post-order walk: models such as HORUS make deep DAGs.
+    std::vector<std::pair<int, std::size_t>> stack{{node, 0}};
+    while (!stack.empty()) {
+      auto& [id, next] = stack.back();
+      const lower::Node& n = dag_.node(id);
+      if (n.is_state) {
+        rows_[id] = n.index;
+        stack.pop_back();
+        continue;
+      }
+      if (next < n.args.size()) {
+        int child = n.args[next++];
+        if (!rows_.count(child)) stack.emplace_back(child, 0);
+        continue;
+      }
+      if (!rows_.count(id)) emit(id);
+      stack.pop_back();
+    }
+    return rows_.at(node);
+  }
+
+ private:
+  void emit(int id) {
+    const lower::Node n = dag_.node(id);
+    if (pair_first(n.op) || pair_second(n.op)) {
+      lower::Node other = n;
+      other.op = pair_other(n.op);
+      const int other_id = dag_.intern(other);
+      const int first = pair_first(n.op) ? id : other_id;
+      const int second = pair_first(n.op) ? other_id : id;
+      const int r1 = push(dag_.node(first));
+      const int r2 = push(dag_.node(second));
+      d_.aux[static_cast<std::size_t>(r1 - d_.n_states)].partner = r2;
+      d_.aux[static_cast<std::size_t>(r2 - d_.n_states)].partner = r1;
+      rows_[first] = r1;
+      rows_[second] = r2;
+      return;
+    }
+    rows_[id] = push(n);
+  }
+
+  int push(const lower::Node& n) {
+    AuxVar v;
+    v.op = n.op;
+    for (int a : n.args) v.args.push_back(rows_.at(a));
+    v.scalar = n.scalar;
+    v.exponent = n.exponent;
+    v.index = n.index;
+    v.text = render(v);
+    d_.aux.push_back(std::move(v));
+    return d_.n_vars() - 1;
+  }
+
+  std::string var(int v) const {
+    return v < d_.n_states ? d_.state_names[static_cast<std::size_t>(v)] : "u" + std::to_string(v);
+  }
+
+  std::string scalar(const Scalar& s) const {
+    switch (s.kind) {
+      case Scalar::Kind::Const: return number_text(s.value);
+      case Scalar::Kind::Param:
+        for (const auto& p : model_.params)
+          if (s.index >= p.offset && s.index < p.offset + p.size)
+            return p.is_array ? p.name + "[" + std::to_string(s.index - p.offset) + "]" : p.name;
+        return "p[" + std::to_string(s.index) + "]";
+      case Scalar::Kind::Mode: return model_.modes.at(static_cast<std::size_t>(s.index)).name;
+      case Scalar::Kind::TableSegment: {
+        static const char* field[] = {"x_i", "c0", "c1", "c2", "c3"};
+        const auto& t = model_.tables.at(static_cast<std::size_t>(s.index / kTableSegmentStride));
+        return t.name + "." + field[s.index % kTableSegmentStride];
+      }
+    }
+    return "?";
+  }
+
+  std::string render(const AuxVar& v) const {
+    auto a = [&](std::size_t i) { return var(v.args.at(i)); };
+    const std::string s = scalar(v.scalar);
+    switch (v.op) {
+      case AuxOp::Time: return "t";
+      case AuxOp::FromScalar: return s;
+      case AuxOp::Add: return a(0) + " + " + a(1);
+      case AuxOp::AddScalar: return a(0) + " + " + s;
+      case AuxOp::Sub: return a(0) + " - " + a(1);
+      case AuxOp::SubScalar: return a(0) + " - " + s;
+      case AuxOp::ScalarSub: return s + " - " + a(0);
+      case AuxOp::Neg: return "-" + a(0);
+      case AuxOp::Mul: return a(0) + " * " + a(1);
+      case AuxOp::MulScalar: return s + " * " + a(0);
+      case AuxOp::Div: return a(0) + " / " + a(1);
+      case AuxOp::DivScalar: return a(0) + " / " + s;
+      case AuxOp::ScalarDiv: return s + " / " + a(0);
+      case AuxOp::Square: return a(0) + "^2";
+      case AuxOp::Pow: return a(0) + "^" + number_text(v.exponent);
+      case AuxOp::Sqrt: return "sqrt(" + a(0) + ")";
+      case AuxOp::Exp: return "exp(" + a(0) + ")";
+      case AuxOp::Log: return "log(" + a(0) + ")";
+      case AuxOp::Sin: return "sin(" + a(0) + ")";
+      case AuxOp::Cos: return "cos(" + a(0) + ")";
+      case AuxOp::Sinh: return "sinh(" + a(0) + ")";
+      case AuxOp::Cosh: return "cosh(" + a(0) + ")";
+      case AuxOp::Asin: return "asin(" + a(0) + ")    [uses " + a(1) + " = sqrt(1 - " + a(0) + "^2)]";
+      case AuxOp::Acos: return "acos(" + a(0) + ")    [uses " + a(1) + " = sqrt(1 - " + a(0) + "^2)]";
+      case AuxOp::Atan: return "atan(" + a(0) + ")    [uses " + a(1) + " = 1 + " + a(0) + "^2]";
+      case AuxOp::Atan2: return "atan2(" + a(0) + ", " + a(1) + ")    [uses " + a(2) + "]";
+      case AuxOp::Select: {
+        std::string out = "piecewise#" + std::to_string(v.index) + "(";
+        for (std::size_t i = 0; i < v.args.size(); ++i) out += (i ? ", " : "") + a(i);
+        return out + ")";
+      }
+    }
+    return "?";
+  }
+
+  const model::Model& model_;
+  lower::Dag& dag_;
+  Decomposition& d_;
+  std::unordered_map<int, int> rows_;
+};
+
+Decomposition decompose_dynamics(const model::Model& m) {
+  Decomposition d;
+  d.model_name = m.name;
+  d.n_states = static_cast<int>(m.states.size());
+  for (const auto& s : m.states) d.state_names.push_back(s.name);
+
+  lower::Dag dag;
+  for (int i = 0; i < d.n_states; ++i) dag.state(i);
+  lower::Lowering lowering(m, dag);
+  Emitter emitter(m, dag, d);
+  auto root = [&](const model::ExprPtr& e) { return emitter.row(lowering.as_node(lowering.lower(e))); };
+
+  for (const auto& s : m.states) d.der_var.push_back(root(s.der));
+  for (const auto& o : m.outputs) {
+    d.output_var.push_back(root(o.expr));
+    d.output_names.push_back(o.name);
+  }
+  for (const auto& e : m.events) {
+    d.event_var.push_back(root(e.function));
+    d.event_names.push_back(e.name);
+  }
+  return d;
+}
+
+Decomposition decompose_initial(const model::Model& m) {
+  Decomposition d;
+  d.model_name = m.name + ".initial";
+  lower::Dag dag;
+  lower::Lowering lowering(m, dag);
+  Emitter emitter(m, dag, d);
+  for (const auto& s : m.states) {
+    d.output_var.push_back(emitter.row(lowering.as_node(lowering.lower(s.initial))));
+    d.output_names.push_back(s.name);
+  }
+  return d;
+}
+
+}  // namespace
+
+LoweredModel decompose(const model::Model& m) {
+  LoweredModel out{decompose_dynamics(m), decompose_initial(m)};
+  verify(out.dynamics);
+  verify(out.initial);
+  return out;
+}
+
+}  // namespace taylorc

@@ -1,0 +1,114 @@
+// The Taylor decomposition: the model's right-hand side, outputs and event
+// functions as a sequence of elementary auxiliary variables
+//
+//     u_v = op(operands)        v = n_states, n_states + 1, ...
+//
+// each with a recurrence for its k-th normalised Taylor coefficient
+// (taylor-method.md §1, implemented once in runtime/kernel/recurrences.hpp).
+// Every backend executes exactly this sequence, so they agree coefficient by
+// coefficient.
+//
+// Variables 0 .. n_states-1 are the states. Auxiliary variables are in
+// evaluation order: at order k each reads its operands' coefficients up to k
+// (operands always precede it), except the sin/cos and sinh/cosh pairs, which
+// are computed together by the first row of the pair.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "compiler/model/model.hpp"
+
+namespace taylorc {
+
+// An order-0-only input: the same value for every coefficient of order 0 and
+// zero for every higher order. Constant over a step.
+struct Scalar {
+  enum class Kind {
+    Const,         // value
+    Param,         // StepInputs::params[index]
+    Mode,          // StepInputs::modes[index]
+    TableSegment,  // StepInputs::table_segments[index] (table * 5 + {x_i, c0..c3})
+  };
+  Kind kind = Kind::Const;
+  double value = 0.0;
+  int index = -1;
+  bool operator==(const Scalar&) const = default;
+};
+
+// Elementary operations. Operand conventions: `a`, `b`, `c` are variable
+// indices (rows of the tape), `s` is a Scalar.
+enum class AuxOp {
+  Time,      // u = t: (u)_0 = t, (u)_1 = 1
+  FromScalar,  // u = s
+  Add,       // a + b
+  AddScalar,  // a + s
+  Sub,       // a - b
+  SubScalar,  // a - s
+  ScalarSub,  // s - a
+  Neg,       // -a
+  Mul,       // a * b
+  MulScalar,  // a * s    (division by a constant becomes this with 1/c)
+  Div,       // a / b
+  DivScalar,  // a / s    (s a runtime scalar; constants use MulScalar)
+  ScalarDiv,  // s / a
+  Square,    // a^2, with half the products
+  Pow,       // a^exponent, exponent a non-integer constant
+  Sqrt,      // sqrt(a)
+  Exp,       // exp(a)
+  Log,       // log(a)
+  Sin,       // sin(a); first row of the pair, computes the Cos row `partner` too
+  Cos,       // cos(a); filled by its Sin partner
+  Sinh,      // sinh(a); first row of the pair, computes the Cosh row `partner` too
+  Cosh,      // cosh(a); filled by its Sinh partner
+  Asin,      // asin(a), b = sqrt(1 - a^2)              (Eq. 12 with cos = b)
+  Acos,      // acos(a), b = sqrt(1 - a^2)
+  Atan,      // atan(a), b = 1 + a^2
+  Atan2,     // atan2(a, b), c = a^2 + b^2
+  Select,    // piecewise: the row args[StepInputs::branches[index]]
+};
+
+struct AuxVar {
+  AuxOp op = AuxOp::Time;
+  std::vector<int> args;  // variable indices, all < this variable's index
+  Scalar scalar;          // for the *Scalar ops and FromScalar
+  double exponent = 0.0;  // Pow
+  int partner = -1;       // Sin/Cos, Sinh/Cosh: the other row of the pair
+  int index = -1;         // Select: the piecewise definition
+  std::string text;       // readable form of the expression it computes
+};
+
+struct Decomposition {
+  std::string model_name;
+  int n_states = 0;
+  std::vector<std::string> state_names;
+  std::vector<AuxVar> aux;  // variable n_states + i is aux[i]
+
+  std::vector<int> der_var;  // per state: the row holding its derivative
+  std::vector<int> output_var;
+  std::vector<std::string> output_names;
+  std::vector<int> event_var;  // event functions (G-stop), see the model's events
+  std::vector<std::string> event_names;
+
+  int n_vars() const { return n_states + static_cast<int>(aux.size()); }
+  const AuxVar& var(int v) const { return aux[v - n_states]; }
+};
+
+// Lowers a checked model: hash-consed DAG (CSE), then decomposition. The
+// right-hand side decomposition has the states as variables; `initial` is a
+// decomposition with no states whose outputs are the initial values.
+struct LoweredModel {
+  Decomposition dynamics;
+  Decomposition initial;
+};
+
+LoweredModel decompose(const model::Model& m);
+
+// Checks the invariants above (operands precede their users, pairs adjacent
+// and consistent, indices in range); throws std::logic_error naming the row.
+void verify(const Decomposition& d);
+
+// One line per auxiliary variable, e.g. "u7 = u5 * u6    # x^2 * r".
+std::string to_string(const Decomposition& d);
+
+}  // namespace taylorc

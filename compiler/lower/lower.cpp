@@ -1,0 +1,238 @@
+// Lowering: the checked model's expression trees -> DAG nodes.
+//
+// This is where each language function is rewritten into elementary ops with
+// recurrences (taylor-method.md §1): divisions by constants become
+// multiplications, integer powers become squarings and products, tan and tanh
+// become quotients of the sin/cos and sinh/cosh pairs, the inverse functions
+// get the auxiliary they need (sqrt(1 - a^2), 1 + a^2, x^2 + y^2).
+#include <cmath>
+#include <stdexcept>
+
+#include "compiler/lower/dag.hpp"
+#include "runtime/kernel/kernel.hpp"
+
+namespace taylorc::lower {
+
+using model::Expr;
+using model::Func;
+
+namespace {
+
+Scalar constant(double v) { return Scalar{Scalar::Kind::Const, v, -1}; }
+Value scalar_value(const Scalar& s) { return Value{true, s, -1}; }
+bool is_const(const Value& v) { return v.is_scalar && v.scalar.kind == Scalar::Kind::Const; }
+bool is_const(const Value& v, double c) { return is_const(v) && v.scalar.value == c; }
+
+double fold(Func f, const std::vector<double>& a, double exponent) {
+  switch (f) {
+    case Func::Add: return a[0] + a[1];
+    case Func::Sub: return a[0] - a[1];
+    case Func::Mul: return a[0] * a[1];
+    case Func::Div: return a[0] / a[1];
+    case Func::Neg: return -a[0];
+    case Func::Pow: return std::pow(a[0], exponent);
+    case Func::Sqrt: return std::sqrt(a[0]);
+    case Func::Exp: return std::exp(a[0]);
+    case Func::Log: return std::log(a[0]);
+    case Func::Sin: return std::sin(a[0]);
+    case Func::Cos: return std::cos(a[0]);
+    case Func::Tan: return std::tan(a[0]);
+    case Func::Asin: return std::asin(a[0]);
+    case Func::Acos: return std::acos(a[0]);
+    case Func::Atan: return std::atan(a[0]);
+    case Func::Atan2: return std::atan2(a[0], a[1]);
+    case Func::Sinh: return std::sinh(a[0]);
+    case Func::Cosh: return std::cosh(a[0]);
+    case Func::Tanh: return std::tanh(a[0]);
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+Value Lowering::lower(const model::ExprPtr& e) {
+  if (auto it = memo_.find(e.get()); it != memo_.end()) return it->second;
+  Value v = lower_uncached(*e);
+  memo_.emplace(e.get(), v);
+  return v;
+}
+
+int Lowering::as_node(const Value& v) {
+  if (!v.is_scalar) return v.node;
+  Node n;
+  n.op = AuxOp::FromScalar;
+  n.scalar = v.scalar;
+  return dag_.intern(std::move(n));
+}
+
+Value Lowering::unary(AuxOp op, int a) {
+  Node n;
+  n.op = op;
+  n.args = {a};
+  return Value{false, {}, dag_.intern(std::move(n))};
+}
+
+Value Lowering::binary(AuxOp op, int a, int b) {
+  Node n;
+  n.op = op;
+  n.args = {a, b};
+  return Value{false, {}, dag_.intern(std::move(n))};
+}
+
+Value Lowering::with_scalar(AuxOp op, int a, const Scalar& s) {
+  Node n;
+  n.op = op;
+  n.args = {a};
+  n.scalar = s;
+  return Value{false, {}, dag_.intern(std::move(n))};
+}
+
+// a^n by binary powering with squares; a^-n as 1 / a^n.
+Value Lowering::integer_power(int base, long n) {
+  if (n < 0) {
+    Value p = integer_power(base, -n);
+    Node d;
+    d.op = AuxOp::ScalarDiv;
+    d.args = {p.node};
+    d.scalar = constant(1.0);
+    return Value{false, {}, dag_.intern(std::move(d))};
+  }
+  if (n == 1) return Value{false, {}, base};
+  if (n == 2) return unary(AuxOp::Square, base);
+  Value half = integer_power(base, n / 2);
+  Value sq = unary(AuxOp::Square, half.node);
+  return n % 2 == 0 ? sq : binary(AuxOp::Mul, sq.node, base);
+}
+
+Value Lowering::table(int table, const Value& arg) {
+  const int base = table * kTableSegmentStride;
+  auto seg = [&](int j) { return Scalar{Scalar::Kind::TableSegment, 0.0, base + j}; };
+  // c0 + c1 d + c2 d^2 + c3 d^3 in d = x - x_i, by Horner.
+  int d = with_scalar(AuxOp::SubScalar, as_node(arg), seg(0)).node;
+  int acc = with_scalar(AuxOp::MulScalar, d, seg(4)).node;
+  acc = with_scalar(AuxOp::AddScalar, acc, seg(3)).node;
+  acc = binary(AuxOp::Mul, acc, d).node;
+  acc = with_scalar(AuxOp::AddScalar, acc, seg(2)).node;
+  acc = binary(AuxOp::Mul, acc, d).node;
+  return with_scalar(AuxOp::AddScalar, acc, seg(1));
+}
+
+Value Lowering::lower_uncached(const Expr& e) {
+  switch (e.kind) {
+    case Expr::Kind::Const: return scalar_value(constant(e.value));
+    case Expr::Kind::Param: return scalar_value(Scalar{Scalar::Kind::Param, 0.0, e.index});
+    case Expr::Kind::Mode: return scalar_value(Scalar{Scalar::Kind::Mode, 0.0, e.index});
+    case Expr::Kind::State: return Value{false, {}, dag_.state(e.index)};
+    case Expr::Kind::Time: {
+      Node n;
+      n.op = AuxOp::Time;
+      return Value{false, {}, dag_.intern(std::move(n))};
+    }
+    case Expr::Kind::Table: return table(e.index, lower(e.args.at(0)));
+    case Expr::Kind::Piecewise: {
+      const auto& pw = model_.piecewise.at(static_cast<std::size_t>(e.index));
+      Node n;
+      n.op = AuxOp::Select;
+      n.index = e.index;
+      for (const auto& b : pw.branches) n.args.push_back(as_node(lower(b)));
+      return Value{false, {}, dag_.intern(std::move(n))};
+    }
+    case Expr::Kind::Call: {
+      std::vector<Value> args;
+      args.reserve(e.args.size());
+      for (const auto& a : e.args) args.push_back(lower(a));
+      return call(e.func, args, e.value);
+    }
+  }
+  throw std::logic_error("lowering: unknown expression kind");
+}
+
+Value Lowering::call(Func f, const std::vector<Value>& a, double exponent) {
+  bool all_const = true;
+  for (const auto& v : a) all_const = all_const && is_const(v);
+  if (all_const) {
+    std::vector<double> c;
+    for (const auto& v : a) c.push_back(v.scalar.value);
+    return scalar_value(constant(fold(f, c, exponent)));
+  }
+  switch (f) {
+    case Func::Add:
+      if (is_const(a[1], 0.0)) return a[0];
+      if (is_const(a[0], 0.0)) return a[1];
+      if (a[1].is_scalar) return with_scalar(AuxOp::AddScalar, as_node(a[0]), a[1].scalar);
+      if (a[0].is_scalar) return with_scalar(AuxOp::AddScalar, a[1].node, a[0].scalar);
+      return binary(AuxOp::Add, a[0].node, a[1].node);
+    case Func::Sub:
+      if (is_const(a[1], 0.0)) return a[0];
+      if (a[1].is_scalar) return with_scalar(AuxOp::SubScalar, as_node(a[0]), a[1].scalar);
+      if (a[0].is_scalar) return with_scalar(AuxOp::ScalarSub, a[1].node, a[0].scalar);
+      return binary(AuxOp::Sub, a[0].node, a[1].node);
+    case Func::Mul:
+      if (is_const(a[1], 1.0)) return a[0];
+      if (is_const(a[0], 1.0)) return a[1];
+      if (a[1].is_scalar) return with_scalar(AuxOp::MulScalar, as_node(a[0]), a[1].scalar);
+      if (a[0].is_scalar) return with_scalar(AuxOp::MulScalar, a[1].node, a[0].scalar);
+      return binary(AuxOp::Mul, a[0].node, a[1].node);
+    case Func::Div:
+      if (is_const(a[1])) {
+        if (a[1].scalar.value == 1.0) return a[0];
+        return with_scalar(AuxOp::MulScalar, as_node(a[0]), constant(1.0 / a[1].scalar.value));
+      }
+      if (a[1].is_scalar) return with_scalar(AuxOp::DivScalar, as_node(a[0]), a[1].scalar);
+      if (a[0].is_scalar) return with_scalar(AuxOp::ScalarDiv, a[1].node, a[0].scalar);
+      return binary(AuxOp::Div, a[0].node, a[1].node);
+    case Func::Neg:
+      return unary(AuxOp::Neg, as_node(a[0]));
+    case Func::Pow: {
+      if (exponent == 0.0) return scalar_value(constant(1.0));
+      if (exponent == 1.0) return a[0];
+      if (exponent == 0.5) return unary(AuxOp::Sqrt, as_node(a[0]));
+      if (exponent == std::trunc(exponent) && std::fabs(exponent) <= 64.0)
+        return integer_power(as_node(a[0]), static_cast<long>(exponent));
+      Node n;
+      n.op = AuxOp::Pow;
+      n.args = {as_node(a[0])};
+      n.exponent = exponent;
+      return Value{false, {}, dag_.intern(std::move(n))};
+    }
+    case Func::Sqrt: return unary(AuxOp::Sqrt, as_node(a[0]));
+    case Func::Exp: return unary(AuxOp::Exp, as_node(a[0]));
+    case Func::Log: return unary(AuxOp::Log, as_node(a[0]));
+    case Func::Sin: return unary(AuxOp::Sin, as_node(a[0]));
+    case Func::Cos: return unary(AuxOp::Cos, as_node(a[0]));
+    case Func::Sinh: return unary(AuxOp::Sinh, as_node(a[0]));
+    case Func::Cosh: return unary(AuxOp::Cosh, as_node(a[0]));
+    case Func::Tan: {
+      int x = as_node(a[0]);
+      return binary(AuxOp::Div, unary(AuxOp::Sin, x).node, unary(AuxOp::Cos, x).node);
+    }
+    case Func::Tanh: {
+      int x = as_node(a[0]);
+      return binary(AuxOp::Div, unary(AuxOp::Sinh, x).node, unary(AuxOp::Cosh, x).node);
+    }
+    case Func::Asin:
+    case Func::Acos: {
+      int x = as_node(a[0]);
+      int one_minus_sq = with_scalar(AuxOp::ScalarSub, unary(AuxOp::Square, x).node, constant(1.0)).node;
+      int root = unary(AuxOp::Sqrt, one_minus_sq).node;
+      return binary(f == Func::Asin ? AuxOp::Asin : AuxOp::Acos, x, root);
+    }
+    case Func::Atan: {
+      int x = as_node(a[0]);
+      int one_plus_sq = with_scalar(AuxOp::AddScalar, unary(AuxOp::Square, x).node, constant(1.0)).node;
+      return binary(AuxOp::Atan, x, one_plus_sq);
+    }
+    case Func::Atan2: {
+      int y = as_node(a[0]);
+      int x = as_node(a[1]);
+      int r2 = binary(AuxOp::Add, unary(AuxOp::Square, y).node, unary(AuxOp::Square, x).node).node;
+      Node n;
+      n.op = AuxOp::Atan2;
+      n.args = {y, x, r2};
+      return Value{false, {}, dag_.intern(std::move(n))};
+    }
+  }
+  throw std::logic_error("lowering: unknown function");
+}
+
+}  // namespace taylorc::lower

@@ -1,0 +1,27 @@
+# taylorc_add_model(<target> <model.ode> [DEPENDS <imported.ode>...])
+#
+# Generates the model's C++ kernel at build time with `taylorc emit-cpp` into
+# ${CMAKE_BINARY_DIR}/generated/<target>/<stem>.{hpp,cpp} (<stem> is the file
+# name without .ode) and builds it as a static library <target>. Consumers
+# `#include "<target>/<stem>.hpp"` and call
+# taylorc::generated::<model name>::make_kernel<T>().
+function(taylorc_add_model target model)
+  cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
+  get_filename_component(model_abs "${model}" ABSOLUTE)
+  get_filename_component(stem "${model}" NAME_WE)
+  set(out_dir "${CMAKE_BINARY_DIR}/generated/${target}")
+  set(deps "${model_abs}")
+  foreach(dep IN LISTS ARG_DEPENDS)
+    get_filename_component(dep_abs "${dep}" ABSOLUTE)
+    list(APPEND deps "${dep_abs}")
+  endforeach()
+  add_custom_command(
+    OUTPUT "${out_dir}/${stem}.hpp" "${out_dir}/${stem}.cpp"
+    COMMAND taylorc emit-cpp "${model_abs}" -o "${out_dir}" --stem "${stem}"
+    DEPENDS taylorc ${deps}
+    COMMENT "taylorc: generating C++ kernel of ${model}"
+    VERBATIM)
+  add_library(${target} STATIC "${out_dir}/${stem}.cpp" "${out_dir}/${stem}.hpp")
+  target_include_directories(${target} PUBLIC "${CMAKE_BINARY_DIR}/generated")
+  target_link_libraries(${target} PUBLIC runtime)
+endfunction()

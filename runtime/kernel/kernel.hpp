@@ -1,0 +1,76 @@
+// The kernel ABI shared by every executor of a decomposition (interpreter,
+// generated C++, LLVM JIT) and consumed by every integrator.
+//
+// A kernel fills a "tape": one row of Taylor coefficients per variable,
+// variable-major, row stride order + 1:
+//
+//     tape[v * (order + 1) + k] = (u_v)_k      (normalised: u^(k)(t) / k!)
+//
+// Rows 0 .. n_states-1 are the states; the caller writes their order-0
+// coefficients (the current state) before the call and the kernel fills
+// everything else. Outputs and event functions are rows too (see KernelInfo).
+// Order 0 is the plain right-hand side: afterwards the derivative of state i
+// is tape[der_var[i] * 1 + 0].
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace taylorc {
+
+// Per-step inputs that are constant over a step: time, runtime parameters,
+// discrete modes, the active segment of each table and branch of each
+// piecewise definition (the integrator switches them at G-stops).
+template <class T>
+struct StepInputs {
+  T t = T(0);
+  const T* params = nullptr;          // flattened runtime parameters
+  const T* modes = nullptr;           // one value per mode
+  const T* table_segments = nullptr;  // per table: x_i, c0, c1, c2, c3 of the active segment
+  const std::int32_t* branches = nullptr;  // per piecewise definition: the active branch
+};
+
+inline constexpr int kTableSegmentStride = 5;  // x_i, c0, c1, c2, c3
+
+struct ParamInfo {
+  std::string name;
+  int offset = 0;
+  int size = 1;
+  bool is_array = false;
+};
+
+// Everything a runtime needs to know about a kernel, independent of how the
+// kernel was produced.
+struct KernelInfo {
+  std::string model_name;
+  int n_states = 0;
+  int n_vars = 0;  // rows of the tape
+  std::vector<std::string> state_names;
+  std::vector<int> der_var;  // tape row of each state's derivative
+  std::vector<std::string> output_names;
+  std::vector<int> output_var;  // tape row of each output
+  std::vector<ParamInfo> params;
+  int n_params = 0;
+  std::vector<double> default_params;  // flattened
+  std::vector<std::string> mode_names;
+  std::vector<double> default_modes;
+  std::vector<std::string> table_names;
+  int n_piecewise = 0;
+};
+
+template <class T>
+class Kernel {
+ public:
+  virtual ~Kernel() = default;
+  virtual const KernelInfo& info() const = 0;
+
+  // Fills the tape up to `order` (see the file comment). Thread-safe: a kernel
+  // keeps no mutable state, the tape is the caller's.
+  virtual void jet(T* tape, int order, const StepInputs<T>& in) const = 0;
+
+  // Initial state from the parameters (the `state x = expr` declarations).
+  virtual void initial_state(const T* params, T* x) const = 0;
+};
+
+}  // namespace taylorc
