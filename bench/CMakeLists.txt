@@ -1,1 +1,14 @@
-# Benchmarks: -O3 -march=native, Google Benchmark.
+# Benchmarks: Google Benchmark, -O3 -march=native (the generated kernels they
+# use are built with the same flags, in their own targets).
+set(TAYLORC_BENCH_FLAGS -O3 -march=native)
+
+foreach(m kepler example13)
+  taylorc_add_model(bench_model_${m} ${PROJECT_SOURCE_DIR}/models/${m}.ode)
+  target_compile_options(bench_model_${m} PRIVATE ${TAYLORC_BENCH_FLAGS})
+endforeach()
+
+add_executable(bench_kernels bench_kernels.cpp)
+target_link_libraries(bench_kernels PRIVATE compiler bench_model_kepler bench_model_example13 benchmark::benchmark)
+target_compile_options(bench_kernels PRIVATE ${TAYLORC_BENCH_FLAGS})
+target_compile_definitions(bench_kernels PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+taylorc_warnings(bench_kernels)

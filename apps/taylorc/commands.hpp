@@ -6,6 +6,12 @@
 
 namespace taylorc::cli {
 
+// Thrown by a command that completed but must end with a non-zero exit code
+// (e.g. an integration that did not reach its end), after printing its report.
+struct ExitStatus {
+  int code;
+};
+
 void add_check_command(CLI::App& app);
 void add_decompose_command(CLI::App& app);
 void add_emit_cpp_command(CLI::App& app);

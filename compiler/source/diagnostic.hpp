@@ -42,7 +42,14 @@ struct SourceLoc {
   std::size_t offset = 0;
 };
 
-// Formats "file:line:col: error: message\n  <line>\n  ^" (the caret under col).
+// Formats a three-line diagnostic (no trailing newline):
+//
+//   path/to/file.ode:12:7: error: unknown name 'foo'
+//      12 | der x = foo + 1
+//         |         ^
+//
+// Tabs of the quoted line are kept in the caret line so that it lines up.
+// Without a file (loc.file null) it is just "error: message".
 std::string format_diagnostic(const SourceLoc& loc, const std::string& message);
 
 // The one exception type of the compiler: carries a fully formatted message.

@@ -1,1 +1,11 @@
-# runtime tests
+# runtime tests: the integrator against hand-written kernels (tests/support/).
+add_executable(runtime_tests
+  test_step_control.cpp
+  test_integrator_basics.cpp
+  test_integrator_kepler.cpp
+  test_dense_output.cpp
+  test_extended_precision.cpp
+)
+target_link_libraries(runtime_tests PRIVATE runtime GTest::gtest_main)
+taylorc_warnings(runtime_tests)
+gtest_discover_tests(runtime_tests DISCOVERY_TIMEOUT 30)

@@ -110,10 +110,9 @@ class BodyPrinter {
     if (d_.n_states > 0) {
       o << indent << "  if (k == order) break;\n";
       o << indent << "  // Eq. 21: (x)_{k+1} = (f)_k / (k + 1)\n";
-      o << indent << "  const T inv = T(1) / T(k + 1);\n";
       for (int i = 0; i < d_.n_states; ++i)
         o << indent << "  " << row_name(i) << "[k + 1] = " << row_name(d_.der_var[static_cast<std::size_t>(i)])
-          << "[k] * inv;\n";
+          << "[k] / T(k + 1);\n";
     }
     o << indent << "}\n";
   }

@@ -1,0 +1,327 @@
+#include "runtime/integrator/taylor_integrator.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace taylorc {
+
+const char* to_string(IntegratorStatus status) {
+  switch (status) {
+    case IntegratorStatus::Success: return "success";
+    case IntegratorStatus::MaxSteps: return "max-steps";
+    case IntegratorStatus::NonFinite: return "non-finite";
+    case IntegratorStatus::StepTooSmall: return "step-too-small";
+    case IntegratorStatus::InvalidInput: return "invalid-input";
+  }
+  return "unknown";
+}
+
+const char* to_string(StepControl control) {
+  switch (control) {
+    case StepControl::JorbaZou: return "jorba-zou";
+    case StepControl::Paper: return "paper";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// When the last two coefficients give no bound (a polynomial solution), the
+// step grows by this factor over the last one.
+constexpr int kGrowthWithoutBound = 10;
+
+template <class T>
+T abs_value(T x) {
+  return math::fabs(x);
+}
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("TaylorIntegrator: " + what);
+}
+
+// Tolerance vector: the option's vector if given, else the scalar expanded.
+template <class T>
+Vector<T> expand_tolerance(const Vector<T>& given, T scalar, int n, const char* name) {
+  if (given.size() == 0) return Vector<T>::Constant(n, scalar);
+  require(given.size() == n, std::string(name) + " must have one entry per state");
+  return given;
+}
+
+template <class T>
+Vector<T> to_vector(const std::vector<double>& v, int n) {
+  Vector<T> out = Vector<T>::Zero(n);
+  for (int i = 0; i < n && i < static_cast<int>(v.size()); ++i) out[i] = T(v[i]);
+  return out;
+}
+
+}  // namespace
+
+template <class T>
+TaylorIntegrator<T>::TaylorIntegrator(const Kernel<T>& kernel, TaylorOptions<T> options)
+    : kernel_(&kernel), options_(std::move(options)) {
+  const KernelInfo& info = kernel.info();
+  n_states_ = info.n_states;
+  require(n_states_ > 0 && info.n_vars >= n_states_, "kernel has no states");
+  require(options_.order == 0 || options_.order >= 2, "order must be 0 (automatic) or >= 2");
+  require(options_.max_steps >= 0, "max_steps must be >= 0");
+  require(math::isfinite(options_.max_step) && options_.max_step >= T(0), "max_step must be >= 0");
+  require(math::isfinite(options_.min_step) && options_.min_step >= T(0), "min_step must be >= 0");
+
+  abs_tol_ = expand_tolerance(options_.abs_tol, options_.tol_abs, n_states_, "abs_tol");
+  rel_tol_ = expand_tolerance(options_.rel_tol, options_.tol_rel, n_states_, "rel_tol");
+  T eps_min = math::infinity<T>();
+  for (int i = 0; i < n_states_; ++i) {
+    require(math::isfinite(abs_tol_[i]) && abs_tol_[i] > T(0), "absolute tolerances must be > 0");
+    require(math::isfinite(rel_tol_[i]) && rel_tol_[i] >= T(0), "relative tolerances must be >= 0");
+    if (abs_tol_[i] < eps_min) eps_min = abs_tol_[i];
+    if (rel_tol_[i] > T(0) && rel_tol_[i] < eps_min) eps_min = rel_tol_[i];
+  }
+  order_ = options_.order != 0 ? options_.order : automatic_order(eps_min);
+  controller_ = StepController<T>(options_.controller, order_);
+
+  tape_.assign(static_cast<std::size_t>(info.n_vars) * (order_ + 1), T(0));
+  params_ = to_vector<T>(info.default_params, info.n_params);
+  modes_ = to_vector<T>(info.default_modes, static_cast<int>(info.mode_names.size()));
+  state_ = Vector<T>::Zero(n_states_);
+  next_state_ = Vector<T>::Zero(n_states_);
+  kernel.initial_state(params_.size() ? params_.data() : nullptr, state_.data());
+  if (options_.dense_output) history_.reset(n_states_, order_);
+}
+
+template <class T>
+void TaylorIntegrator<T>::set_time(T t) {
+  time_ = ExtendedTime<T>(t);
+  invalidate_steps();
+}
+
+template <class T>
+void TaylorIntegrator<T>::set_state(const Vector<T>& x) {
+  require(x.size() == n_states_, "state size differs from the kernel's n_states");
+  state_ = x;
+  invalidate_steps();
+}
+
+template <class T>
+void TaylorIntegrator<T>::set_params(const Vector<T>& p) {
+  require(p.size() == params_.size(), "params size differs from the kernel's n_params");
+  params_ = p;
+}
+
+template <class T>
+void TaylorIntegrator<T>::set_params(const std::vector<T>& p) {
+  set_params(Vector<T>(Eigen::Map<const Vector<T>>(p.data(), static_cast<Eigen::Index>(p.size()))));
+}
+
+template <class T>
+void TaylorIntegrator<T>::set_modes(const Vector<T>& m) {
+  require(m.size() == modes_.size(), "modes size differs from the kernel's modes");
+  modes_ = m;
+}
+
+template <class T>
+void TaylorIntegrator<T>::set_modes(const std::vector<T>& m) {
+  set_modes(Vector<T>(Eigen::Map<const Vector<T>>(m.data(), static_cast<Eigen::Index>(m.size()))));
+}
+
+template <class T>
+void TaylorIntegrator<T>::invalidate_steps() {
+  have_dense_ = false;
+  last_h_ = T(0);
+  last_direction_ = 0;
+  history_.clear();
+}
+
+template <class T>
+void TaylorIntegrator<T>::compute_jet() {
+  have_dense_ = false;  // the tape is about to change
+  const int stride = order_ + 1;
+  for (int i = 0; i < n_states_; ++i) tape_[i * stride] = state_[i];
+  // Built per step (not cached) so that copies of the integrator stay valid.
+  StepInputs<T> in;
+  in.t = time_.value();
+  in.params = params_.size() ? params_.data() : nullptr;
+  in.modes = modes_.size() ? modes_.data() : nullptr;
+  in.table_segments = table_segments_.empty() ? nullptr : table_segments_.data();
+  in.branches = branches_.empty() ? nullptr : branches_.data();
+  kernel_->jet(tape_.data(), order_, in);
+}
+
+template <class T>
+typename TaylorIntegrator<T>::Proposal TaylorIntegrator<T>::choose_step(int direction, T bound) const {
+  const StepEstimate<T> est =
+      controller_.estimate(tape_.data(), n_states_, abs_tol_.data(), rel_tol_.data());
+  if (!est.finite) return {IntegratorStatus::NonFinite, T(0)};
+  const T inf = math::infinity<T>();
+  T h = est.h;
+  if (!(h < inf)) {
+    // No bound from the coefficients: grow the last step, else take the
+    // caller's bound, else a unit step on the scale of t.
+    const T t_scale = abs_value(time_.hi()) > T(1) ? abs_value(time_.hi()) : T(1);
+    h = last_h_ > T(0) ? T(kGrowthWithoutBound) * last_h_ : (bound < inf ? bound : t_scale);
+  }
+  if (options_.max_step > T(0) && h > options_.max_step) h = options_.max_step;
+  // Too small: zero/NaN, below the user's minimum, subnormal, or lost in t.
+  const T t = time_.hi();
+  const T signed_h = direction > 0 ? h : -h;
+  if (!(h > T(0)) || h < options_.min_step || h < math::min_normal<T>() || t + signed_h == t)
+    return {IntegratorStatus::StepTooSmall, T(0)};
+  return {IntegratorStatus::Success, h};
+}
+
+template <class T>
+IntegratorStatus TaylorIntegrator<T>::advance(T h) {
+  const int stride = order_ + 1;
+  bool finite = true;
+  for (int i = 0; i < n_states_; ++i) {
+    const T x = horner(tape_.data() + i * stride, order_, h);
+    next_state_[i] = x;
+    finite = finite && math::isfinite(x);
+  }
+  if (!finite) return IntegratorStatus::NonFinite;  // state_ stays at the last finite step
+  dense_t0_ = time_;
+  dense_h_ = h;
+  have_dense_ = true;
+  state_.swap(next_state_);
+  time_.add(h);
+  if (options_.dense_output) history_.append(dense());
+  return IntegratorStatus::Success;
+}
+
+template <class T>
+StepResult<T> TaylorIntegrator<T>::do_step(int direction, T bound, bool& lands) {
+  lands = false;
+  if (direction != last_direction_) {
+    history_.clear();  // the history holds one direction
+    last_direction_ = direction;
+  }
+  compute_jet();
+  const Proposal p = choose_step(direction, bound);
+  if (p.status != IntegratorStatus::Success) return {p.status, T(0), time()};
+  T h_abs = p.h_abs;
+  if (h_abs >= bound) {
+    h_abs = bound;
+    lands = true;
+  }
+  const T h = direction > 0 ? h_abs : -h_abs;
+  const IntegratorStatus status = advance(h);
+  if (status != IntegratorStatus::Success) return {status, T(0), time()};
+  last_h_ = p.h_abs;  // the controller's step, not the clipped one, feeds growth
+  return {IntegratorStatus::Success, h, time()};
+}
+
+template <class T>
+StepResult<T> TaylorIntegrator<T>::step(T max_h) {
+  if (!(max_h == max_h) || max_h == T(0)) return {IntegratorStatus::InvalidInput, T(0), time()};
+  bool lands = false;
+  return do_step(max_h > T(0) ? 1 : -1, abs_value(max_h), lands);
+}
+
+template <class T>
+template <class AfterStep>
+PropagateResult<T> TaylorIntegrator<T>::propagate(T t_end, AfterStep&& after_step) {
+  PropagateResult<T> r;
+  r.t = time();
+  if (!math::isfinite(t_end)) {
+    r.status = IntegratorStatus::InvalidInput;
+    return r;
+  }
+  const T start_distance = time_.distance_to(t_end);
+  const int direction = start_distance < T(0) ? -1 : 1;
+  r.min_h = math::infinity<T>();
+  for (;;) {
+    const T remaining = abs_value(time_.distance_to(t_end));
+    if (remaining == T(0)) {
+      time_ = ExtendedTime<T>(t_end);
+      break;
+    }
+    if (options_.max_steps != 0 && r.n_steps >= options_.max_steps) {
+      r.status = IntegratorStatus::MaxSteps;
+      break;
+    }
+    bool lands = false;
+    const StepResult<T> s = do_step(direction, remaining, lands);
+    if (s.status != IntegratorStatus::Success) {
+      r.status = s.status;
+      break;
+    }
+    if (lands) time_ = ExtendedTime<T>(t_end);
+    ++r.n_steps;
+    const T h_abs = abs_value(s.h);
+    if (h_abs < r.min_h) r.min_h = h_abs;
+    if (h_abs > r.max_h) r.max_h = h_abs;
+    after_step();
+    if (lands) break;
+  }
+  if (r.n_steps == 0) r.min_h = T(0);
+  r.t = time();
+  return r;
+}
+
+template <class T>
+PropagateResult<T> TaylorIntegrator<T>::propagate_until(T t_end) {
+  return propagate(t_end, [] {});
+}
+
+template <class T>
+GridResult<T> TaylorIntegrator<T>::propagate_grid(const std::vector<T>& grid) {
+  GridResult<T> out;
+  out.t = time();
+  const std::size_t n_points = grid.size();
+  bool valid = n_points > 0;
+  for (std::size_t j = 0; valid && j < n_points; ++j) valid = math::isfinite(grid[j]);
+  const int direction = valid && time_.distance_to(grid.back()) < T(0) ? -1 : 1;
+  if (valid) valid = direction * time_.distance_to(grid.front()) >= T(0);
+  for (std::size_t j = 1; valid && j < n_points; ++j) valid = direction * (grid[j] - grid[j - 1]) >= T(0);
+  if (!valid) {
+    out.status = IntegratorStatus::InvalidInput;
+    return out;
+  }
+
+  out.states.resize(static_cast<Eigen::Index>(n_points), n_states_);
+  std::size_t next = 0;
+  // Fills the points up to the current time: polynomial inside the last
+  // step, the state itself at its end.
+  auto fill_reached = [&] {
+    while (next < n_points) {
+      const T ahead = direction * time_.distance_to(grid[next]);
+      if (ahead > T(0)) break;
+      T* row = out.states.row(static_cast<Eigen::Index>(next)).data();
+      if (ahead == T(0) || !have_dense_) {
+        for (int i = 0; i < n_states_; ++i) row[i] = state_[i];
+      } else {
+        dense().evaluate(grid[next], row);
+      }
+      ++next;
+    }
+  };
+  fill_reached();
+  const PropagateResult<T> r = propagate(grid.back(), fill_reached);
+  out.status = r.status;
+  out.t = r.t;
+  out.n_steps = r.n_steps;
+  out.states.conservativeResize(static_cast<Eigen::Index>(next), n_states_);
+  return out;
+}
+
+template <class T>
+StepPolynomial<T> TaylorIntegrator<T>::dense() const {
+  if (!have_dense_) return {};
+  return {tape_.data(), order_ + 1, order_, n_states_, dense_t0_.hi(), dense_t0_.lo(), dense_h_};
+}
+
+template <class T>
+Vector<T> TaylorIntegrator<T>::evaluate_dense(T t) const {
+  if (!have_dense_) throw std::logic_error("TaylorIntegrator::evaluate_dense: no step taken");
+  Vector<T> x(n_states_);
+  dense().evaluate(t, x.data());
+  return x;
+}
+
+template class TaylorIntegrator<double>;
+template class TaylorIntegrator<long double>;
+#ifdef TAYLORC_HAS_FLOAT128
+template class TaylorIntegrator<__float128>;
+#endif
+
+}  // namespace taylorc

@@ -1,0 +1,9 @@
+add_executable(compiler_tests
+  jet_oracle_test.cpp
+  decomposition_test.cpp
+  cpp_backend_test.cpp
+)
+target_link_libraries(compiler_tests PRIVATE compiler models GTest::gtest_main)
+target_compile_definitions(compiler_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+taylorc_warnings(compiler_tests)
+gtest_discover_tests(compiler_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,120 @@
+// The decomposition's structure: CSE, specialisations, pairs, dead nodes,
+// and the verifier.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "compiler/check/load.hpp"
+#include "compiler/decompose/decomposition.hpp"
+
+namespace taylorc {
+namespace {
+
+Decomposition dynamics(const std::string& text) { return decompose(load_model_string(text, "test.ode")).dynamics; }
+
+int count(const Decomposition& d, AuxOp op) {
+  return static_cast<int>(std::count_if(d.aux.begin(), d.aux.end(), [&](const AuxVar& a) { return a.op == op; }));
+}
+
+TEST(Decomposition, RepeatedSubexpressionIsOneVariable) {
+  const auto d = dynamics(
+      "model cse\nstate x = 1\nstate y = 2\n"
+      "der x = sin(x + y) * (x + y)\n"
+      "der y = (y + x) / sin(x + y) + exp(x + y)\n");
+  // x + y and y + x are one node; the other Add sums the two terms of y.
+  EXPECT_EQ(count(d, AuxOp::Add), 2) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Sin), 1) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Exp), 1);
+  // Exactly: add, sin, cos, mul, div, exp, add(div, exp).
+  EXPECT_EQ(d.aux.size(), 7u) << to_string(d);
+}
+
+TEST(Decomposition, LetsSharedNotCopied) {
+  const auto d = dynamics(
+      "model lets\nstate x = 1\nlet r = sqrt(x^2 + 1)\nlet r3 = r^3\n"
+      "der x = r3 + r + 1 / r3\n");
+  EXPECT_EQ(count(d, AuxOp::Sqrt), 1) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Square), 2) << to_string(d);  // x^2, r^2 (r^3 = r^2 * r)
+}
+
+TEST(Decomposition, SpecialisedOperations) {
+  const auto d = dynamics(
+      "model spec\nparam p = 2\nstate x = 1\n"
+      "der x = x / 4 + x^2 + x / p + 3 - x + 2 / x + x^1.5 + x^0.5 + x^-1\n");
+  EXPECT_EQ(count(d, AuxOp::Div), 0) << to_string(d);
+  EXPECT_GE(count(d, AuxOp::MulScalar), 1);  // x / 4 -> 0.25 * x
+  bool quarter = std::any_of(d.aux.begin(), d.aux.end(), [](const AuxVar& a) {
+    return a.op == AuxOp::MulScalar && a.scalar.kind == Scalar::Kind::Const && a.scalar.value == 0.25;
+  });
+  EXPECT_TRUE(quarter) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Square), 1);
+  EXPECT_EQ(count(d, AuxOp::DivScalar), 1);  // x / p, p a runtime parameter
+  EXPECT_EQ(count(d, AuxOp::ScalarDiv), 2);  // 2 / x and x^-1 = 1 / x differ in the scalar
+  EXPECT_EQ(count(d, AuxOp::Pow), 1);        // x^1.5
+  EXPECT_EQ(count(d, AuxOp::Sqrt), 1);       // x^0.5
+}
+
+TEST(Decomposition, SinAndCosArePaired) {
+  const auto d = dynamics("model pair\nstate x = 1\nder x = cos(x) + cosh(x)\n");
+  EXPECT_EQ(count(d, AuxOp::Sin), 1);
+  EXPECT_EQ(count(d, AuxOp::Cos), 1);
+  EXPECT_EQ(count(d, AuxOp::Sinh), 1);
+  EXPECT_EQ(count(d, AuxOp::Cosh), 1);
+  for (int v = d.n_states; v < d.n_vars(); ++v) {
+    if (d.var(v).op == AuxOp::Sin) {
+      EXPECT_EQ(d.var(v).partner, v + 1);
+      EXPECT_EQ(d.var(v + 1).op, AuxOp::Cos);
+    }
+  }
+}
+
+TEST(Decomposition, DeadNodesRemoved) {
+  const auto d = dynamics("model dead\nstate x = 1\nlet unused = exp(x) + log(x)\nder x = -x\n");
+  EXPECT_EQ(d.aux.size(), 1u) << to_string(d);
+  EXPECT_EQ(d.aux[0].op, AuxOp::Neg);
+}
+
+TEST(Decomposition, Example13MatchesThePaper) {
+  // x' = (x^2 + 1) / cos x: f1 = x^2 + 1, f2 = cos x with f3 = sin x, x' = f1 / f2.
+  const auto d = dynamics("model ex13\nstate x = 0.1\nder x = (x^2 + 1) / cos(x)\n");
+  ASSERT_EQ(d.aux.size(), 5u) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Square), 1);
+  EXPECT_EQ(count(d, AuxOp::AddScalar), 1);
+  EXPECT_EQ(count(d, AuxOp::Sin), 1);
+  EXPECT_EQ(count(d, AuxOp::Cos), 1);
+  EXPECT_EQ(d.var(d.der_var[0]).op, AuxOp::Div);
+}
+
+TEST(Decomposition, ConstantDerivativeGetsARow) {
+  const auto d = dynamics("model c\nparam p = 3\nstate x = 0\nstate y = 0\nder x = 2\nder y = p\n");
+  EXPECT_EQ(d.var(d.der_var[0]).op, AuxOp::FromScalar);
+  EXPECT_EQ(d.var(d.der_var[1]).scalar.kind, Scalar::Kind::Param);
+}
+
+TEST(Decomposition, VerifierRejectsBrokenInvariants) {
+  auto d = dynamics("model v\nstate x = 1\nder x = sin(x) * x\n");
+  EXPECT_NO_THROW(verify(d));
+  auto forward = d;
+  forward.aux.back().args[0] = forward.n_vars() - 1;  // uses itself
+  EXPECT_THROW(verify(forward), std::logic_error);
+  auto unpaired = d;
+  for (auto& a : unpaired.aux)
+    if (a.op == AuxOp::Sin) a.partner = -1;
+  EXPECT_THROW(verify(unpaired), std::logic_error);
+  auto bad_root = d;
+  bad_root.der_var[0] = 99;
+  EXPECT_THROW(verify(bad_root), std::logic_error);
+}
+
+TEST(Decomposition, PrintsOneLinePerVariable) {
+  const auto d = dynamics("model p\nstate x = 1\nder x = sqrt(x^2 + 1)\n");
+  const std::string s = to_string(d);
+  EXPECT_NE(s.find("u1 = x^2"), std::string::npos) << s;
+  EXPECT_NE(s.find("u2 = u1 + 1"), std::string::npos) << s;
+  EXPECT_NE(s.find("u3 = sqrt(u2)"), std::string::npos) << s;
+  EXPECT_NE(s.find("x' = u3"), std::string::npos) << s;
+}
+
+}  // namespace
+}  // namespace taylorc
