@@ -12,3 +12,8 @@ target_link_libraries(bench_kernels PRIVATE compiler bench_model_kepler bench_mo
 target_compile_options(bench_kernels PRIVATE ${TAYLORC_BENCH_FLAGS})
 target_compile_definitions(bench_kernels PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 taylorc_warnings(bench_kernels)
+
+add_executable(bench_root_finding bench_root_finding.cpp)
+target_link_libraries(bench_root_finding PRIVATE runtime benchmark::benchmark)
+target_compile_options(bench_root_finding PRIVATE ${TAYLORC_BENCH_FLAGS})
+taylorc_warnings(bench_root_finding)

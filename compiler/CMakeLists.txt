@@ -3,6 +3,19 @@
 add_library(compiler
   source/diagnostic.cpp
   # parse/ and check/: front end
+  parse/grammar.cpp
+  parse/handlers.cpp
+  parse/parser.cpp
+  parse/prescan.cpp
+  check/checker.cpp
+  check/expr_builder.cpp
+  check/fold.cpp
+  check/functions.cpp
+  check/imports.cpp
+  check/load.cpp
+  check/order.cpp
+  check/piecewise_list.cpp
+  check/scope.cpp
   # lower/, decompose/: decomposition
   lower/dag.cpp
   lower/lower.cpp
@@ -16,3 +29,4 @@ add_library(compiler
 target_include_directories(compiler PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(compiler PUBLIC runtime Boost::boost)
 taylorc_warnings(compiler)
+add_subdirectory(backend/llvm)

@@ -2,7 +2,18 @@
 add_library(runtime
   kernel/kernel.cpp
   integrator/taylor_integrator.cpp
+  events/root_finders.cpp
+  tables/table.cpp
+  tables/table_builders.cpp
+  tables/table_csv.cpp
 )
 target_include_directories(runtime PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(runtime PUBLIC Eigen3::Eigen quadmath)
+# Eigen types cross this library's API and its users may be built with other
+# SIMD flags (bench: -march=native). Eigen's heap allocator depends on them:
+# plain malloc for SSE, its own aligned malloc for AVX/AVX-512, so a vector
+# allocated here and freed in an AVX translation unit corrupts the heap.
+# Everyone linking runtime uses Eigen's aligned allocator (whose free works
+# whatever alignment allocated) and the same static alignment (16 bytes).
+target_compile_definitions(runtime PUBLIC EIGEN_MALLOC_ALREADY_ALIGNED=0 EIGEN_MAX_ALIGN_BYTES=16)
 taylorc_warnings(runtime)

@@ -27,8 +27,10 @@ struct Name : x3::position_tagged {
   std::string text;
 };
 
+// A numeric literal as written ("1", ".5", "2.5E+10"): unsigned, the sign is
+// an operator. The checker converts it, so range errors point at it.
 struct Number : x3::position_tagged {
-  double value = 0.0;
+  std::string text;
 };
 
 struct Call;
@@ -153,7 +155,7 @@ struct Action : x3::position_tagged {
 struct EventDecl : x3::position_tagged {
   Name name;
   Expr function;
-  boost::optional<Direction> direction;
+  Direction direction = Direction::Any;  // Any when not written
   std::vector<Action> actions;
   boost::optional<Finder> finder;
 };

@@ -6,7 +6,7 @@
 #include "compiler/ast/ast.hpp"
 
 BOOST_FUSION_ADAPT_STRUCT(taylorc::ast::Name, text)
-BOOST_FUSION_ADAPT_STRUCT(taylorc::ast::Number, value)
+BOOST_FUSION_ADAPT_STRUCT(taylorc::ast::Number, text)
 BOOST_FUSION_ADAPT_STRUCT(taylorc::ast::Factor, signs, operand)
 BOOST_FUSION_ADAPT_STRUCT(taylorc::ast::PowOp, op, operand)
 BOOST_FUSION_ADAPT_STRUCT(taylorc::ast::Power, first, rest)

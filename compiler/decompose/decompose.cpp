@@ -96,7 +96,7 @@ class Emitter {
 
   std::string scalar(const Scalar& s) const {
     switch (s.kind) {
-      case Scalar::Kind::Const: return number_text(s.value);
+      case Scalar::Kind::Const: return s.reciprocal ? "(1/" + number_text(s.value) + ")" : number_text(s.value);
       case Scalar::Kind::Param:
         for (const auto& p : model_.params)
           if (s.index >= p.offset && s.index < p.offset + p.size)

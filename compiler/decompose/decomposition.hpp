@@ -33,6 +33,10 @@ struct Scalar {
   Kind kind = Kind::Const;
   double value = 0.0;
   int index = -1;
+  // Const only: the scalar is 1 / value, rounded in the kernel's type, so a
+  // division by 3 made a multiplication stays exact to long double and
+  // __float128 precision (a double 1/3 would not).
+  bool reciprocal = false;
   bool operator==(const Scalar&) const = default;
 };
 

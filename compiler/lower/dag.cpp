@@ -21,6 +21,7 @@ std::size_t NodeHash::operator()(const Node& n) const {
   combine(h, std::hash<int>{}(static_cast<int>(n.scalar.kind)));
   combine(h, std::hash<double>{}(n.scalar.value));
   combine(h, std::hash<int>{}(n.scalar.index));
+  combine(h, n.scalar.reciprocal ? 1u : 0u);
   combine(h, std::hash<double>{}(n.exponent));
   combine(h, std::hash<int>{}(n.index));
   return h;

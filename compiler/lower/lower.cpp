@@ -66,6 +66,9 @@ int Lowering::as_node(const Value& v) {
 }
 
 Value Lowering::unary(AuxOp op, int a) {
+  // sqrt(a)^2 = a: r^3 with r = sqrt(x^2 + y^2) costs one product, not two.
+  if (op == AuxOp::Square && !dag_.node(a).is_state && dag_.node(a).op == AuxOp::Sqrt)
+    return Value{false, {}, dag_.node(a).args[0]};
   Node n;
   n.op = op;
   n.args = {a};
@@ -80,6 +83,7 @@ Value Lowering::binary(AuxOp op, int a, int b) {
 }
 
 Value Lowering::with_scalar(AuxOp op, int a, const Scalar& s) {
+  if (op == AuxOp::MulScalar && s.kind == Scalar::Kind::Const && s.value == -1.0) return unary(AuxOp::Neg, a);
   Node n;
   n.op = op;
   n.args = {a};
@@ -176,7 +180,12 @@ Value Lowering::call(Func f, const std::vector<Value>& a, double exponent) {
     case Func::Div:
       if (is_const(a[1])) {
         if (a[1].scalar.value == 1.0) return a[0];
-        return with_scalar(AuxOp::MulScalar, as_node(a[0]), constant(1.0 / a[1].scalar.value));
+        // x / c -> x * (1/c); 1/c is rounded in the kernel's type unless exact.
+        const double c = a[1].scalar.value;
+        int exponent = 0;
+        const bool power_of_two = std::fabs(std::frexp(c, &exponent)) == 0.5;
+        return with_scalar(AuxOp::MulScalar, as_node(a[0]),
+                           power_of_two ? constant(1.0 / c) : Scalar{Scalar::Kind::Const, c, -1, true});
       }
       if (a[1].is_scalar) return with_scalar(AuxOp::DivScalar, as_node(a[0]), a[1].scalar);
       if (a[0].is_scalar) return with_scalar(AuxOp::ScalarDiv, a[1].node, a[0].scalar);

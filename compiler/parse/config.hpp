@@ -3,6 +3,7 @@
 #pragma once
 
 #include <boost/spirit/home/x3.hpp>
+#include <boost/spirit/home/x3/support/ast/position_tagged.hpp>
 
 #include "compiler/source/diagnostic.hpp"
 

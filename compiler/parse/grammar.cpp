@@ -7,6 +7,6 @@ namespace grammar {
 BOOST_SPIRIT_INSTANTIATE(module_type, iterator_type, context_type)
 }  // namespace grammar
 
-const grammar::module_type& module_rule() { return grammar::module; }
+const grammar::module_type& module_rule() { return grammar::top; }
 
 }  // namespace taylorc::parse

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "compiler/ast/ast_adapted.hpp"
+#include "compiler/ast/keywords.hpp"
 #include "compiler/parse/grammar.hpp"
 #include "compiler/parse/handlers.hpp"
 
@@ -37,10 +38,7 @@ inline auto kw(const char* keyword) { return whole_word(lit(keyword)); }
 // `der x = <newline> der y = ...` reports the missing expression at the `der`.
 struct reserved_symbols : x3::symbols<int> {
   reserved_symbols() {
-    for (const char* w : {"model", "import", "const", "param", "state", "let", "der", "output",
-                          "mode", "table", "event", "piecewise", "else", "up", "down", "any",
-                          "stop", "record", "using"})
-      add(w, 0);
+    for (std::string_view w : ast::kStructuralKeywords) add(std::string(w), 0);
   }
 };
 struct def_kind_symbols : x3::symbols<ast::DefKind> {
@@ -65,21 +63,13 @@ const def_kind_symbols def_kinds;
 const direction_symbols directions;
 const finder_symbols finders;
 
-// Unsigned reals (the sign is a unary operator); no "nan" or "inf" words,
-// which would swallow the start of names like `info`.
-struct number_policies : x3::ureal_policies<double> {
-  template <typename Iterator, typename Attribute>
-  static bool parse_nan(Iterator&, const Iterator&, Attribute&) { return false; }
-  template <typename Iterator, typename Attribute>
-  static bool parse_inf(Iterator&, const Iterator&, Attribute&) { return false; }
-};
-const x3::real_parser<double, number_policies> unsigned_real;
 
 // --- rule ids ----------------------------------------------------------------
 
 struct module_class : report_errors {};
+struct word_class {};
 struct name_class : annotate {};
-struct ref_class : annotate {};
+struct number_text_class {};
 struct number_class : annotate {};
 struct expr_class : annotate {};
 struct add_op_class : annotate {};
@@ -114,14 +104,17 @@ struct action_class : annotate {};
 struct action_keyword_class : annotate {};
 struct finder_class {};
 struct end_of_input_class {};
+struct operator_class {};
 struct close_args_class {};
 struct close_list_class {};
+struct expr_list_class {};
 
 // --- rules -------------------------------------------------------------------
 // The string is what an error says is expected when the rule fails.
 
+x3::rule<word_class, std::string> const word = "a name";
 x3::rule<name_class, ast::Name> const name = "a name";
-x3::rule<ref_class, ast::Name> const ref = "a name";
+x3::rule<number_text_class, std::string> const number_text = "a number";
 x3::rule<number_class, ast::Number> const number = "a number";
 
 x3::rule<expr_class, ast::Expr> const expr = "an expression";
@@ -133,6 +126,7 @@ x3::rule<pow_op_class, ast::PowOp> const pow_op = "an expression";
 x3::rule<factor_class, ast::Factor> const factor = "an expression";
 x3::rule<operand_class, ast::Operand> const operand = "an expression";
 x3::rule<paren_class, ast::Expr> const paren = "an expression";
+x3::rule<expr_list_class, std::vector<ast::Expr>> const expr_list = "an expression";
 x3::rule<call_class, ast::Call> const call = "a call";
 x3::rule<close_args_class> const close_args = "',' or ')'";
 x3::rule<index_class, ast::Index> const index = "an indexed name";
@@ -142,10 +136,9 @@ x3::rule<branches_class, std::vector<ast::Branch>> const branches =
 x3::rule<branch_class, ast::Branch> const branch = "a branch '< bound : value'";
 x3::rule<otherwise_class, ast::Expr> const otherwise = "'<' or 'else'";
 
-x3::rule<module_class, std::vector<ast::Declaration>> const module = "a module";
-x3::rule<end_of_input_class> const end_of_input =
-    "a declaration ('model', 'import', 'const', 'param', 'state', 'let', 'der', 'output', "
-    "'mode', 'table' or 'event')";
+module_type const top = "a module";
+x3::rule<end_of_input_class> const end_of_input = kExpectDeclaration;
+x3::rule<operator_class> const missing_operator = kExpectOperator;
 x3::rule<declaration_class, ast::Declaration> const declaration = "a declaration";
 x3::rule<model_decl_class, ast::ModelDecl> const model_decl = "'model'";
 x3::rule<import_decl_class, ast::ImportDecl> const import_decl = "'import'";
@@ -170,25 +163,36 @@ x3::rule<finder_class, ast::Finder> const finder =
     "a root finder ('poly', 'ratio', 'muller' or 'newton')";
 
 // --- expressions -------------------------------------------------------------
-// Precedence is in the shape: expr (+ -) > product (* /) > signs > power (^).
+// Precedence is in the shape, loosest first: expr (+ -), product (* /), power
+// (^ chains of factors). A factor's prefix signs are kept with it; the
+// checker applies them to the rest of the chain, so they bind looser than ^.
 
-auto const name_def = lexeme[(ascii::alpha | ascii::char_('_')) >> *ident_char];
-auto const ref_def = !whole_word(reserved) >> name;
-auto const number_def = unsigned_real;
+auto const word_def = lexeme[(ascii::alpha | ascii::char_('_')) >> *ident_char];
+// A name, read or declared: never a keyword.
+auto const name_def = !whole_word(reserved) >> word;
+// Kept as written; the checker converts it (and reports out-of-range values).
+auto const digits = +ascii::digit;
+auto const number_text_def =
+    x3::raw[lexeme[(digits >> -('.' >> *ascii::digit) | '.' >> digits) >>
+                   -(ascii::char_("eE") >> -ascii::char_("+-") >> digits)]];
+auto const number_def = number_text;
 
 auto const expr_def = product >> *add_op;
-auto const add_op_def = (ascii::char_('+') | ascii::char_('-')) > product;
+// '-' but not the start of an event's '->'.
+auto const minus = ascii::char_('-') >> !lit('>');
+auto const add_op_def = (ascii::char_('+') | minus) > product;
 auto const product_def = power >> *mul_op;
 auto const mul_op_def = (ascii::char_('*') | ascii::char_('/')) > power;
 auto const power_def = factor >> *pow_op;
 auto const pow_op_def = ascii::char_('^') > factor;
-auto const sign = ascii::char_('-') | ascii::char_('+');
+auto const sign = minus | ascii::char_('+');
 auto const factor_def = (+sign > operand) | (attr(std::string()) >> operand);
-auto const operand_def = number | piecewise | call | index | ref | paren;
+auto const operand_def = number | piecewise | call | index | name | paren;
 auto const paren_def = '(' > expr > ')';
-auto const call_def = ref >> '(' > -(expr >> *(',' > expr)) > close_args;
+auto const expr_list_def = expr >> *(',' > expr);
+auto const call_def = name >> '(' > -expr_list > close_args;
 auto const close_args_def = lit(')');
-auto const index_def = ref >> '[' > expr > ']';
+auto const index_def = name >> '[' > expr > ']';
 
 auto const piecewise_def =
     kw("piecewise") > '(' > expr > ')' > '{' > branches > otherwise > '}';
@@ -198,8 +202,11 @@ auto const otherwise_def = kw("else") > ':' > expr;
 
 // --- declarations ------------------------------------------------------------
 
-auto const module_def = x3::skip(skipper)[*declaration > end_of_input];
-auto const end_of_input_def = x3::eoi;
+auto const top_def = x3::skip(skipper)[*declaration > end_of_input];
+// After the last complete declaration: the end, or an operand that lacks an
+// operator before it (reported as such by the handler when on the same line).
+auto const end_of_input_def = x3::eoi | (&(number_text | name | '(') > missing_operator);
+auto const missing_operator_def = !x3::eps;
 auto const declaration_def =
     model_decl | import_decl | definition | param_decl | table_decl | event_decl;
 
@@ -212,7 +219,7 @@ auto const param_decl_def =
     kw("param") > name > -('[' > array_size > ']') > '=' > param_value;
 auto const array_size_def = x3::uint_;
 auto const param_value_def = array_literal | expr;
-auto const array_literal_def = '[' > expr > *(',' > expr) > close_list;
+auto const array_literal_def = '[' > expr_list > close_list;
 auto const close_list_def = lit(']');
 
 auto const table_decl_def = kw("table") > name > '(' > name > ')';
@@ -229,11 +236,11 @@ auto const action_keyword_def =
     whole_word(x3::string("stop") | x3::string("record"));
 auto const finder_def = whole_word(finders);
 
-BOOST_SPIRIT_DEFINE(name, ref, number, expr, add_op, product, mul_op, power, pow_op, factor,
-                    operand, paren, call, close_args, index, piecewise, branches, branch,
-                    otherwise)
-BOOST_SPIRIT_DEFINE(module, end_of_input, declaration, model_decl, import_decl, file_name,
-                    definition, param_decl, array_size, param_value, array_literal,
+BOOST_SPIRIT_DEFINE(word, name, number_text, number, expr, add_op, product, mul_op, power,
+                    pow_op, factor, operand, paren, expr_list, call, close_args, index, piecewise,
+                    branches, branch, otherwise)
+BOOST_SPIRIT_DEFINE(top, end_of_input, missing_operator, declaration, model_decl, import_decl,
+                    file_name, definition, param_decl, array_size, param_value, array_literal,
                     close_list, table_decl, event_decl, arrow, arrow_token, actions, action,
                     action_keyword, finder)
 

@@ -22,8 +22,18 @@ struct annotate {
   }
 };
 
+// What the top rule expects after a complete declaration. An operand right
+// after an expression on the same line most likely lacks an operator
+// ("der x = 2 x"); at the start of a line it more likely lacks a keyword.
+inline constexpr const char* kExpectDeclaration =
+    "a declaration ('model', 'import', 'const', 'param', 'state', 'let', 'der', 'output', "
+    "'mode', 'table' or 'event')";
+inline constexpr const char* kExpectOperator = "an operator ('+', '-', '*', '/' or '^')";
+
 // Throws the CompileError "expecting <what>" for a failed expectation at
-// `where` (whitespace and comments there are skipped to reach the token).
+// `where`. The caret goes to the next token; if that is on a later line (or
+// there is none), to the end of the previous token, where the missing token
+// belongs.
 [[noreturn]] void throw_expecting(const ParseState& state, iterator_type where,
                                   const std::string& what);
 

@@ -20,6 +20,32 @@ inline T horner(const T* c, int order, T tau) {
   return s;
 }
 
+// The increments d_i = sum_{k=1..order} (x_i)_k h^k of rows 0..n-1 of a
+// tape (row stride `stride`). Four rows are interleaved: each Horner chain is
+// latency bound, four independent ones keep the FPU busy.
+template <class T>
+inline void horner_increments(const T* tape, int stride, int order, int n, T h, T* out) {
+  int i = 0;
+  for (; i + 4 <= n; i += 4) {
+    const T* c0 = tape + i * stride;
+    const T* c1 = c0 + stride;
+    const T* c2 = c1 + stride;
+    const T* c3 = c2 + stride;
+    T s0 = c0[order], s1 = c1[order], s2 = c2[order], s3 = c3[order];
+    for (int k = order - 1; k >= 1; --k) {
+      s0 = s0 * h + c0[k];
+      s1 = s1 * h + c1[k];
+      s2 = s2 * h + c2[k];
+      s3 = s3 * h + c3[k];
+    }
+    out[i] = s0 * h;
+    out[i + 1] = s1 * h;
+    out[i + 2] = s2 * h;
+    out[i + 3] = s3 * h;
+  }
+  for (; i < n; ++i) out[i] = h * horner(tape + i * stride + 1, order - 1, h);
+}
+
 // A view of one step's polynomials: state i's coefficients are
 // coeffs[i * stride + k], k = 0..order. Valid while its owner is unchanged.
 template <class T>

@@ -8,6 +8,15 @@
 
 namespace taylorc {
 
+// Knuth's two-sum: returns s = fl(a + b) and sets e so that s + e == a + b.
+template <class T>
+inline T two_sum(T a, T b, T& e) {
+  const T s = a + b;
+  const T bb = s - a;
+  e = (a - (s - bb)) + (b - bb);
+  return s;
+}
+
 template <class T>
 class ExtendedTime {
  public:
@@ -29,14 +38,6 @@ class ExtendedTime {
   T distance_to(T t) const { return (t - hi_) - lo_; }
 
  private:
-  // Knuth's two-sum: returns s = fl(a + b) and sets e with s + e == a + b.
-  static T two_sum(T a, T b, T& e) {
-    const T s = a + b;
-    const T bb = s - a;
-    e = (a - (s - bb)) + (b - bb);
-    return s;
-  }
-
   T hi_ = T(0);
   T lo_ = T(0);
 };

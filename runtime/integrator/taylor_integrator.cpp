@@ -48,6 +48,13 @@ Vector<T> expand_tolerance(const Vector<T>& given, T scalar, int n, const char* 
   return given;
 }
 
+// dst = src[0..n), which must have dst's size (no reallocation).
+template <class T>
+void assign_same_size(Vector<T>& dst, const T* src, Eigen::Index n, const char* what) {
+  require(n == dst.size(), what);
+  for (Eigen::Index i = 0; i < n; ++i) dst[i] = src[i];
+}
+
 template <class T>
 Vector<T> to_vector(const std::vector<double>& v, int n) {
   Vector<T> out = Vector<T>::Zero(n);
@@ -78,13 +85,15 @@ TaylorIntegrator<T>::TaylorIntegrator(const Kernel<T>& kernel, TaylorOptions<T> 
     if (rel_tol_[i] > T(0) && rel_tol_[i] < eps_min) eps_min = rel_tol_[i];
   }
   order_ = options_.order != 0 ? options_.order : automatic_order(eps_min);
-  controller_ = StepController<T>(options_.controller, order_);
+  controller_ = StepController<T>(options_.controller, order_, eps_min, options_.order == 0);
 
   tape_.assign(static_cast<std::size_t>(info.n_vars) * (order_ + 1), T(0));
   params_ = to_vector<T>(info.default_params, info.n_params);
   modes_ = to_vector<T>(info.default_modes, static_cast<int>(info.mode_names.size()));
   state_ = Vector<T>::Zero(n_states_);
   next_state_ = Vector<T>::Zero(n_states_);
+  state_lo_ = Vector<T>::Zero(n_states_);
+  next_lo_ = Vector<T>::Zero(n_states_);
   kernel.initial_state(params_.size() ? params_.data() : nullptr, state_.data());
   if (options_.dense_output) history_.reset(n_states_, order_);
 }
@@ -99,29 +108,30 @@ template <class T>
 void TaylorIntegrator<T>::set_state(const Vector<T>& x) {
   require(x.size() == n_states_, "state size differs from the kernel's n_states");
   state_ = x;
+  state_lo_.setZero();
   invalidate_steps();
 }
 
 template <class T>
 void TaylorIntegrator<T>::set_params(const Vector<T>& p) {
-  require(p.size() == params_.size(), "params size differs from the kernel's n_params");
-  params_ = p;
+  assign_same_size(params_, p.data(), p.size(), "params size differs from the kernel's n_params");
 }
 
 template <class T>
 void TaylorIntegrator<T>::set_params(const std::vector<T>& p) {
-  set_params(Vector<T>(Eigen::Map<const Vector<T>>(p.data(), static_cast<Eigen::Index>(p.size()))));
+  assign_same_size(params_, p.data(), static_cast<Eigen::Index>(p.size()),
+                   "params size differs from the kernel's n_params");
 }
 
 template <class T>
 void TaylorIntegrator<T>::set_modes(const Vector<T>& m) {
-  require(m.size() == modes_.size(), "modes size differs from the kernel's modes");
-  modes_ = m;
+  assign_same_size(modes_, m.data(), m.size(), "modes size differs from the kernel's modes");
 }
 
 template <class T>
 void TaylorIntegrator<T>::set_modes(const std::vector<T>& m) {
-  set_modes(Vector<T>(Eigen::Map<const Vector<T>>(m.data(), static_cast<Eigen::Index>(m.size()))));
+  assign_same_size(modes_, m.data(), static_cast<Eigen::Index>(m.size()),
+                   "modes size differs from the kernel's modes");
 }
 
 template <class T>
@@ -166,15 +176,22 @@ typename TaylorIntegrator<T>::Proposal TaylorIntegrator<T>::choose_step(int dire
   const T signed_h = direction > 0 ? h : -h;
   if (!(h > T(0)) || h < options_.min_step || h < math::min_normal<T>() || t + signed_h == t)
     return {IntegratorStatus::StepTooSmall, T(0)};
+  if (!math::isfinite(t + signed_h)) return {IntegratorStatus::NonFinite, T(0)};  // t would overflow
   return {IntegratorStatus::Success, h};
 }
 
 template <class T>
 IntegratorStatus TaylorIntegrator<T>::advance(T h) {
   const int stride = order_ + 1;
+  // x + d as a compensated sum: the rounding error of each step is carried
+  // in state_lo_ instead of accumulating as a random walk over the steps.
+  // The increments go to next_lo_ first; each is read before its slot is
+  // overwritten with the new low part.
+  T* d = next_lo_.data();
+  horner_increments(tape_.data(), stride, order_, n_states_, h, d);
   bool finite = true;
   for (int i = 0; i < n_states_; ++i) {
-    const T x = horner(tape_.data() + i * stride, order_, h);
+    const T x = two_sum(state_[i], d[i] + state_lo_[i], next_lo_[i]);
     next_state_[i] = x;
     finite = finite && math::isfinite(x);
   }
@@ -183,6 +200,7 @@ IntegratorStatus TaylorIntegrator<T>::advance(T h) {
   dense_h_ = h;
   have_dense_ = true;
   state_.swap(next_state_);
+  state_lo_.swap(next_lo_);
   time_.add(h);
   if (options_.dense_output) history_.append(dense());
   return IntegratorStatus::Success;

@@ -5,13 +5,25 @@
 // (step_control.hpp), the new state by Horner. No allocation and no virtual
 // call other than the jet per step.
 //
-//     TaylorIntegrator<double> ti(kernel, {.order = 0, .tol_rel = 1e-15});
+//     TaylorOptions<double> opts;
+//     opts.tol_abs = opts.tol_rel = 1e-15;  // order 0: automatic (19 here)
+//     TaylorIntegrator<double> ti(kernel, opts);
 //     ti.set_state(x0);
 //     auto r = ti.propagate_until(100.0);   // ends exactly at t = 100
 //     if (r.status != IntegratorStatus::Success) ...
 //
+// Round-off: time is double-length (extended_time.hpp) and the state update
+// x + d is a compensated sum (a hidden low part per component, reset by
+// set_state), so long integrations are limited by the truncation error,
+// not by the ~sqrt(steps) ulp of plain summation.
+//
+// When the last two coefficients give no bound (all zero: a polynomial
+// solution) the step is 10x the last controller step, else the distance to
+// the target (propagate_*) or |max_h| (step), else max(1, |t|).
+//
 // Instantiated for double, long double and __float128. The kernel must
-// outlive the integrator. Programmer errors (sizes, invalid options) throw
+// outlive the integrator; one integrator per thread (the kernel may be
+// shared). Programmer errors (sizes, invalid options) throw
 // std::invalid_argument; everything that depends on the numbers is a status.
 #pragma once
 
@@ -41,6 +53,8 @@ class TaylorIntegrator {
   void set_modes(const std::vector<T>& m);
 
   T time() const { return time_.hi(); }
+  // The time with its low part (time() is its high part).
+  const ExtendedTime<T>& extended_time() const { return time_; }
   const Vector<T>& state() const { return state_; }
   const Vector<T>& params() const { return params_; }
   const Vector<T>& modes() const { return modes_; }
@@ -69,6 +83,9 @@ class TaylorIntegrator {
   StepPolynomial<T> dense() const;
   // The last step's polynomials at t (throws std::logic_error if none).
   Vector<T> evaluate_dense(T t) const;
+  // The tape of the last jet, all rows (outputs and event functions too) at
+  // the start of the last step: tape()[v * (order() + 1) + k].
+  const T* tape() const { return tape_.data(); }
   // Every step since the last set_time/set_state or change of direction,
   // when options.dense_output is set.
   const DenseHistory<T>& dense_history() const { return history_; }
@@ -104,7 +121,9 @@ class TaylorIntegrator {
 
   ExtendedTime<T> time_;
   Vector<T> state_;
+  Vector<T> state_lo_;    // low parts of a compensated sum of the increments
   Vector<T> next_state_;  // advance() writes here, swapped in when finite
+  Vector<T> next_lo_;
   Vector<T> params_;
   Vector<T> modes_;
   // Active table segments and piecewise branches: switched by the event

@@ -35,19 +35,24 @@ TEST(Decomposition, LetsSharedNotCopied) {
       "model lets\nstate x = 1\nlet r = sqrt(x^2 + 1)\nlet r3 = r^3\n"
       "der x = r3 + r + 1 / r3\n");
   EXPECT_EQ(count(d, AuxOp::Sqrt), 1) << to_string(d);
-  EXPECT_EQ(count(d, AuxOp::Square), 2) << to_string(d);  // x^2, r^2 (r^3 = r^2 * r)
+  // x^2 only: r^3 = r^2 * r and r^2 = sqrt(x^2 + 1)^2 is x^2 + 1 itself.
+  EXPECT_EQ(count(d, AuxOp::Square), 1) << to_string(d);
 }
 
 TEST(Decomposition, SpecialisedOperations) {
   const auto d = dynamics(
       "model spec\nparam p = 2\nstate x = 1\n"
-      "der x = x / 4 + x^2 + x / p + 3 - x + 2 / x + x^1.5 + x^0.5 + x^-1\n");
+      "der x = x / 4 + x^2 + x / p + 3 - x + 2 / x + x^1.5 + x^0.5 + x^-1 + x / 3\n");
   EXPECT_EQ(count(d, AuxOp::Div), 0) << to_string(d);
-  EXPECT_GE(count(d, AuxOp::MulScalar), 1);  // x / 4 -> 0.25 * x
+  EXPECT_GE(count(d, AuxOp::MulScalar), 1);  // x / 4 -> 0.25 * x, x / 3 -> (1/3) * x
   bool quarter = std::any_of(d.aux.begin(), d.aux.end(), [](const AuxVar& a) {
     return a.op == AuxOp::MulScalar && a.scalar.kind == Scalar::Kind::Const && a.scalar.value == 0.25;
   });
   EXPECT_TRUE(quarter) << to_string(d);
+  bool third = std::any_of(d.aux.begin(), d.aux.end(), [](const AuxVar& a) {
+    return a.op == AuxOp::MulScalar && a.scalar.reciprocal && a.scalar.value == 3.0;
+  });
+  EXPECT_TRUE(third) << to_string(d);
   EXPECT_EQ(count(d, AuxOp::Square), 1);
   EXPECT_EQ(count(d, AuxOp::DivScalar), 1);  // x / p, p a runtime parameter
   EXPECT_EQ(count(d, AuxOp::ScalarDiv), 2);  // 2 / x and x^-1 = 1 / x differ in the scalar

@@ -3,7 +3,9 @@
 // independent jet oracle, to order 30, in double, long double and __float128.
 #include <gtest/gtest.h>
 
+#include <boost/multiprecision/cpp_bin_float.hpp>
 #include <cmath>
+#include <map>
 
 #include "compiler/backend/interp/interpreter.hpp"
 #include "compiler/check/load.hpp"
@@ -13,27 +15,45 @@ namespace taylorc::testing {
 namespace {
 
 constexpr int kOrder = 30;
+using Exact = boost::multiprecision::cpp_bin_float_50;
 
+// The exact value rounded to T (__float128 has no conversion from Exact:
+// sum three doubles, which carry 159 bits).
 template <class T>
-long double to_ld(T v) {
-  return static_cast<long double>(v);
+T round_to(const Exact& v) {
+  const double hi = static_cast<double>(v);
+  const double mid = static_cast<double>(v - hi);
+  const double lo = static_cast<double>(v - hi - mid);
+  if constexpr (std::is_same_v<T, double>) return hi;
+  else if constexpr (std::is_same_v<T, long double>) return static_cast<long double>(v);
+  else return T(hi) + T(mid) + T(lo);
 }
 
-// Largest error of coefficient k relative to max(|want_k|, scale_k), where
-// scale_k = max_j |want_j| r^(k-j) bounds the size of the terms that form
-// coefficient k for a series of radius 1/r: pure relative error for
-// coefficients that are not cancellations of much larger terms.
+// The oracle's series of x, y and the output, once per case.
+const std::vector<Jet<Exact>>& oracle(const OracleCase& c) {
+  static std::map<std::string, std::vector<Jet<Exact>>> cache;
+  auto it = cache.find(c.name);
+  if (it == cache.end()) it = cache.emplace(c.name, oracle_series<Exact>(c.name, kOrder, Exact(0.25))).first;
+  return it->second;
+}
+
+// Coefficient k of every row is compared relative to the scale of order k in
+// the system, S_k = max over the rows of |want_k|: a coefficient that is a
+// cancellation of terms of size S_k cannot be more accurate than eps S_k, in
+// any implementation.
 template <class T>
-double max_relative_error(const std::vector<T>& got, const Jet<T>& want) {
-  long double worst = 0.0L;
-  long double envelope = 0.0L;
-  for (std::size_t k = 0; k < got.size(); ++k) {
-    envelope = std::max(envelope * 0.5L, std::fabs(to_ld(want[k])));
-    const long double denom = std::max(std::fabs(to_ld(want[k])), envelope);
-    const long double err = std::fabs(to_ld(got[k]) - to_ld(want[k]));
-    if (denom > 0) worst = std::max(worst, err / denom);
+double max_error(const std::vector<std::vector<T>>& got, const std::vector<Jet<Exact>>& want) {
+  double worst = 0.0;
+  for (std::size_t k = 0; k <= static_cast<std::size_t>(kOrder); ++k) {
+    Exact scale = 0;
+    for (const auto& w : want) scale = std::max(scale, Exact(abs(w[k])));
+    for (std::size_t r = 0; r < want.size(); ++r) {
+      const Exact err = abs(Exact(round_to<T>(want[r][k]) - got[r][k]));
+      // round_to's own error is below T's epsilon; compare in T's terms.
+      if (scale > 0) worst = std::max(worst, static_cast<double>(err / scale));
+    }
   }
-  return static_cast<double>(worst);
+  return worst;
 }
 
 template <class T>
@@ -46,20 +66,19 @@ void check_case(const OracleCase& c, double tolerance) {
   std::vector<T> tape(static_cast<std::size_t>(info.n_vars * stride));
   std::vector<T> x0(2);
   kernel->initial_state(nullptr, x0.data());
-  EXPECT_EQ(to_ld(x0[0]), to_ld(T(c.x0)));
+  EXPECT_TRUE(x0[0] == T(c.x0) && x0[1] == T(c.y0));
   tape[0] = x0[0];
   tape[static_cast<std::size_t>(stride)] = x0[1];
-  const T t0 = T(0.25);
   StepInputs<T> in;
-  in.t = t0;
+  in.t = T(0.25);
   kernel->jet(tape.data(), kOrder, in);
 
-  const auto want = oracle_series<T>(c.name, kOrder, t0);
-  ASSERT_EQ(want.size(), 3u);
   auto row = [&](int v) { return std::vector<T>(tape.begin() + v * stride, tape.begin() + (v + 1) * stride); };
-  EXPECT_LE(max_relative_error(row(0), want[0]), tolerance) << "state x";
-  EXPECT_LE(max_relative_error(row(1), want[1]), tolerance) << "state y";
-  EXPECT_LE(max_relative_error(row(info.output_var.at(0)), want[2]), tolerance) << "output o";
+  const double err = max_error<T>({row(0), row(1), row(info.output_var.at(0))}, oracle(c));
+  EXPECT_LE(err, tolerance);
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3e", err);
+  ::testing::Test::RecordProperty("max_error", text);
 }
 
 class JetOracle : public ::testing::TestWithParam<OracleCase> {};
@@ -85,7 +104,9 @@ TEST(JetOracleSelfCheck, ClosedForms) {
     if (k > 0) fact *= static_cast<double>(k);
     EXPECT_NEAR(e[k], 1.0 / fact, 1e-16);
     EXPECT_NEAR(s[k], k % 2 == 0 ? 0.0 : ((k / 2) % 2 == 0 ? 1.0 : -1.0) / fact, 1e-16);
-    if (k > 0) EXPECT_NEAR(l[k], (k % 2 == 1 ? 1.0 : -1.0) / static_cast<double>(k), 1e-15);
+    if (k > 0) {
+      EXPECT_NEAR(l[k], (k % 2 == 1 ? 1.0 : -1.0) / static_cast<double>(k), 1e-15);
+    }
   }
   // x' = x, x(0) = 1 -> e^t.
   auto sol = picard<double>(n, 0.0, {1.0}, [](const Jet<double>&, const std::vector<Jet<double>>& x) {

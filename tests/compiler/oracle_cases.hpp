@@ -52,7 +52,7 @@ inline std::vector<OracleCase> oracle_cases() {
   std::vector<OracleCase> out;
 #define TAYLORC_CASE_TEXT(NAME, DX, CX, DY, CY, DO, CO, X0, Y0)                                       \
   out.push_back({#NAME,                                                                              \
-                 std::string("model ") + #NAME + "\nstate x = " #X0 "\nstate y = " #Y0 "\nder x = " DX \
+                 std::string("model case_") + #NAME + "\nstate x = " #X0 "\nstate y = " #Y0 "\nder x = " DX \
                      "\nder y = " DY "\noutput o = " DO "\n",                                        \
                  X0, Y0});
   TAYLORC_ORACLE_CASES(TAYLORC_CASE_TEXT)
@@ -66,14 +66,14 @@ std::vector<Jet<T>> oracle_series(const std::string& name, std::size_t order, T 
 #define TAYLORC_CASE_JET(NAME, DX, CX, DY, CY, DO, CO, X0, Y0)                                              \
   if (name == #NAME) {                                                                                    \
     auto rhs = [](const Jet<T>& t, const std::vector<Jet<T>>& s) {                                        \
-      const Jet<T>& x = s[0];                                                                             \
-      const Jet<T>& y = s[1];                                                                             \
+      [[maybe_unused]] const Jet<T>& x = s[0];                                                                           \
+      [[maybe_unused]] const Jet<T>& y = s[1];                                                                           \
       (void)t;                                                                                            \
       return std::vector<Jet<T>>{CX, CY};                                                                 \
     };                                                                                                    \
     auto sol = picard<T>(order, t0, {T(X0), T(Y0)}, rhs);                                                 \
-    const Jet<T>& x = sol[0];                                                                             \
-    const Jet<T>& y = sol[1];                                                                             \
+    [[maybe_unused]] const Jet<T>& x = sol[0];                                                                           \
+    [[maybe_unused]] const Jet<T>& y = sol[1];                                                                           \
     const Jet<T> t = Jet<T>::variable(order, t0);                                                         \
     (void)t;                                                                                              \
     return {sol[0], sol[1], CO};                                                                          \

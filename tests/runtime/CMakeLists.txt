@@ -5,6 +5,7 @@ add_executable(runtime_tests
   test_integrator_kepler.cpp
   test_dense_output.cpp
   test_extended_precision.cpp
+  test_no_allocation.cpp
 )
 target_link_libraries(runtime_tests PRIVATE runtime GTest::gtest_main)
 taylorc_warnings(runtime_tests)

@@ -6,6 +6,9 @@
 //   - the inverse functions integrate their derivative: asin y = asin y0 +
 //     int y' / sqrt(1 - y^2);
 //   - an ODE's solution series comes from Picard iteration.
+// The compositions amplify rounding errors (by up to ~1e10 at order 30), so
+// tests run the oracle in 50-digit arithmetic (Boost.Multiprecision); the
+// elementary functions are found by argument-dependent lookup.
 #pragma once
 
 #include <cmath>
@@ -13,12 +16,35 @@
 #include <functional>
 #include <vector>
 
-#include "runtime/kernel/scalar_math.hpp"
 
 namespace taylorc::testing {
 
+namespace jet_detail {
+using std::acos, std::asin, std::atan, std::atan2, std::cos, std::exp, std::log, std::pow, std::sin;
+template <class T> T fn_pow(T x, T a) { return pow(x, a); }
+template <class T> T fn_exp(T x) { return exp(x); }
+template <class T> T fn_log(T x) { return log(x); }
+template <class T> T fn_sin(T x) { return sin(x); }
+template <class T> T fn_cos(T x) { return cos(x); }
+template <class T> T fn_asin(T x) { return asin(x); }
+template <class T> T fn_acos(T x) { return acos(x); }
+template <class T> T fn_atan(T x) { return atan(x); }
+template <class T> T fn_atan2(T y, T x) { return atan2(y, x); }
+}  // namespace jet_detail
+
 template <class T>
 class Jet {
+  // The scalar functions at the expansion point.
+  static T fn_pow(T x, T a) { return jet_detail::fn_pow<T>(x, a); }
+  static T fn_exp(T x) { return jet_detail::fn_exp<T>(x); }
+  static T fn_log(T x) { return jet_detail::fn_log<T>(x); }
+  static T fn_sin(T x) { return jet_detail::fn_sin<T>(x); }
+  static T fn_cos(T x) { return jet_detail::fn_cos<T>(x); }
+  static T fn_asin(T x) { return jet_detail::fn_asin<T>(x); }
+  static T fn_acos(T x) { return jet_detail::fn_acos<T>(x); }
+  static T fn_atan(T x) { return jet_detail::fn_atan<T>(x); }
+  static T fn_atan2(T y, T x) { return jet_detail::fn_atan2<T>(y, x); }
+
  public:
   Jet() = default;
   Jet(std::size_t order, T constant) : c_(order + 1, T(0)) { c_[0] = constant; }
@@ -96,7 +122,7 @@ class Jet {
     std::vector<T> t(y.c_.size());
     T binom = T(1);
     for (std::size_t n = 0; n < t.size(); ++n) {
-      t[n] = binom * math::pow(y.c_[0], a - T(n));
+      t[n] = binom * fn_pow(y.c_[0], a - T(n));
       binom = binom * (a - T(n)) / T(n + 1);
     }
     return compose(y, t);
@@ -104,21 +130,21 @@ class Jet {
   friend Jet sqrt(const Jet& y) { return pow(y, T(0.5)); }
   friend Jet exp(const Jet& y) {
     std::vector<T> t(y.c_.size());
-    T f = math::exp(y.c_[0]);
+    T f = fn_exp(y.c_[0]);
     for (std::size_t n = 0; n < t.size(); ++n, f /= T(n)) t[n] = f;
     return compose(y, t);
   }
   friend Jet log(const Jet& y) {
     std::vector<T> t(y.c_.size());
-    t[0] = math::log(y.c_[0]);
+    t[0] = fn_log(y.c_[0]);
     T p = T(1) / y.c_[0];
     for (std::size_t n = 1; n < t.size(); ++n, p = -p / y.c_[0]) t[n] = p / T(n);
     return compose(y, t);
   }
   // The n-th derivative of sin at y0 is sin(y0 + n pi/2): the cycle s, c, -s, -c.
   static Jet sin_like(const Jet& y, int shift) {
-    const T s = math::sin(y.c_[0]);
-    const T c = math::cos(y.c_[0]);
+    const T s = fn_sin(y.c_[0]);
+    const T c = fn_cos(y.c_[0]);
     const T cycle[4] = {s, c, -s, -c};
     std::vector<T> t(y.c_.size());
     T fact = T(1);
@@ -135,14 +161,14 @@ class Jet {
   friend Jet cosh(const Jet& y) { return (exp(y) + exp(-y)) * T(0.5); }
   friend Jet tanh(const Jet& y) { return sinh(y) / cosh(y); }
   friend Jet asin(const Jet& y) {
-    return (y.derivative() / sqrt(T(1) - y * y)).integral() + math::asin(y.c_[0]);
+    return (y.derivative() / sqrt(T(1) - y * y)).integral() + fn_asin(y.c_[0]);
   }
   friend Jet acos(const Jet& y) {
-    return (-y.derivative() / sqrt(T(1) - y * y)).integral() + math::acos(y.c_[0]);
+    return (-y.derivative() / sqrt(T(1) - y * y)).integral() + fn_acos(y.c_[0]);
   }
-  friend Jet atan(const Jet& y) { return (y.derivative() / (T(1) + y * y)).integral() + math::atan(y.c_[0]); }
+  friend Jet atan(const Jet& y) { return (y.derivative() / (T(1) + y * y)).integral() + fn_atan(y.c_[0]); }
   friend Jet atan2(const Jet& y, const Jet& x) {
-    return ((x * y.derivative() - y * x.derivative()) / (x * x + y * y)).integral() + math::atan2(y.c_[0], x.c_[0]);
+    return ((x * y.derivative() - y * x.derivative()) / (x * x + y * y)).integral() + fn_atan2(y.c_[0], x.c_[0]);
   }
 
  private:

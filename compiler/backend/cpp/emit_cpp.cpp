@@ -38,7 +38,7 @@ class BodyPrinter {
 
   std::string scalar(const Scalar& s) const {
     switch (s.kind) {
-      case Scalar::Kind::Const: return literal(s.value);
+      case Scalar::Kind::Const: return s.reciprocal ? "(T(1) / " + literal(s.value) + ")" : literal(s.value);
       case Scalar::Kind::Param: return "in.params[" + std::to_string(s.index) + "]";
       case Scalar::Kind::Mode: return "in.modes[" + std::to_string(s.index) + "]";
       case Scalar::Kind::TableSegment: return "in.table_segments[" + std::to_string(s.index) + "]";

@@ -12,7 +12,7 @@ namespace {
 template <class T>
 T scalar_value(const Scalar& s, const StepInputs<T>& in) {
   switch (s.kind) {
-    case Scalar::Kind::Const: return T(s.value);
+    case Scalar::Kind::Const: return s.reciprocal ? T(1) / T(s.value) : T(s.value);
     case Scalar::Kind::Param: return in.params[s.index];
     case Scalar::Kind::Mode: return in.modes[s.index];
     case Scalar::Kind::TableSegment: return in.table_segments[s.index];

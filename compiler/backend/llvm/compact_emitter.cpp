@@ -1,0 +1,339 @@
+#include "compiler/backend/llvm/compact_emitter.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "compiler/backend/llvm/compact_plan.hpp"
+#include "compiler/backend/llvm/recurrence_ir.hpp"
+
+namespace taylorc::llvm_backend {
+
+namespace {
+
+const char* op_name(AuxOp op) {
+  switch (op) {
+    case AuxOp::Time: return "time";
+    case AuxOp::FromScalar: return "from_scalar";
+    case AuxOp::Add: return "add";
+    case AuxOp::AddScalar: return "add_scalar";
+    case AuxOp::Sub: return "sub";
+    case AuxOp::SubScalar: return "sub_scalar";
+    case AuxOp::ScalarSub: return "scalar_sub";
+    case AuxOp::Neg: return "neg";
+    case AuxOp::Mul: return "mul";
+    case AuxOp::MulScalar: return "mul_scalar";
+    case AuxOp::Div: return "div";
+    case AuxOp::DivScalar: return "div_scalar";
+    case AuxOp::ScalarDiv: return "scalar_div";
+    case AuxOp::Square: return "square";
+    case AuxOp::Pow: return "pow";
+    case AuxOp::Sqrt: return "sqrt";
+    case AuxOp::Exp: return "exp";
+    case AuxOp::Log: return "log";
+    case AuxOp::Sin: return "sin_cos";
+    case AuxOp::Cos: return "cos";
+    case AuxOp::Sinh: return "sinh_cosh";
+    case AuxOp::Cosh: return "cosh";
+    case AuxOp::Asin: return "asin";
+    case AuxOp::Acos: return "acos";
+    case AuxOp::Atan: return "atan";
+    case AuxOp::Atan2: return "atan2";
+    case AuxOp::Select: return "select";
+  }
+  return "op";
+}
+
+// Inside a routine: rows are pointers to coefficient 0, orders are i64
+// values (constant 0 in the order-0 variant, so its code is straight-line).
+class CompactPolicy {
+ public:
+  using Row = llvm::Value*;
+  using Index = llvm::Value*;
+
+  CompactPolicy(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* k, bool zero)
+      : ir_(ir), scalar_(s), real_(scalar_llvm_type(ir.getContext(), s)), k_(k), zero_(zero) {}
+
+  llvm::IRBuilder<>& ir() { return ir_; }
+  ScalarType scalar() const { return scalar_; }
+  llvm::Type* real() const { return real_; }
+
+  bool order_zero() const { return zero_; }
+  llvm::Value* k() const { return k_; }
+  llvm::Value* index(int i) { return ir_.getInt64(static_cast<std::uint64_t>(i)); }
+  llvm::Value* add(llvm::Value* a, int b) { return ir_.CreateAdd(a, ir_.getInt64(static_cast<std::uint64_t>(b))); }
+  llvm::Value* sub(llvm::Value* a, llvm::Value* b) { return ir_.CreateSub(a, b); }
+  llvm::Value* half(llvm::Value* a) { return ir_.CreateLShr(a, 1); }  // orders are >= 0
+  llvm::Value* fp(llvm::Value* j) { return ir_.CreateSIToFP(j, real_); }
+
+  llvm::Value* coef(llvm::Value* row, llvm::Value* j) {
+    return ir_.CreateLoad(real_, ir_.CreateInBoundsGEP(real_, row, j));
+  }
+  void set(llvm::Value* row, llvm::Value* v) { ir_.CreateStore(v, ir_.CreateInBoundsGEP(real_, row, k_)); }
+
+  template <class F>
+  llvm::Value* sum(llvm::Value* lo, llvm::Value* hi, F&& term) {
+    llvm::Value* zero = llvm::ConstantFP::get(real_, 0.0);
+    auto* clo = llvm::dyn_cast<llvm::ConstantInt>(lo);
+    auto* chi = llvm::dyn_cast<llvm::ConstantInt>(hi);
+    if (clo && chi) {  // order-0 variant: bounds known
+      llvm::Value* s = zero;
+      for (std::int64_t j = clo->getSExtValue(); j <= chi->getSExtValue(); ++j)
+        s = ir_.CreateFAdd(s, term(ir_.getInt64(static_cast<std::uint64_t>(j))));
+      return s;
+    }
+    llvm::Function* f = ir_.GetInsertBlock()->getParent();
+    llvm::LLVMContext& ctx = ir_.getContext();
+    llvm::BasicBlock* pre = ir_.GetInsertBlock();
+    llvm::BasicBlock* body = llvm::BasicBlock::Create(ctx, "sum", f);
+    llvm::BasicBlock* exit = llvm::BasicBlock::Create(ctx, "sum.end", f);
+    ir_.CreateCondBr(ir_.CreateICmpSLE(lo, hi), body, exit);
+
+    ir_.SetInsertPoint(body);
+    llvm::PHINode* j = ir_.CreatePHI(ir_.getInt64Ty(), 2, "j");
+    llvm::PHINode* acc = ir_.CreatePHI(real_, 2, "acc");
+    j->addIncoming(lo, pre);
+    acc->addIncoming(zero, pre);
+    llvm::Value* next_acc = ir_.CreateFAdd(acc, term(j));
+    llvm::Value* next_j = ir_.CreateAdd(j, ir_.getInt64(1), "", true, true);
+    llvm::BasicBlock* latch = ir_.GetInsertBlock();
+    j->addIncoming(next_j, latch);
+    acc->addIncoming(next_acc, latch);
+    ir_.CreateCondBr(ir_.CreateICmpSLE(next_j, hi), body, exit);
+
+    ir_.SetInsertPoint(exit);
+    llvm::PHINode* result = ir_.CreatePHI(real_, 2, "sum");
+    result->addIncoming(zero, pre);
+    result->addIncoming(next_acc, latch);
+    return result;
+  }
+  template <class F>
+  llvm::Value* if_even_k(F&& then, llvm::Value* otherwise) {
+    if (auto* c = llvm::dyn_cast<llvm::ConstantInt>(k_)) return c->getZExtValue() % 2 == 0 ? then() : otherwise;
+    llvm::Value* even = ir_.CreateICmpEQ(ir_.CreateAnd(k_, ir_.getInt64(1)), ir_.getInt64(0));
+    llvm::Value* t = then();
+    return ir_.CreateSelect(even, t, otherwise);
+  }
+  llvm::Value* if_k_is_one(llvm::Value* a, llvm::Value* b) {
+    if (auto* c = llvm::dyn_cast<llvm::ConstantInt>(k_)) return c->getZExtValue() == 1 ? a : b;
+    return ir_.CreateSelect(ir_.CreateICmpEQ(k_, ir_.getInt64(1)), a, b);
+  }
+
+ private:
+  llvm::IRBuilder<>& ir_;
+  ScalarType scalar_;
+  llvm::Type* real_;
+  llvm::Value* k_;
+  bool zero_;
+};
+
+// internal void @taylorc.rec.<op>.{k0,k}(ptr w, ptr a, ptr b, ptr c, T s, i64 k)
+llvm::Function* routine(llvm::Module& m, const EmitConfig& cfg, AuxOp op, bool zero) {
+  const std::string name = std::string("taylorc.rec.") + op_name(op) + (zero ? ".k0" : ".k");
+  if (llvm::Function* f = m.getFunction(name)) return f;
+  llvm::LLVMContext& ctx = m.getContext();
+  llvm::Type* ptr = llvm::PointerType::getUnqual(ctx);
+  llvm::Type* real = scalar_llvm_type(ctx, cfg.scalar);
+  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx),
+                                       {ptr, ptr, ptr, ptr, real, llvm::Type::getInt64Ty(ctx)}, false);
+  auto* f = llvm::Function::Create(type, llvm::Function::InternalLinkage, name, m);
+  f->setDoesNotThrow();
+  // Shared by every row of the operation: inlining would bring back code
+  // size proportional to the model.
+  f->addFnAttr(llvm::Attribute::NoInline);
+  for (unsigned i = 0; i < 4; ++i) f->addParamAttr(i, llvm::Attribute::NoAlias);
+
+  llvm::IRBuilder<> ir(llvm::BasicBlock::Create(ctx, "entry", f));
+  ir.setFastMathFlags(cfg.fast_math_flags());
+  llvm::Value* k = zero ? static_cast<llvm::Value*>(ir.getInt64(0)) : f->getArg(5);
+  CompactPolicy p(ir, cfg.scalar, k, zero);
+  RecurrenceEmitter<CompactPolicy> rec(p);
+  rec.emit(op, {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3), f->getArg(4)});
+  ir.CreateRetVoid();
+  return f;
+}
+
+llvm::GlobalVariable* constant_table(llvm::Module& m, const std::vector<std::uint32_t>& data, const char* name) {
+  llvm::Constant* init = llvm::ConstantDataArray::get(m.getContext(), llvm::ArrayRef<std::uint32_t>(data));
+  auto* g = new llvm::GlobalVariable(m, init->getType(), true, llvm::GlobalValue::PrivateLinkage, init, name);
+  g->setUnnamedAddr(llvm::GlobalValue::UnnamedAddr::Global);
+  return g;
+}
+
+constexpr unsigned kEntryFields = 5;  // w, a, b, c, slot
+
+class CompactDriver {
+ public:
+  CompactDriver(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg, const InputCounts& counts,
+                llvm::Function* f)
+      : m_(m),
+        d_(d),
+        cfg_(cfg),
+        plan_(plan_compact(d)),
+        ir_(llvm::BasicBlock::Create(m.getContext(), "entry", f)),
+        real_(scalar_llvm_type(m.getContext(), cfg.scalar)),
+        tape_(f->getArg(0)),
+        order_(f->getArg(1)),
+        loader_(ir_, cfg.scalar, ScalarLoader::from_step_inputs(ir_, cfg.scalar, f->getArg(2)), counts) {
+    ir_.setFastMathFlags(cfg.fast_math_flags());
+  }
+
+  void emit() {
+    build_tables();
+    load_slots();
+    for (const auto& level : plan_.levels)
+      for (const auto& s : level.selections) loader_.branch(s.piecewise, static_cast<int>(s.args.size()));
+    llvm::Value* order = ir_.CreateSExt(order_, ir_.getInt64Ty(), "order64");
+    stride_ = ir_.CreateAdd(order, ir_.getInt64(1), "stride");
+
+    emit_pass(ir_.getInt64(0), true);
+
+    llvm::Function* f = ir_.GetInsertBlock()->getParent();
+    llvm::BasicBlock* pre = ir_.GetInsertBlock();
+    llvm::BasicBlock* loop = llvm::BasicBlock::Create(m_.getContext(), "order", f);
+    llvm::BasicBlock* done = llvm::BasicBlock::Create(m_.getContext(), "done", f);
+    ir_.CreateCondBr(ir_.CreateICmpSGE(order, ir_.getInt64(1)), loop, done);
+    ir_.SetInsertPoint(loop);
+    llvm::PHINode* k = ir_.CreatePHI(ir_.getInt64Ty(), 2, "k");
+    k->addIncoming(ir_.getInt64(1), pre);
+    emit_state_update(k);
+    emit_pass(k, false);
+    llvm::Value* next = ir_.CreateAdd(k, ir_.getInt64(1), "k.next", true, true);
+    k->addIncoming(next, ir_.GetInsertBlock());
+    ir_.CreateCondBr(ir_.CreateICmpSLE(next, order), loop, done);
+    ir_.SetInsertPoint(done);
+    ir_.CreateRetVoid();
+  }
+
+ private:
+  // Operand records of the groups computed in loops (one-row groups are
+  // called with constant rows instead).
+  void build_tables() {
+    std::vector<std::uint32_t> data;
+    for (const auto& level : plan_.levels) {
+      offsets_.emplace_back();
+      for (const auto& g : level.groups) {
+        offsets_.back().push_back(data.size());
+        if (g.entries.size() < 2) continue;
+        for (const auto& e : g.entries)
+          for (int x : {e.w, e.a, e.b, e.c, e.slot}) data.push_back(static_cast<std::uint32_t>(x));
+      }
+    }
+    if (!data.empty()) table_ = constant_table(m_, data, "taylorc.compact.operands");
+    if (d_.n_states > 0) {
+      std::vector<std::uint32_t> der(d_.der_var.begin(), d_.der_var.end());
+      der_table_ = constant_table(m_, der, "taylorc.compact.derivatives");
+    }
+  }
+
+  void load_slots() {
+    auto* type = llvm::ArrayType::get(real_, plan_.slots.size());
+    slots_ = ir_.CreateAlloca(type, nullptr, "scalars");
+    for (std::size_t i = 0; i < plan_.slots.size(); ++i) {
+      const auto& s = plan_.slots[i];
+      ir_.CreateStore(s.is_time ? loader_.t() : loader_.value(s.scalar), slot_ptr(ir_.getInt64(i)));
+    }
+  }
+
+  llvm::Value* slot_ptr(llvm::Value* i) { return ir_.CreateInBoundsGEP(real_, slots_, i); }
+  llvm::Value* row_ptr(llvm::Value* row) { return ir_.CreateInBoundsGEP(real_, tape_, ir_.CreateMul(row, stride_)); }
+  llvm::Value* row_ptr(int row) { return row_ptr(ir_.getInt64(static_cast<std::uint64_t>(row))); }
+
+  // for (i = 0; i < n; ++i) body(i), n > 0 known.
+  template <class F>
+  void counted_loop(std::uint64_t n, const char* name, F&& body) {
+    llvm::Function* f = ir_.GetInsertBlock()->getParent();
+    llvm::BasicBlock* pre = ir_.GetInsertBlock();
+    llvm::BasicBlock* loop = llvm::BasicBlock::Create(m_.getContext(), name, f);
+    llvm::BasicBlock* exit = llvm::BasicBlock::Create(m_.getContext(), std::string(name) + ".end", f);
+    ir_.CreateBr(loop);
+    ir_.SetInsertPoint(loop);
+    llvm::PHINode* i = ir_.CreatePHI(ir_.getInt64Ty(), 2, "i");
+    i->addIncoming(ir_.getInt64(0), pre);
+    body(i);
+    llvm::Value* next = ir_.CreateAdd(i, ir_.getInt64(1), "", true, true);
+    i->addIncoming(next, ir_.GetInsertBlock());
+    ir_.CreateCondBr(ir_.CreateICmpULT(next, ir_.getInt64(n)), loop, exit);
+    ir_.SetInsertPoint(exit);
+  }
+
+  llvm::Value* load_field(llvm::GlobalVariable* table, llvm::Value* index) {
+    llvm::Type* i32 = ir_.getInt32Ty();
+    llvm::Value* v = ir_.CreateLoad(i32, ir_.CreateInBoundsGEP(i32, table, index));
+    return ir_.CreateZExt(v, ir_.getInt64Ty());
+  }
+
+  // Eq. 21: (x_i)_k = (f_i)_{k-1} / k.
+  void emit_state_update(llvm::Value* k) {
+    if (d_.n_states == 0) return;
+    llvm::Value* fk = ir_.CreateSIToFP(k, real_, "k.fp");
+    llvm::Value* km1 = ir_.CreateSub(k, ir_.getInt64(1));
+    counted_loop(static_cast<std::uint64_t>(d_.n_states), "states", [&](llvm::Value* i) {
+      llvm::Value* der = ir_.CreateInBoundsGEP(real_, row_ptr(load_field(der_table_, i)), km1);
+      llvm::Value* v = ir_.CreateFDiv(ir_.CreateLoad(real_, der), fk);
+      ir_.CreateStore(v, ir_.CreateInBoundsGEP(real_, row_ptr(i), k));
+    });
+  }
+
+  void emit_pass(llvm::Value* k, bool zero) {
+    for (std::size_t l = 0; l < plan_.levels.size(); ++l) {
+      const auto& level = plan_.levels[l];
+      for (std::size_t g = 0; g < level.groups.size(); ++g) emit_group(level.groups[g], offsets_[l][g], k, zero);
+      for (const auto& s : level.selections) emit_selection(s, k);
+    }
+  }
+
+  void emit_group(const CompactPlan::Group& g, std::size_t offset, llvm::Value* k, bool zero) {
+    llvm::Function* fn = routine(m_, cfg_, g.op, zero);
+    if (g.entries.size() == 1) {
+      const auto& e = g.entries.front();
+      llvm::Value* s = ir_.CreateLoad(real_, slot_ptr(ir_.getInt64(static_cast<std::uint64_t>(e.slot))));
+      ir_.CreateCall(fn, {row_ptr(e.w), row_ptr(e.a), row_ptr(e.b), row_ptr(e.c), s, k});
+      return;
+    }
+    counted_loop(g.entries.size(), op_name(g.op), [&](llvm::Value* i) {
+      llvm::Value* base = ir_.CreateAdd(ir_.getInt64(offset), ir_.CreateMul(i, ir_.getInt64(kEntryFields)));
+      auto field = [&](unsigned f) { return load_field(table_, ir_.CreateAdd(base, ir_.getInt64(f))); };
+      llvm::Value* s = ir_.CreateLoad(real_, slot_ptr(field(4)));
+      ir_.CreateCall(fn, {row_ptr(field(0)), row_ptr(field(1)), row_ptr(field(2)), row_ptr(field(3)), s, k});
+    });
+  }
+
+  void emit_selection(const CompactPlan::Selection& s, llvm::Value* k) {
+    const int n = static_cast<int>(s.args.size());
+    llvm::Value* branch = loader_.branch(s.piecewise, n);
+    llvm::Value* row = ir_.getInt64(static_cast<std::uint64_t>(s.args.back()));
+    for (int i = n - 2; i >= 0; --i)
+      row = ir_.CreateSelect(ir_.CreateICmpEQ(branch, ir_.getInt32(static_cast<std::uint32_t>(i))),
+                             ir_.getInt64(static_cast<std::uint64_t>(s.args[static_cast<std::size_t>(i)])), row);
+    llvm::Value* v = ir_.CreateLoad(real_, ir_.CreateInBoundsGEP(real_, row_ptr(row), k));
+    ir_.CreateStore(v, ir_.CreateInBoundsGEP(real_, row_ptr(s.row), k));
+  }
+
+  llvm::Module& m_;
+  const Decomposition& d_;
+  const EmitConfig& cfg_;
+  CompactPlan plan_;
+  llvm::IRBuilder<> ir_;
+  llvm::Type* real_;
+  llvm::Value* tape_;
+  llvm::Value* order_;
+  ScalarLoader loader_;
+  llvm::Value* stride_ = nullptr;
+  llvm::Value* slots_ = nullptr;
+  llvm::GlobalVariable* table_ = nullptr;
+  llvm::GlobalVariable* der_table_ = nullptr;
+  std::vector<std::vector<std::size_t>> offsets_;
+};
+
+}  // namespace
+
+llvm::Function* emit_compact_jet(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg,
+                                 const InputCounts& counts, llvm::StringRef name) {
+  check_inputs(d, counts);
+  llvm::Function* f = declare_jet(m, cfg.scalar, name);
+  CompactDriver(m, d, cfg, counts, f).emit();
+  return f;
+}
+
+}  // namespace taylorc::llvm_backend

@@ -1,0 +1,99 @@
+#include "compiler/backend/llvm/compact_plan.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <map>
+#include <tuple>
+
+namespace taylorc::llvm_backend {
+
+namespace {
+
+bool has_scalar(AuxOp op) {
+  switch (op) {
+    case AuxOp::FromScalar:
+    case AuxOp::AddScalar:
+    case AuxOp::SubScalar:
+    case AuxOp::ScalarSub:
+    case AuxOp::MulScalar:
+    case AuxOp::DivScalar:
+    case AuxOp::ScalarDiv: return true;
+    default: return false;
+  }
+}
+
+class SlotTable {
+ public:
+  explicit SlotTable(std::vector<CompactPlan::Slot>& slots) : slots_(slots) { constant(0.0); }
+
+  int time() {
+    if (time_ < 0) {
+      time_ = static_cast<int>(slots_.size());
+      slots_.push_back({true, {}});
+    }
+    return time_;
+  }
+  int constant(double v) { return scalar(Scalar{Scalar::Kind::Const, v, -1}); }
+  int scalar(const Scalar& s) {
+    // Constants by bit pattern (so -0.0 and 0.0 stay distinct) and
+    // reciprocal flag, others by index.
+    const bool is_const = s.kind == Scalar::Kind::Const;
+    const auto key = std::make_tuple(static_cast<int>(s.kind), is_const ? std::bit_cast<std::uint64_t>(s.value) : 0u,
+                                     is_const ? (s.reciprocal ? 1 : 0) : s.index);
+    auto [it, inserted] = ids_.emplace(key, static_cast<int>(slots_.size()));
+    if (inserted) slots_.push_back({false, s});
+    return it->second;
+  }
+
+ private:
+  std::vector<CompactPlan::Slot>& slots_;
+  std::map<std::tuple<int, std::uint64_t, int>, int> ids_;
+  int time_ = -1;
+};
+
+}  // namespace
+
+CompactPlan plan_compact(const Decomposition& d) {
+  CompactPlan plan;
+  SlotTable slots(plan.slots);
+  std::vector<int> level(static_cast<std::size_t>(d.n_vars()), 0);
+  // Per level: op -> group index, keeping groups in first-appearance order.
+  std::vector<std::map<AuxOp, std::size_t>> group_of;
+
+  for (int v = d.n_states; v < d.n_vars(); ++v) {
+    const AuxVar& a = d.var(v);
+    int lv = 1;
+    for (int arg : a.args) lv = std::max(lv, level[static_cast<std::size_t>(arg)] + 1);
+    level[static_cast<std::size_t>(v)] = lv;
+    // The second row of a pair is computed with the first.
+    if (a.op == AuxOp::Cos || a.op == AuxOp::Cosh) continue;
+
+    const auto li = static_cast<std::size_t>(lv - 1);
+    if (plan.levels.size() <= li) {
+      plan.levels.resize(li + 1);
+      group_of.resize(li + 1);
+    }
+    CompactPlan::Level& L = plan.levels[li];
+    if (a.op == AuxOp::Select) {
+      L.selections.push_back({v, a.index, a.args});
+      continue;
+    }
+    CompactPlan::Entry e;
+    e.w = v;
+    auto arg = [&](std::size_t i) { return i < a.args.size() ? a.args[i] : 0; };
+    e.a = arg(0);
+    e.b = arg(1);
+    e.c = (a.op == AuxOp::Sin || a.op == AuxOp::Sinh) ? a.partner : arg(2);
+    if (a.op == AuxOp::Time) e.slot = slots.time();
+    else if (a.op == AuxOp::Pow) e.slot = slots.constant(a.exponent);
+    else if (has_scalar(a.op)) e.slot = slots.scalar(a.scalar);
+
+    auto [it, inserted] = group_of[li].emplace(a.op, L.groups.size());
+    if (inserted) L.groups.push_back({a.op, {}});
+    L.groups[it->second].entries.push_back(e);
+  }
+  return plan;
+}
+
+}  // namespace taylorc::llvm_backend

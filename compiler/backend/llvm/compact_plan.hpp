@@ -1,0 +1,48 @@
+// The schedule of the Compact code shape, independent of LLVM.
+//
+// Rows are sorted into dependency levels (a row's level is one more than its
+// operands'), so that at a given order the rows of one level only read
+// lower levels and their own lower orders. Within a level, rows of the same
+// operation form a group computed by one shared routine, called in a loop
+// over a table of operand records. Code size is then proportional to
+// levels x operation kinds, not to the number of rows.
+#pragma once
+
+#include <vector>
+
+#include "compiler/decompose/decomposition.hpp"
+
+namespace taylorc::llvm_backend {
+
+struct CompactPlan {
+  // The operand record of one row (row numbers; unused operands are 0).
+  struct Entry {
+    int w = 0, a = 0, b = 0, c = 0;
+    int slot = 0;  // the row's scalar operand, an index into `slots`
+  };
+  struct Group {
+    AuxOp op = AuxOp::Add;
+    std::vector<Entry> entries;
+  };
+  struct Selection {
+    int row = 0;
+    int piecewise = 0;
+    std::vector<int> args;
+  };
+  struct Level {
+    std::vector<Group> groups;
+    std::vector<Selection> selections;
+  };
+  // Scalar operands are loaded once per call into a small array.
+  struct Slot {
+    bool is_time = false;  // t; else `scalar`
+    Scalar scalar;
+  };
+
+  std::vector<Level> levels;
+  std::vector<Slot> slots;  // never empty (slot 0 is +0.0)
+};
+
+CompactPlan plan_compact(const Decomposition& d);
+
+}  // namespace taylorc::llvm_backend

@@ -1,0 +1,74 @@
+// What both code shapes share: the emission settings, the kernel function
+// signatures and the loading of order-0 scalar inputs.
+#pragma once
+
+#include <map>
+#include <utility>
+
+#include <llvm/IR/IRBuilder.h>
+#include <llvm/IR/Module.h>
+
+#include "compiler/backend/llvm/ir_types.hpp"
+#include "compiler/decompose/decomposition.hpp"
+
+namespace taylorc::llvm_backend {
+
+struct EmitConfig {
+  ScalarType scalar = ScalarType::Double;
+  bool fp_contract = false;
+  bool fast_math = false;
+  llvm::FastMathFlags fast_math_flags() const;
+};
+
+// The sizes scalar operands are checked against, so a malformed
+// decomposition is an error, not an out-of-bounds load.
+struct InputCounts {
+  int n_params = 0;
+  int n_modes = 0;
+  int n_tables = 0;
+  int n_piecewise = 0;
+};
+
+// void name(T* tape, i32 order, const StepInputs<T>* in): nounwind, tape and
+// inputs not aliased.
+llvm::Function* declare_jet(llvm::Module& m, ScalarType s, llvm::StringRef name);
+
+// void name(const T* params, const T* modes, T* x)
+llvm::Function* declare_initial_state(llvm::Module& m, ScalarType s, llvm::StringRef name);
+
+// Loads StepInputs fields and the scalars they point to, once each, at the
+// builder's position when first asked for.
+class ScalarLoader {
+ public:
+  struct Sources {
+    llvm::Value* t = nullptr;
+    llvm::Value* params = nullptr;  // null: not available in this function
+    llvm::Value* modes = nullptr;
+    llvm::Value* table_segments = nullptr;
+    llvm::Value* branches = nullptr;
+  };
+
+  ScalarLoader(llvm::IRBuilder<>& ir, ScalarType s, Sources src, InputCounts counts);
+  // The five StepInputs fields, loaded from `in` at the builder's position.
+  static Sources from_step_inputs(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* in);
+
+  llvm::Value* value(const Scalar& s);
+  llvm::Value* t() const { return src_.t; }
+  // The active branch of piecewise definition `index` (i32).
+  llvm::Value* branch(int index, int n_branches);
+
+ private:
+  llvm::Value* load(llvm::Value* base, int index, const char* what, int limit);
+
+  llvm::IRBuilder<>& ir_;
+  llvm::Type* real_;
+  Sources src_;
+  InputCounts counts_;
+  std::map<std::pair<int, int>, llvm::Value*> loaded_;  // (kind, index)
+  std::map<int, llvm::Value*> branches_;
+};
+
+// Rejects scalar and piecewise references out of range before any IR exists.
+void check_inputs(const Decomposition& d, const InputCounts& counts);
+
+}  // namespace taylorc::llvm_backend

@@ -1,0 +1,58 @@
+// Decomposition -> llvm::Module: the kernel's entry points in the chosen
+// code shape.
+//
+//   void taylorc_jet(T* tape, i32 order, const StepInputs<T>* in)
+//       Unrolled: order fixed at compile time (ModuleSpec::order);
+//       Compact: any order.
+//   void taylorc_jet_any_order(T*, i32, const StepInputs<T>*)
+//       Unrolled with compact_fallback only: the Compact code, for the
+//       other orders.
+//   void taylorc_initial_state(const T* params, const T* modes, T* x)
+//       The initial state; modes are passed because the interpreter gives
+//       initial expressions the model's default modes.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <llvm/IR/LLVMContext.h>
+#include <llvm/IR/Module.h>
+
+#include "compiler/backend/llvm/emit_common.hpp"
+#include "compiler/backend/llvm/jit_options.hpp"
+
+namespace taylorc::llvm_backend {
+
+inline constexpr const char* kJetSymbol = "taylorc_jet";
+inline constexpr const char* kJetAnyOrderSymbol = "taylorc_jet_any_order";
+inline constexpr const char* kInitialStateSymbol = "taylorc_initial_state";
+
+// Options resolved against one model: what is compiled.
+struct ModuleSpec {
+  JitShape shape = JitShape::Compact;  // never Auto
+  int order = -1;                      // Unrolled: the compiled order
+  bool compact_fallback = true;        // Unrolled: also emit taylorc_jet_any_order
+  EmitConfig config;
+  InputCounts counts;
+};
+
+// Auto picks Unrolled when an order is known and the expanded code stays
+// small (unrolled_cost, in sum terms: compile time is ~linear in it, about
+// 0.1 s per 1000 terms; kepler at order 19 is ~1600, `functions` at order
+// 25 ~12600). Explicit Unrolled is refused beyond a hard limit, where compile
+// time and memory would explode.
+inline constexpr double kAutoUnrolledMaxCost = 5000.0;
+inline constexpr double kUnrolledMaxCost = 1.0e6;
+inline constexpr int kMaxOrder = 10000;
+
+// Validates the options (CompileError on nonsense) and resolves Auto.
+ModuleSpec resolve_spec(const Decomposition& dynamics, const JitOptions& opts, ScalarType scalar,
+                        const InputCounts& counts);
+
+// The module, with the given target triple and data layout (the layout of
+// StepInputs is checked against it).
+std::unique_ptr<llvm::Module> emit_module(llvm::LLVMContext& ctx, const LoweredModel& lowered,
+                                          const ModuleSpec& spec, const std::string& triple,
+                                          const llvm::DataLayout& layout);
+
+}  // namespace taylorc::llvm_backend

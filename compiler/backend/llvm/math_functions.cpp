@@ -1,0 +1,54 @@
+#include "compiler/backend/llvm/math_functions.hpp"
+
+#include <string>
+
+#include <llvm/IR/Intrinsics.h>
+#include <llvm/IR/Module.h>
+
+namespace taylorc::llvm_backend {
+
+namespace {
+
+const char* c_name(MathFn fn) {
+  switch (fn) {
+    case MathFn::Sqrt: return "sqrt";
+    case MathFn::Exp: return "exp";
+    case MathFn::Log: return "log";
+    case MathFn::Pow: return "pow";
+    case MathFn::Sin: return "sin";
+    case MathFn::Cos: return "cos";
+    case MathFn::Sinh: return "sinh";
+    case MathFn::Cosh: return "cosh";
+    case MathFn::Asin: return "asin";
+    case MathFn::Acos: return "acos";
+    case MathFn::Atan: return "atan";
+    case MathFn::Atan2: return "atan2";
+  }
+  return "?";
+}
+
+unsigned arity(MathFn fn) { return fn == MathFn::Pow || fn == MathFn::Atan2 ? 2 : 1; }
+
+}  // namespace
+
+llvm::Value* call_math(llvm::IRBuilder<>& ir, ScalarType s, MathFn fn, llvm::ArrayRef<llvm::Value*> args) {
+  llvm::Module& m = *ir.GetInsertBlock()->getModule();
+  llvm::Type* real = scalar_llvm_type(m.getContext(), s);
+  if (fn == MathFn::Sqrt) {
+    llvm::Function* f = llvm::Intrinsic::getDeclaration(&m, llvm::Intrinsic::sqrt, {real});
+    return ir.CreateCall(f, args);
+  }
+  const std::string name = std::string(c_name(fn)) + (s == ScalarType::LongDouble ? "l" : "");
+  llvm::Function* f = m.getFunction(name);
+  if (!f) {
+    llvm::SmallVector<llvm::Type*, 2> params(arity(fn), real);
+    f = llvm::Function::Create(llvm::FunctionType::get(real, params, false), llvm::Function::ExternalLinkage, name,
+                               m);
+    f->setDoesNotThrow();
+    f->setWillReturn();
+    f->setDoesNotAccessMemory();
+  }
+  return ir.CreateCall(f, args);
+}
+
+}  // namespace taylorc::llvm_backend

@@ -1,0 +1,297 @@
+#include "compiler/backend/llvm/unrolled_emitter.hpp"
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "compiler/backend/llvm/recurrence_ir.hpp"
+
+namespace taylorc::llvm_backend {
+
+namespace {
+
+// Rows are row numbers, orders are ints known while emitting. Coefficients
+// computed in the current function are SSA values; others are loaded from
+// the tape (once per function).
+class UnrolledPolicy {
+ public:
+  using Row = int;
+  using Index = int;
+
+  UnrolledPolicy(llvm::IRBuilder<>& ir, ScalarType s, int n_vars, int n_states, int order_k)
+      : ir_(ir),
+        scalar_(s),
+        real_(scalar_llvm_type(ir.getContext(), s)),
+        stride_(order_k + 1),
+        values_(cells(n_vars, order_k), nullptr),
+        generation_(cells(n_vars, order_k), 0),
+        computed_(cells(n_vars, order_k), false) {
+    // Order 0 of the states is the caller's input.
+    for (int i = 0; i < n_states; ++i) computed_[cell(i, 0)] = true;
+  }
+
+  llvm::IRBuilder<>& ir() { return ir_; }
+  ScalarType scalar() const { return scalar_; }
+  llvm::Type* real() const { return real_; }
+
+  // Emission moves to another function (tape: its tape argument, or null
+  // for a function without one): SSA values of the previous one are out of
+  // reach.
+  void begin_function(llvm::Value* tape) {
+    tape_ = tape;
+    ++current_;
+  }
+
+  void set_order(int k) { k_ = k; }
+  bool order_zero() const { return k_ == 0; }
+  int k() const { return k_; }
+  int index(int i) const { return i; }
+  int add(int a, int b) const { return a + b; }
+  int sub(int a, int b) const { return a - b; }
+  int half(int a) const { return a / 2; }
+  llvm::Value* fp(int j) const { return llvm::ConstantFP::get(real_, static_cast<double>(j)); }
+
+  llvm::Value* coef(int r, int j) {
+    const std::size_t c = cell(r, j);
+    if (generation_[c] == current_) return values_[c];
+    if (!computed_[c] || !tape_)
+      throw std::logic_error("unrolled emitter: u" + std::to_string(r) + " order " + std::to_string(j) +
+                             " read before it is computed");
+    return remember(c, ir_.CreateLoad(real_, address(r, j)));
+  }
+  void set(int r, llvm::Value* v) {
+    const std::size_t c = cell(r, k_);
+    computed_[c] = true;
+    remember(c, v);
+    if (tape_) ir_.CreateStore(v, address(r, k_));
+  }
+
+  template <class F>
+  llvm::Value* sum(int lo, int hi, F&& term) {
+    llvm::Value* s = llvm::ConstantFP::get(real_, 0.0);
+    for (int j = lo; j <= hi; ++j) s = ir_.CreateFAdd(s, term(j));
+    return s;
+  }
+  template <class F>
+  llvm::Value* if_even_k(F&& then, llvm::Value* otherwise) {
+    return k_ % 2 == 0 ? then() : otherwise;
+  }
+  llvm::Value* if_k_is_one(llvm::Value* a, llvm::Value* b) const { return k_ == 1 ? a : b; }
+
+ private:
+  static std::size_t cells(int n_vars, int order_k) {
+    return static_cast<std::size_t>(n_vars) * static_cast<std::size_t>(order_k + 1);
+  }
+  std::size_t cell(int r, int j) const {
+    if (r < 0 || j < 0 || j >= stride_) throw std::logic_error("unrolled emitter: coefficient out of range");
+    return static_cast<std::size_t>(r) * static_cast<std::size_t>(stride_) + static_cast<std::size_t>(j);
+  }
+  llvm::Value* address(int r, int j) {
+    return ir_.CreateConstInBoundsGEP1_64(real_, tape_, static_cast<std::uint64_t>(cell(r, j)));
+  }
+  llvm::Value* remember(std::size_t c, llvm::Value* v) {
+    values_[c] = v;
+    generation_[c] = current_;
+    return v;
+  }
+
+  llvm::IRBuilder<>& ir_;
+  ScalarType scalar_;
+  llvm::Type* real_;
+  llvm::Value* tape_ = nullptr;
+  int stride_;
+  int k_ = 0;
+  std::vector<llvm::Value*> values_;
+  std::vector<unsigned> generation_;  // values_[c] is valid iff == current_
+  std::vector<bool> computed_;
+  unsigned current_ = 0;
+};
+
+llvm::Value* scalar_operand(ScalarLoader& loader, const AuxVar& a, llvm::Type* real) {
+  switch (a.op) {
+    case AuxOp::Time: return loader.t();
+    case AuxOp::Pow: return llvm::ConstantFP::get(real, a.exponent);
+    case AuxOp::FromScalar:
+    case AuxOp::AddScalar:
+    case AuxOp::SubScalar:
+    case AuxOp::ScalarSub:
+    case AuxOp::MulScalar:
+    case AuxOp::DivScalar:
+    case AuxOp::ScalarDiv: return loader.value(a.scalar);
+    default: return nullptr;
+  }
+}
+
+// Order k of auxiliary row v.
+void emit_row(UnrolledPolicy& p, RecurrenceEmitter<UnrolledPolicy>& rec, ScalarLoader& loader,
+              const Decomposition& d, int v) {
+  llvm::IRBuilder<>& ir = p.ir();
+  const AuxVar& a = d.var(v);
+  if (a.op == AuxOp::Select) {
+    const int n = static_cast<int>(a.args.size());
+    llvm::Value* branch = loader.branch(a.index, n);
+    llvm::Value* w = p.coef(a.args.back(), p.k());
+    for (int i = n - 2; i >= 0; --i)
+      w = ir.CreateSelect(ir.CreateICmpEQ(branch, ir.getInt32(static_cast<std::uint32_t>(i))),
+                          p.coef(a.args[static_cast<std::size_t>(i)], p.k()), w);
+    p.set(v, w);
+    return;
+  }
+  RowOperands<int> o = row_numbers(d, v);
+  o.scalar = scalar_operand(loader, a, p.real());
+  rec.emit(a.op, o);
+}
+
+bool computed_by_partner(AuxOp op) { return op == AuxOp::Cos || op == AuxOp::Cosh; }
+
+// The jet as a sequence of segment functions, each called from the jet.
+class SegmentedJet {
+ public:
+  SegmentedJet(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg, const InputCounts& counts,
+               int order_k, llvm::Function* jet)
+      : m_(m),
+        d_(d),
+        cfg_(cfg),
+        counts_(counts),
+        order_k_(order_k),
+        jet_(jet),
+        calls_(llvm::BasicBlock::Create(m.getContext(), "entry", jet)),
+        body_(m.getContext()),
+        p_(body_, cfg.scalar, d.n_vars(), d.n_states, order_k),
+        rec_(p_) {
+    body_.setFastMathFlags(cfg.fast_math_flags());
+  }
+
+  void emit() {
+    begin_segment();
+    for (int k = 0; k <= order_k_; ++k) {
+      p_.set_order(k);
+      // Eq. 21: (x)_k = (f)_{k-1} / k.
+      for (int i = 0; k > 0 && i < d_.n_states; ++i) {
+        make_room(row_cost(d_, i, k));
+        p_.set(i, body_.CreateFDiv(p_.coef(d_.der_var[static_cast<std::size_t>(i)], k - 1), p_.fp(k)));
+      }
+      for (int v = d_.n_states; v < d_.n_vars(); ++v) {
+        if (computed_by_partner(d_.var(v).op)) continue;
+        make_room(row_cost(d_, v, k));
+        emit_row(p_, rec_, *loader_, d_, v);
+      }
+    }
+    body_.CreateRetVoid();
+    calls_.CreateRetVoid();
+    // A single segment may be inlined into the jet.
+    if (segments_.size() == 1) segments_.front()->removeFnAttr(llvm::Attribute::NoInline);
+  }
+
+ private:
+  void make_room(double cost) {
+    if (used_ > 0.0 && used_ + cost > kSegmentCost) {
+      body_.CreateRetVoid();
+      begin_segment();
+    }
+    used_ += cost;
+  }
+
+  // internal void @<jet>.part<N>(ptr noalias tape, ptr noalias in)
+  void begin_segment() {
+    llvm::LLVMContext& ctx = m_.getContext();
+    llvm::Type* ptr = llvm::PointerType::getUnqual(ctx);
+    auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx), {ptr, ptr}, false);
+    auto* f = llvm::Function::Create(type, llvm::Function::InternalLinkage,
+                                     jet_->getName() + ".part" + std::to_string(segments_.size()), m_);
+    f->setDoesNotThrow();
+    f->addFnAttr(llvm::Attribute::NoInline);
+    f->addParamAttr(0, llvm::Attribute::NoAlias);
+    f->addParamAttr(1, llvm::Attribute::NoAlias);
+    segments_.push_back(f);
+    calls_.CreateCall(f, {jet_->getArg(0), jet_->getArg(2)});
+
+    body_.SetInsertPoint(llvm::BasicBlock::Create(ctx, "entry", f));
+    loader_.emplace(body_, cfg_.scalar, ScalarLoader::from_step_inputs(body_, cfg_.scalar, f->getArg(1)), counts_);
+    p_.begin_function(f->getArg(0));
+    used_ = 0.0;
+  }
+
+  llvm::Module& m_;
+  const Decomposition& d_;
+  const EmitConfig& cfg_;
+  const InputCounts& counts_;
+  int order_k_;
+  llvm::Function* jet_;
+  llvm::IRBuilder<> calls_;  // in the jet: one call per segment
+  llvm::IRBuilder<> body_;   // in the current segment
+  UnrolledPolicy p_;
+  RecurrenceEmitter<UnrolledPolicy> rec_;
+  std::optional<ScalarLoader> loader_;
+  std::vector<llvm::Function*> segments_;
+  double used_ = 0.0;
+};
+
+}  // namespace
+
+llvm::Function* emit_unrolled_jet(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg,
+                                  const InputCounts& counts, int order_k, llvm::StringRef name) {
+  check_inputs(d, counts);
+  llvm::Function* f = declare_jet(m, cfg.scalar, name);
+  SegmentedJet(m, d, cfg, counts, order_k, f).emit();
+  return f;
+}
+
+llvm::Function* emit_initial_state(llvm::Module& m, const Decomposition& initial, const EmitConfig& cfg,
+                                   const InputCounts& counts, llvm::StringRef name) {
+  check_inputs(initial, counts);
+  llvm::Function* f = declare_initial_state(m, cfg.scalar, name);
+  llvm::IRBuilder<> ir(llvm::BasicBlock::Create(m.getContext(), "entry", f));
+  ir.setFastMathFlags(cfg.fast_math_flags());
+  llvm::Type* real = scalar_llvm_type(m.getContext(), cfg.scalar);
+
+  // As the interpreter: t = 0, default modes, no tables or branches yet.
+  ScalarLoader::Sources src;
+  src.t = llvm::ConstantFP::get(real, 0.0);
+  src.params = f->getArg(0);
+  src.modes = f->getArg(1);
+  ScalarLoader loader(ir, cfg.scalar, src, counts);
+  UnrolledPolicy p(ir, cfg.scalar, initial.n_vars(), initial.n_states, 0);
+  RecurrenceEmitter<UnrolledPolicy> rec(p);
+  p.begin_function(nullptr);  // order 0 only: everything stays in SSA values
+  for (int v = initial.n_states; v < initial.n_vars(); ++v)
+    if (!computed_by_partner(initial.var(v).op)) emit_row(p, rec, loader, initial, v);
+  for (std::size_t i = 0; i < initial.output_var.size(); ++i)
+    ir.CreateStore(p.coef(initial.output_var[i], 0), ir.CreateConstInBoundsGEP1_64(real, f->getArg(2), i));
+  ir.CreateRetVoid();
+  return f;
+}
+
+double row_cost(const Decomposition& d, int v, int k) {
+  if (v < d.n_states) return 1.0;
+  const double terms = k + 1.0;
+  switch (d.var(v).op) {
+    case AuxOp::Mul:
+    case AuxOp::Div:
+    case AuxOp::ScalarDiv:
+    case AuxOp::Pow:
+    case AuxOp::Exp:
+    case AuxOp::Log:
+    case AuxOp::Asin:
+    case AuxOp::Acos:
+    case AuxOp::Atan: return terms;
+    case AuxOp::Square:
+    case AuxOp::Sqrt: return terms / 2.0;
+    case AuxOp::Sin:
+    case AuxOp::Sinh: return 2.0 * terms;
+    case AuxOp::Atan2: return 3.0 * terms;
+    case AuxOp::Cos:
+    case AuxOp::Cosh: return 0.0;
+    default: return 1.0;
+  }
+}
+
+double unrolled_cost(const Decomposition& d, int order_k) {
+  double cost = 0.0;
+  for (int k = 0; k <= order_k; ++k)
+    for (int v = 0; v < d.n_vars(); ++v) cost += row_cost(d, v, k);
+  return cost;
+}
+
+}  // namespace taylorc::llvm_backend

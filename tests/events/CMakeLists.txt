@@ -1,0 +1,9 @@
+# Event root finders (runtime/events).
+add_executable(test_events
+  test_polynomial.cpp
+  test_poly_roots.cpp
+  test_paper_finders.cpp
+)
+target_link_libraries(test_events PRIVATE runtime GTest::gtest_main)
+taylorc_warnings(test_events)
+gtest_discover_tests(test_events)

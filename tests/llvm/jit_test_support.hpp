@@ -1,0 +1,109 @@
+// Shared helpers of the LLVM backend tests: running a kernel from a model's
+// initial state and comparing tapes coefficient by coefficient.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "compiler/backend/llvm/jit_options.hpp"
+#include "runtime/kernel/kernel.hpp"
+
+namespace taylorc::test {
+
+inline std::string model_path(const std::string& stem) { return std::string(TAYLORC_MODELS_DIR) + "/" + stem + ".ode"; }
+
+// Every shipped model, models/*.ode, by stem.
+inline std::vector<std::string> shipped_models() {
+  std::vector<std::string> stems;
+  for (const auto& e : std::filesystem::directory_iterator(TAYLORC_MODELS_DIR))
+    if (e.path().extension() == ".ode") stems.push_back(e.path().stem().string());
+  std::sort(stems.begin(), stems.end());
+  return stems;
+}
+
+// In-process only: tests that do not test the disk cache leave no files.
+inline JitOptions memory_only(JitShape shape, int order) {
+  JitOptions o;
+  o.shape = shape;
+  o.order = order;
+  o.use_disk_cache = false;
+  return o;
+}
+
+// Runtime inputs of a kernel: its defaults, plus room for tables/branches.
+template <class T>
+struct Inputs {
+  std::vector<T> params, modes, tables;
+  std::vector<std::int32_t> branches;
+
+  explicit Inputs(const KernelInfo& info)
+      : params(info.default_params.begin(), info.default_params.end()),
+        modes(info.default_modes.begin(), info.default_modes.end()),
+        tables(info.table_names.size() * kTableSegmentStride, T(0)),
+        branches(static_cast<std::size_t>(info.n_piecewise), 0) {}
+
+  StepInputs<T> step(T t) const {
+    StepInputs<T> in;
+    in.t = t;
+    in.params = params.data();
+    in.modes = modes.data();
+    in.table_segments = tables.data();
+    in.branches = branches.data();
+    return in;
+  }
+};
+
+// The full tape from the model's initial state at time t.
+template <class T>
+std::vector<T> tape_of(const Kernel<T>& k, int order, T t, const Inputs<T>& inputs) {
+  const KernelInfo& info = k.info();
+  std::vector<T> x(static_cast<std::size_t>(info.n_states));
+  k.initial_state(inputs.params.data(), x.data());
+  std::vector<T> tape(static_cast<std::size_t>(info.n_vars * (order + 1)), T(-1));
+  for (int i = 0; i < info.n_states; ++i) tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
+  k.jet(tape.data(), order, inputs.step(t));
+  return tape;
+}
+
+template <class T>
+std::vector<T> tape_of(const Kernel<T>& k, int order, T t = T(0.375)) {
+  return tape_of(k, order, t, Inputs<T>(k.info()));
+}
+
+struct TapeComparison {
+  std::size_t coefficients = 0;
+  std::size_t bitwise_equal = 0;  // value equality (long double padding ignored)
+  double worst = 0.0;             // max |a - b| / (largest |b| of the row)
+};
+
+// Coefficient-wise comparison with a floor for coefficients near zero: the
+// error is relative to the largest coefficient of the same row.
+template <class T>
+TapeComparison compare_tapes(const std::vector<T>& a, const std::vector<T>& b, int n_vars, int order) {
+  TapeComparison c;
+  const auto stride = static_cast<std::size_t>(order + 1);
+  for (std::size_t v = 0; v < static_cast<std::size_t>(n_vars); ++v) {
+    long double row_max = 0;
+    for (std::size_t k = 0; k < stride; ++k) row_max = std::max(row_max, std::fabs(static_cast<long double>(b[v * stride + k])));
+    for (std::size_t k = 0; k < stride; ++k) {
+      const std::size_t i = v * stride + k;
+      ++c.coefficients;
+      if (a[i] == b[i]) {
+        ++c.bitwise_equal;
+        continue;
+      }
+      const long double err = std::fabs(static_cast<long double>(a[i]) - static_cast<long double>(b[i]));
+      const double rel = (row_max > 0 && std::isfinite(static_cast<double>(err))) ? static_cast<double>(err / row_max)
+                                                                                   : INFINITY;
+      c.worst = std::max(c.worst, rel);
+    }
+  }
+  return c;
+}
+
+}  // namespace taylorc::test
