@@ -178,6 +178,31 @@ Decomposition decompose_dynamics(const model::Model& m) {
     d.event_var.push_back(root(e.function));
     d.event_names.push_back(e.name);
   }
+  for (const auto& pw : m.piecewise) d.piecewise_arg_var.push_back(root(pw.argument));
+  d.table_arg_var.assign(m.tables.size(), -1);
+  const auto& args = lowering.table_arguments();
+  for (std::size_t i = 0; i < args.size(); ++i)
+    if (args[i] >= 0) d.table_arg_var[i] = emitter.row(args[i]);
+  return d;
+}
+
+Decomposition decompose_actions(const model::Model& m) {
+  Decomposition d;
+  d.model_name = m.name + ".actions";
+  d.n_states = static_cast<int>(m.states.size());
+  for (const auto& s : m.states) d.state_names.push_back(s.name);
+  lower::Dag dag;
+  for (int i = 0; i < d.n_states; ++i) dag.state(i);
+  lower::Lowering lowering(m, dag);
+  Emitter emitter(m, dag, d);
+  for (const auto& e : m.events)
+    for (const auto& a : e.actions)
+      if (a.value) {
+        d.output_var.push_back(emitter.row(lowering.as_node(lowering.lower(a.value))));
+        d.output_names.push_back(e.name);
+      }
+  // Derivatives are not part of this program; verify() wants one row per state.
+  for (int i = 0; i < d.n_states; ++i) d.der_var.push_back(i);
   return d;
 }
 
@@ -197,9 +222,10 @@ Decomposition decompose_initial(const model::Model& m) {
 }  // namespace
 
 LoweredModel decompose(const model::Model& m) {
-  LoweredModel out{decompose_dynamics(m), decompose_initial(m)};
+  LoweredModel out{decompose_dynamics(m), decompose_initial(m), decompose_actions(m)};
   verify(out.dynamics);
   verify(out.initial);
+  verify(out.actions);
   return out;
 }
 

@@ -93,6 +93,10 @@ struct Decomposition {
   std::vector<std::string> output_names;
   std::vector<int> event_var;  // event functions (G-stop), see the model's events
   std::vector<std::string> event_names;
+  // G-stop switching functions: the row of each piecewise definition's
+  // argument and of each table's argument (-1: the table is not used).
+  std::vector<int> piecewise_arg_var;
+  std::vector<int> table_arg_var;
 
   int n_vars() const { return n_states + static_cast<int>(aux.size()); }
   const AuxVar& var(int v) const { return aux[v - n_states]; }
@@ -100,10 +104,13 @@ struct Decomposition {
 
 // Lowers a checked model: hash-consed DAG (CSE), then decomposition. The
 // right-hand side decomposition has the states as variables; `initial` is a
-// decomposition with no states whose outputs are the initial values.
+// decomposition with no states whose outputs are the initial values;
+// `actions` has the states as variables and one output per event assignment
+// (events in order, assignments in order), evaluated at order 0 at an event.
 struct LoweredModel {
   Decomposition dynamics;
   Decomposition initial;
+  Decomposition actions;
 };
 
 LoweredModel decompose(const model::Model& m);

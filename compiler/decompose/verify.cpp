@@ -61,6 +61,9 @@ void verify(const Decomposition& d) {
   check_rows(d.der_var, "derivative");
   check_rows(d.output_var, "output");
   check_rows(d.event_var, "event");
+  check_rows(d.piecewise_arg_var, "piecewise argument");
+  for (int r : d.table_arg_var)
+    if (r < -1 || r >= d.n_vars()) fail(r, "table argument row out of range");
 }
 
 std::string to_string(const Decomposition& d) {
@@ -75,6 +78,10 @@ std::string to_string(const Decomposition& d) {
     out += "output " + d.output_names[i] + " = " + name(d.output_var[i]) + "\n";
   for (std::size_t i = 0; i < d.event_var.size(); ++i)
     out += "event " + d.event_names[i] + " = " + name(d.event_var[i]) + "\n";
+  for (std::size_t i = 0; i < d.piecewise_arg_var.size(); ++i)
+    out += "piecewise#" + std::to_string(i) + " switches on " + name(d.piecewise_arg_var[i]) + "\n";
+  for (std::size_t i = 0; i < d.table_arg_var.size(); ++i)
+    if (d.table_arg_var[i] >= 0) out += "table#" + std::to_string(i) + " switches on " + name(d.table_arg_var[i]) + "\n";
   return out;
 }
 

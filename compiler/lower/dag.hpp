@@ -57,6 +57,8 @@ class Lowering {
   Value lower(const model::ExprPtr& e);
   // A node for `v`, materialising scalars as FromScalar nodes.
   int as_node(const Value& v);
+  // The argument node of each table used so far (-1: unused).
+  const std::vector<int>& table_arguments() const { return table_args_; }
 
  private:
   Value lower_uncached(const model::Expr& e);
@@ -65,11 +67,12 @@ class Lowering {
   Value binary(AuxOp op, int a, int b);
   Value with_scalar(AuxOp op, int a, const Scalar& s);
   Value integer_power(int base, long n);
-  Value table(int table, const Value& arg);
+  Value table(int table, const Value& arg, const SourceLoc& loc);
 
   const model::Model& model_;
   Dag& dag_;
   std::unordered_map<const model::Expr*, Value> memo_;  // lets are shared subtrees
+  std::vector<int> table_args_;
 };
 
 }  // namespace taylorc::lower

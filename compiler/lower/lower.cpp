@@ -108,11 +108,21 @@ Value Lowering::integer_power(int base, long n) {
   return n % 2 == 0 ? sq : binary(AuxOp::Mul, sq.node, base);
 }
 
-Value Lowering::table(int table, const Value& arg) {
+Value Lowering::table(int table, const Value& arg, const SourceLoc& loc) {
+  // The runtime tracks one active segment per table, so every use of a
+  // table must have the same argument (after CSE).
+  const int x = as_node(arg);
+  if (table_args_.size() <= static_cast<std::size_t>(table)) table_args_.resize(static_cast<std::size_t>(table) + 1, -1);
+  int& known = table_args_[static_cast<std::size_t>(table)];
+  if (known >= 0 && known != x)
+    throw CompileError(loc, "table '" + model_.tables.at(static_cast<std::size_t>(table)).name +
+                                "' is used with a different argument here; every use of a table must have the same "
+                                "argument (define it once with a let)");
+  known = x;
   const int base = table * kTableSegmentStride;
   auto seg = [&](int j) { return Scalar{Scalar::Kind::TableSegment, 0.0, base + j}; };
   // c0 + c1 d + c2 d^2 + c3 d^3 in d = x - x_i, by Horner.
-  int d = with_scalar(AuxOp::SubScalar, as_node(arg), seg(0)).node;
+  int d = with_scalar(AuxOp::SubScalar, x, seg(0)).node;
   int acc = with_scalar(AuxOp::MulScalar, d, seg(4)).node;
   acc = with_scalar(AuxOp::AddScalar, acc, seg(3)).node;
   acc = binary(AuxOp::Mul, acc, d).node;
@@ -132,7 +142,7 @@ Value Lowering::lower_uncached(const Expr& e) {
       n.op = AuxOp::Time;
       return Value{false, {}, dag_.intern(std::move(n))};
     }
-    case Expr::Kind::Table: return table(e.index, lower(e.args.at(0)));
+    case Expr::Kind::Table: return table(e.index, lower(e.args.at(0)), e.loc);
     case Expr::Kind::Piecewise: {
       const auto& pw = model_.piecewise.at(static_cast<std::size_t>(e.index));
       Node n;

@@ -14,8 +14,11 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "runtime/events/root_types.hpp"
 
 namespace taylorc {
 
@@ -40,6 +43,40 @@ struct ParamInfo {
   bool is_array = false;
 };
 
+// A piecewise definition: branch j holds for breakpoints[j-1] <= arg <
+// breakpoints[j]; its argument is tape row `arg_var`. Crossing a breakpoint
+// is a G-stop.
+struct PiecewiseInfo {
+  int arg_var = -1;
+  std::vector<double> breakpoints;
+};
+
+// A runtime table; its argument is tape row `arg_var` (every use of a table
+// has the same argument). Crossing a knot is a G-stop.
+struct TableInfo {
+  std::string name;
+  int arg_var = -1;
+};
+
+struct ActionInfo {
+  enum class Kind { Stop, Record, AssignState, AssignMode };
+  Kind kind = Kind::Record;
+  int target = -1;  // state or mode index of an assignment
+  int value = -1;   // assignment: index into Kernel::action_values' output
+};
+
+// A model event: g is tape row `var`; actions run in the listed order, the
+// assigned values all computed from the state at the event before any is
+// applied.
+struct EventInfo {
+  std::string name;
+  int var = -1;
+  events::Direction direction = events::Direction::any;
+  bool has_finder = false;  // `using ...` given; else the runtime's default
+  events::FinderKind finder = events::FinderKind::polynomial;
+  std::vector<ActionInfo> actions;
+};
+
 // Everything a runtime needs to know about a kernel, independent of how the
 // kernel was produced.
 struct KernelInfo {
@@ -57,6 +94,10 @@ struct KernelInfo {
   std::vector<double> default_modes;
   std::vector<std::string> table_names;
   int n_piecewise = 0;
+  std::vector<PiecewiseInfo> piecewise;
+  std::vector<TableInfo> tables;
+  std::vector<EventInfo> events;
+  int n_action_values = 0;  // outputs of action_values()
 };
 
 template <class T>
@@ -71,6 +112,12 @@ class Kernel {
 
   // Initial state from the parameters (the `state x = expr` declarations).
   virtual void initial_state(const T* params, T* x) const = 0;
+
+  // The right-hand sides of the events' assignments at state x (order 0):
+  // out[ActionInfo::value] for each assignment, info().n_action_values in all.
+  virtual void action_values(const T* /*x*/, const StepInputs<T>& /*in*/, T* /*out*/) const {
+    if (info().n_action_values > 0) throw std::logic_error("this kernel does not evaluate event actions");
+  }
 };
 
 }  // namespace taylorc

@@ -8,6 +8,7 @@
 
 #include "compiler/backend/interp/interpreter.hpp"
 #include "compiler/check/load.hpp"
+#include "model_ball/ball.hpp"
 #include "model_example13/example13.hpp"
 #include "model_functions/functions.hpp"
 #include "model_kepler/kepler.hpp"
@@ -28,24 +29,55 @@ std::vector<std::pair<std::string, Factory<T>>> generated() {
       {"pendulum", [] { return generated::pendulum::make_kernel<T>(); }},
       {"lotka_volterra", [] { return generated::lotka_volterra::make_kernel<T>(); }},
       {"functions", [] { return generated::functions::make_kernel<T>(); }},
+      {"ball", [] { return generated::ball::make_kernel<T>(); }},
   };
 }
 
+// Inputs with every branch and table segment set to something non-trivial.
 template <class T>
-std::vector<T> tape_of(const Kernel<T>& k, int order, T t) {
+struct Inputs {
+  explicit Inputs(const KernelInfo& info, int branch)
+      : params(info.default_params.begin(), info.default_params.end()),
+        modes(info.default_modes.begin(), info.default_modes.end()),
+        segments(info.tables.size() * kTableSegmentStride),
+        branches(static_cast<std::size_t>(info.n_piecewise), branch) {
+    for (std::size_t i = 0; i < segments.size(); ++i) segments[i] = T(0.125) * T(static_cast<int>(i) + 1);
+    for (auto& m : modes) m += T(2);
+  }
+  StepInputs<T> at(T t) const {
+    StepInputs<T> in;
+    in.t = t;
+    in.params = params.data();
+    in.modes = modes.data();
+    in.table_segments = segments.data();
+    in.branches = branches.data();
+    return in;
+  }
+  std::vector<T> params, modes, segments;
+  std::vector<std::int32_t> branches;
+};
+
+template <class T>
+std::vector<T> tape_of(const Kernel<T>& k, int order, T t, int branch) {
   const KernelInfo& info = k.info();
-  std::vector<T> params(info.default_params.begin(), info.default_params.end());
-  std::vector<T> modes(info.default_modes.begin(), info.default_modes.end());
+  const Inputs<T> inputs(info, branch);
+  const std::vector<T>& params = inputs.params;
   std::vector<T> x(static_cast<std::size_t>(info.n_states));
   k.initial_state(params.data(), x.data());
   std::vector<T> tape(static_cast<std::size_t>(info.n_vars * (order + 1)), T(-1));
   for (int i = 0; i < info.n_states; ++i) tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
-  StepInputs<T> in;
-  in.t = t;
-  in.params = params.data();
-  in.modes = modes.data();
-  k.jet(tape.data(), order, in);
+  k.jet(tape.data(), order, inputs.at(t));
   return tape;
+}
+
+template <class T>
+std::vector<T> actions_of(const Kernel<T>& k) {
+  const KernelInfo& info = k.info();
+  const Inputs<T> inputs(info, 1);
+  std::vector<T> x(static_cast<std::size_t>(info.n_states), T(0.75));
+  std::vector<T> out(static_cast<std::size_t>(info.n_action_values));
+  k.action_values(x.data(), inputs.at(T(0.5)), out.data());
+  return out;
 }
 
 template <class T>
@@ -60,9 +92,24 @@ void agree_bitwise() {
     EXPECT_EQ(a.der_var, b.der_var);
     EXPECT_EQ(a.output_var, b.output_var);
     EXPECT_EQ(a.default_params, b.default_params);
+    EXPECT_EQ(a.n_action_values, b.n_action_values);
+    ASSERT_EQ(a.events.size(), b.events.size());
+    for (std::size_t i = 0; i < a.events.size(); ++i) {
+      EXPECT_EQ(a.events[i].name, b.events[i].name);
+      EXPECT_EQ(a.events[i].var, b.events[i].var);
+      EXPECT_EQ(a.events[i].direction, b.events[i].direction);
+      EXPECT_EQ(a.events[i].actions.size(), b.events[i].actions.size());
+    }
+    ASSERT_EQ(a.piecewise.size(), b.piecewise.size());
+    for (std::size_t i = 0; i < a.piecewise.size(); ++i) {
+      EXPECT_EQ(a.piecewise[i].arg_var, b.piecewise[i].arg_var);
+      EXPECT_EQ(a.piecewise[i].breakpoints, b.piecewise[i].breakpoints);
+    }
+    EXPECT_TRUE(actions_of<T>(*compiled) == actions_of<T>(*interpreted));
+    for (int branch : {0, 1})
     for (int order : {0, 1, 5, 30}) {
-      const auto ta = tape_of<T>(*compiled, order, T(0.375));
-      const auto tb = tape_of<T>(*interpreted, order, T(0.375));
+      const auto ta = tape_of<T>(*compiled, order, T(0.375), branch);
+      const auto tb = tape_of<T>(*interpreted, order, T(0.375), branch);
       ASSERT_EQ(ta.size(), tb.size());
       // Value equality (long double's padding bytes are not part of the value).
       std::size_t mismatches = 0;

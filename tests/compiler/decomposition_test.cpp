@@ -123,3 +123,36 @@ TEST(Decomposition, PrintsOneLinePerVariable) {
 
 }  // namespace
 }  // namespace taylorc
+
+namespace taylorc {
+namespace {
+
+TEST(Decomposition, SwitchingFunctionsAndActions) {
+  const auto lowered = decompose(load_model_file(std::string(TAYLORC_MODELS_DIR) + "/ball.ode"));
+  const Decomposition& d = lowered.dynamics;
+  // Events: bounce on h (row 0), apex on v (row 1), timeout on t - 30.
+  ASSERT_EQ(d.event_var.size(), 3u);
+  EXPECT_EQ(d.event_var[0], 0);
+  EXPECT_EQ(d.event_var[1], 1);
+  EXPECT_EQ(d.var(d.event_var[2]).op, AuxOp::SubScalar);
+  // The piecewise drag and the wind table both switch on h.
+  EXPECT_EQ(d.piecewise_arg_var, std::vector<int>{0});
+  EXPECT_EQ(d.table_arg_var, std::vector<int>{0});
+  // bounce: v = -c * v, phase = phase + 1 -> two assignment values.
+  EXPECT_EQ(lowered.actions.output_var.size(), 2u);
+  EXPECT_EQ(lowered.actions.n_states, 2);
+}
+
+TEST(Decomposition, TableUsedWithTwoArgumentsIsAnError) {
+  try {
+    (void)decompose(load_model_string("model t2\ntable s(x)\nstate x = 1\nder x = s(x) + s(2 * x)\n", "t2.ode"));
+    FAIL() << "expected a CompileError";
+  } catch (const CompileError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("t2.ode:4:"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("table 's' is used with a different argument"), std::string::npos) << msg;
+  }
+}
+
+}  // namespace
+}  // namespace taylorc

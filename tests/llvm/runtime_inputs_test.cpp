@@ -1,7 +1,7 @@
 // The inputs the shipped models do not exercise: piecewise branches, table
 // segments, modes, array parameters, time and events, in a model built by
 // hand (independent of the front end), checked against the interpreter for
-// several values of each runtime input.
+// several values of each runtime input; also the events' assignments.
 #include <gtest/gtest.h>
 
 #include "compiler/backend/interp/interpreter.hpp"
@@ -65,6 +65,15 @@ model::Model handwritten() {
   model::Event e;
   e.name = "x_high";
   e.function = add(x, num(-0.9));
+  model::Action set_y;
+  set_y.kind = model::Action::Kind::AssignState;
+  set_y.target = 1;
+  set_y.value = add(mul(x, y), mul(leaf(Expr::Kind::Mode, 0), call(Func::Sqrt, {add(num(1.0), mul(t, t))})));
+  model::Action flip;
+  flip.kind = model::Action::Kind::AssignMode;
+  flip.target = 0;
+  flip.value = call(Func::Neg, {leaf(Expr::Kind::Mode, 0)});
+  e.actions = {set_y, flip};
   m.events = {e};
   return m;
 }
@@ -87,6 +96,14 @@ TEST_P(RuntimeInputs, AgreeWithTheInterpreterForEveryInput) {
       const auto b = test::tape_of<double>(*ref, order, 0.25, in);
       const auto c = test::compare_tapes(a, b, ref->info().n_vars, order);
       EXPECT_EQ(c.bitwise_equal, c.coefficients) << "branch " << branch << " bank " << bank;
+
+      const std::vector<double> x = {0.45, -1.25};
+      const auto n = static_cast<std::size_t>(ref->info().n_action_values);
+      ASSERT_EQ(n, 2u);
+      std::vector<double> va(n), vb(n);
+      jit->action_values(x.data(), in.step(0.25), va.data());
+      ref->action_values(x.data(), in.step(0.25), vb.data());
+      EXPECT_EQ(va, vb);
     }
   }
 }

@@ -90,8 +90,8 @@ class BodyPrinter {
     return "";
   }
 
-  // The body of `jet` (or of the initial-value function at order 0).
-  void print(std::ostringstream& o, const char* indent) const {
+  // The body of `jet`, or of an order-0 program (no state recurrence).
+  void print(std::ostringstream& o, const char* indent, bool state_recurrence = true) const {
     o << indent << "const int s = order + 1;\n";
     for (int v = 0; v < d_.n_vars(); ++v) {
       o << indent << "[[maybe_unused]] T* const " << row_name(v) << " = tape + " << v << " * s;";
@@ -107,7 +107,7 @@ class BodyPrinter {
       }
       o << indent << "  " << st << "  // " << d_.var(v).text << "\n";
     }
-    if (d_.n_states > 0) {
+    if (d_.n_states > 0 && state_recurrence) {
       o << indent << "  if (k == order) break;\n";
       o << indent << "  // Eq. 21: (x)_{k+1} = (f)_k / (k + 1)\n";
       for (int i = 0; i < d_.n_states; ++i)
@@ -134,6 +134,37 @@ std::string double_text(const double& d) {
   return buf;
 }
 std::string string_text(const std::string& s) { return quoted(s); }
+
+const char* direction_name(events::Direction d) {
+  switch (d) {
+    case events::Direction::up: return "up";
+    case events::Direction::down: return "down";
+    case events::Direction::any: break;
+  }
+  return "any";
+}
+
+const char* action_name(ActionInfo::Kind k) {
+  switch (k) {
+    case ActionInfo::Kind::Stop: return "Stop";
+    case ActionInfo::Kind::Record: return "Record";
+    case ActionInfo::Kind::AssignState: return "AssignState";
+    case ActionInfo::Kind::AssignMode: return "AssignMode";
+  }
+  return "Record";
+}
+
+// An order-0 program (initial values, event actions) as straight-line code:
+// a local tape, the body at order 0, then `target[i]` = each output.
+void print_order0_program(std::ostringstream& o, const Decomposition& d, const char* target) {
+  o << "    T tape[" << std::max(1, d.n_vars()) << "] = {};\n"
+    << "    const int order = 0;\n";
+  for (int i = 0; i < d.n_states; ++i) o << "    tape[" << i << "] = x[" << i << "];\n";
+  BodyPrinter(d).print(o, "    ", false);
+  for (std::size_t i = 0; i < d.output_var.size(); ++i)
+    o << "    " << target << "[" << i << "] = tape[" << d.output_var[i] << "];  // " << d.output_names[i] << "\n";
+  o << "    (void)in;\n";
+}
 
 }  // namespace
 
@@ -171,17 +202,18 @@ CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std
     << "  // Initial state from the parameters (order 0 of the initial-value program).\n"
     << "  template <class T>\n"
     << "  static void initial_state(const T* params, T* x) {\n"
-    << "    T tape[" << std::max(1, lowered.initial.n_vars()) << "] = {};\n"
-    << "    const int order = 0;\n"
     << "    StepInputs<T> in;\n"
-    << "    in.params = params;\n    (void)in;\n";
-  if (!m.modes.empty()) {
+    << "    in.params = params;\n";
+  if (!m.modes.empty())
     h << "    const T modes[] = " << list(info.default_modes, double_text) << ";\n    in.modes = modes;\n";
-  }
-  BodyPrinter(lowered.initial).print(h, "    ");
-  for (std::size_t i = 0; i < lowered.initial.output_var.size(); ++i)
-    h << "    x[" << i << "] = tape[" << lowered.initial.output_var[i] << "];  // " << m.states[i].name << "\n";
-  h << "    (void)params;\n  }\n\n"
+  print_order0_program(h, lowered.initial, "x");
+  h << "  }\n\n"
+    << "  // The events' assignments at state x (order 0 of the actions program).\n"
+    << "  template <class T>\n"
+    << "  static void action_values([[maybe_unused]] const T* x, [[maybe_unused]] const StepInputs<T>& in,\n"
+    << "                            [[maybe_unused]] T* out) {\n";
+  if (!lowered.actions.output_var.empty()) print_order0_program(h, lowered.actions, "out");
+  h << "  }\n\n"
     << "  static const KernelInfo& info();\n"
     << "};\n\n"
     << "template <class T>\nstd::unique_ptr<Kernel<T>> make_kernel();\n\n"
@@ -210,7 +242,21 @@ CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std
     << "    i.mode_names = " << list(info.mode_names, string_text) << ";\n"
     << "    i.default_modes = " << list(info.default_modes, double_text) << ";\n"
     << "    i.table_names = " << list(info.table_names, string_text) << ";\n"
-    << "    i.n_piecewise = " << info.n_piecewise << ";\n"
+    << "    i.n_piecewise = " << info.n_piecewise << ";\n";
+  for (const auto& p : info.piecewise)
+    c << "    i.piecewise.push_back({" << p.arg_var << ", " << list(p.breakpoints, double_text) << "});\n";
+  for (const auto& t : info.tables) c << "    i.tables.push_back({" << quoted(t.name) << ", " << t.arg_var << "});\n";
+  for (const auto& e : info.events) {
+    c << "    {\n      EventInfo e;\n      e.name = " << quoted(e.name) << ";\n      e.var = " << e.var << ";\n"
+      << "      e.direction = events::Direction::" << direction_name(e.direction) << ";\n"
+      << "      e.has_finder = " << (e.has_finder ? "true" : "false") << ";\n"
+      << "      e.finder = events::FinderKind::" << events::to_string(e.finder) << ";\n";
+    for (const auto& a : e.actions)
+      c << "      e.actions.push_back({ActionInfo::Kind::" << action_name(a.kind) << ", " << a.target << ", " << a.value
+        << "});\n";
+    c << "      i.events.push_back(std::move(e));\n    }\n";
+  }
+  c << "    i.n_action_values = " << info.n_action_values << ";\n"
     << "    return i;\n  }();\n  return info;\n}\n\n"
     << "template <class T>\nstd::unique_ptr<Kernel<T>> make_kernel() {\n"
     << "  return std::make_unique<StaticKernel<Model, T>>();\n}\n\n"

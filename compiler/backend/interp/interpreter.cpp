@@ -1,5 +1,6 @@
 #include "compiler/backend/interp/interpreter.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include "compiler/backend/kernel_info.hpp"
@@ -91,6 +92,15 @@ void InterpretedKernel<T>::initial_state(const T* params, T* x) const {
   in.modes = modes.data();
   interpret_jet(d, tape.data(), 0, in);
   for (std::size_t i = 0; i < d.output_var.size(); ++i) x[i] = tape[static_cast<std::size_t>(d.output_var[i])];
+}
+
+template <class T>
+void InterpretedKernel<T>::action_values(const T* x, const StepInputs<T>& in, T* out) const {
+  const Decomposition& d = lowered_.actions;
+  std::vector<T> tape(static_cast<std::size_t>(d.n_vars()));
+  std::copy(x, x + d.n_states, tape.begin());
+  interpret_jet(d, tape.data(), 0, in);
+  for (std::size_t i = 0; i < d.output_var.size(); ++i) out[i] = tape[static_cast<std::size_t>(d.output_var[i])];
 }
 
 template <class T>

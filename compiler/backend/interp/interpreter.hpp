@@ -22,6 +22,7 @@ class InterpretedKernel final : public Kernel<T> {
   const KernelInfo& info() const override { return info_; }
   void jet(T* tape, int order, const StepInputs<T>& in) const override;
   void initial_state(const T* params, T* x) const override;
+  void action_values(const T* x, const StepInputs<T>& in, T* out) const override;
 
   const LoweredModel& lowered() const { return lowered_; }
 

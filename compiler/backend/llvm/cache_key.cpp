@@ -56,7 +56,8 @@ CacheKey make_cache_key(const LoweredModel& lowered, const ModuleSpec& spec, con
           " fast " + std::to_string(spec.config.fast_math) + "\n";
   text += "inputs " + std::to_string(spec.counts.n_params) + " " + std::to_string(spec.counts.n_modes) + " " +
           std::to_string(spec.counts.n_tables) + " " + std::to_string(spec.counts.n_piecewise) + "\n";
-  text += "[dynamics]\n" + canonical_text(lowered.dynamics) + "[initial]\n" + canonical_text(lowered.initial);
+  text += "[dynamics]\n" + canonical_text(lowered.dynamics) + "[initial]\n" + canonical_text(lowered.initial) + "[actions]\n" +
+          canonical_text(lowered.actions);
   CacheKey key;
   key.digest = llvm::SHA256::hash(llvm::ArrayRef<std::uint8_t>(
       reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));

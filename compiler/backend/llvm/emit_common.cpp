@@ -13,6 +13,14 @@ namespace {
   throw CompileError("taylorc: LLVM backend: malformed decomposition: " + what);
 }
 
+// "u<v>", built by appending: GCC 12 warns (-Wrestrict, a false positive)
+// about "u" + std::to_string(v).
+std::string row_label(int v) {
+  std::string s = "u";
+  s += std::to_string(v);
+  return s;
+}
+
 void mark_pointer_args(llvm::Function* f, std::initializer_list<unsigned> noalias) {
   f->setDoesNotThrow();
   for (unsigned i : noalias) f->addParamAttr(i, llvm::Attribute::NoAlias);
@@ -46,7 +54,7 @@ llvm::Function* declare_jet(llvm::Module& m, ScalarType s, llvm::StringRef name)
   return f;
 }
 
-llvm::Function* declare_initial_state(llvm::Module& m, ScalarType, llvm::StringRef name) {
+llvm::Function* declare_initial_state(llvm::Module& m, llvm::StringRef name) {
   llvm::LLVMContext& ctx = m.getContext();
   llvm::Type* ptr = llvm::PointerType::getUnqual(ctx);
   auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx), {ptr, ptr, ptr}, false);
@@ -54,6 +62,19 @@ llvm::Function* declare_initial_state(llvm::Module& m, ScalarType, llvm::StringR
   f->getArg(0)->setName("params");
   f->getArg(1)->setName("modes");
   f->getArg(2)->setName("x");
+  mark_pointer_args(f, {2});
+  return f;
+}
+
+llvm::Function* declare_action_values(llvm::Module& m, ScalarType s, llvm::StringRef name) {
+  llvm::LLVMContext& ctx = m.getContext();
+  llvm::Type* ptr = llvm::PointerType::getUnqual(ctx);
+  step_inputs_type(m, s);
+  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx), {ptr, ptr, ptr}, false);
+  auto* f = llvm::Function::Create(type, llvm::Function::ExternalLinkage, name, m);
+  f->getArg(0)->setName("x");
+  f->getArg(1)->setName("in");
+  f->getArg(2)->setName("out");
   mark_pointer_args(f, {2});
   return f;
 }
@@ -131,7 +152,7 @@ void check_inputs(const Decomposition& d, const InputCounts& counts) {
       case Scalar::Kind::TableSegment: limit = counts.n_tables * kTableSegmentStride; break;
     }
     if (s.index < 0 || s.index >= limit)
-      bad_input("u" + std::to_string(v) + ": scalar index " + std::to_string(s.index) + " out of range");
+      bad_input(row_label(v) + ": scalar index " + std::to_string(s.index) + " out of range");
   };
   for (int v = d.n_states; v < d.n_vars(); ++v) {
     const AuxVar& a = d.var(v);
@@ -145,7 +166,7 @@ void check_inputs(const Decomposition& d, const InputCounts& counts) {
       case AuxOp::ScalarDiv: check_scalar(v, a.scalar); break;
       case AuxOp::Select:
         if (a.index < 0 || a.index >= counts.n_piecewise)
-          bad_input("u" + std::to_string(v) + ": piecewise index " + std::to_string(a.index));
+          bad_input(row_label(v) + ": piecewise index " + std::to_string(a.index));
         break;
       default: break;
     }

@@ -34,7 +34,10 @@ struct InputCounts {
 llvm::Function* declare_jet(llvm::Module& m, ScalarType s, llvm::StringRef name);
 
 // void name(const T* params, const T* modes, T* x)
-llvm::Function* declare_initial_state(llvm::Module& m, ScalarType s, llvm::StringRef name);
+llvm::Function* declare_initial_state(llvm::Module& m, llvm::StringRef name);
+
+// void name(const T* x, const StepInputs<T>* in, T* out)
+llvm::Function* declare_action_values(llvm::Module& m, ScalarType s, llvm::StringRef name);
 
 // Loads StepInputs fields and the scalars they point to, once each, at the
 // builder's position when first asked for.

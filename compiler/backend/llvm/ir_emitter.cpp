@@ -55,6 +55,7 @@ std::unique_ptr<llvm::Module> emit_module(llvm::LLVMContext& ctx, const LoweredM
   try {
     verify(lowered.dynamics);
     verify(lowered.initial);
+    verify(lowered.actions);
   } catch (const std::logic_error& e) {
     throw CompileError(std::string("taylorc: LLVM backend: ") + e.what());
   }
@@ -70,6 +71,7 @@ std::unique_ptr<llvm::Module> emit_module(llvm::LLVMContext& ctx, const LoweredM
     emit_compact_jet(*m, d, spec.config, spec.counts, kJetSymbol);
   }
   emit_initial_state(*m, lowered.initial, spec.config, spec.counts, kInitialStateSymbol);
+  emit_action_values(*m, lowered.actions, spec.config, spec.counts, kActionValuesSymbol);
   return m;
 }
 

@@ -10,6 +10,8 @@
 //   void taylorc_initial_state(const T* params, const T* modes, T* x)
 //       The initial state; modes are passed because the interpreter gives
 //       initial expressions the model's default modes.
+//   void taylorc_action_values(const T* x, const StepInputs<T>* in, T* out)
+//       The values assigned by events at state x (Kernel::action_values).
 #pragma once
 
 #include <memory>
@@ -26,6 +28,7 @@ namespace taylorc::llvm_backend {
 inline constexpr const char* kJetSymbol = "taylorc_jet";
 inline constexpr const char* kJetAnyOrderSymbol = "taylorc_jet_any_order";
 inline constexpr const char* kInitialStateSymbol = "taylorc_initial_state";
+inline constexpr const char* kActionValuesSymbol = "taylorc_action_values";
 
 // Options resolved against one model: what is compiled.
 struct ModuleSpec {

@@ -24,7 +24,8 @@ JitKernel<T>::JitKernel(std::shared_ptr<const llvm_backend::CompiledCode> code, 
       default_modes_(info_.default_modes.begin(), info_.default_modes.end()),
       jet_(reinterpret_cast<JetFn>(code_->jet)),
       jet_any_order_(reinterpret_cast<JetFn>(code_->jet_any_order)),
-      initial_(reinterpret_cast<InitialFn>(code_->initial_state)) {}
+      initial_(reinterpret_cast<InitialFn>(code_->initial_state)),
+      actions_(reinterpret_cast<ActionsFn>(code_->action_values)) {}
 
 template <class T>
 void JitKernel<T>::jet(T* tape, int order, const StepInputs<T>& in) const {
@@ -39,6 +40,11 @@ void JitKernel<T>::jet(T* tape, int order, const StepInputs<T>& in) const {
 template <class T>
 void JitKernel<T>::initial_state(const T* params, T* x) const {
   initial_(params, default_modes_.data(), x);
+}
+
+template <class T>
+void JitKernel<T>::action_values(const T* x, const StepInputs<T>& in, T* out) const {
+  actions_(x, &in, out);
 }
 
 template class JitKernel<double>;

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "compiler/backend/llvm/jit_options.hpp"
 #include "runtime/kernel/kernel.hpp"
@@ -21,6 +22,7 @@ struct CompiledCode {
   void* jet = nullptr;
   void* jet_any_order = nullptr;  // Unrolled with compact fallback
   void* initial_state = nullptr;
+  void* action_values = nullptr;
   JitShape shape = JitShape::Compact;
   int order = -1;  // Unrolled: the only order `jet` computes
   std::size_t ir_instructions = 0;
@@ -46,12 +48,14 @@ class JitKernel final : public Kernel<T> {
   // the compact fallback or std::invalid_argument if it was not compiled.
   void jet(T* tape, int order, const StepInputs<T>& in) const override;
   void initial_state(const T* params, T* x) const override;
+  void action_values(const T* x, const StepInputs<T>& in, T* out) const override;
 
   const JitStats& stats() const { return stats_; }
 
  private:
   using JetFn = void (*)(T*, int, const StepInputs<T>*);
   using InitialFn = void (*)(const T*, const T*, T*);
+  using ActionsFn = void (*)(const T*, const StepInputs<T>*, T*);
 
   std::shared_ptr<const llvm_backend::CompiledCode> code_;
   KernelInfo info_;
@@ -60,6 +64,7 @@ class JitKernel final : public Kernel<T> {
   JetFn jet_;
   JetFn jet_any_order_;
   InitialFn initial_;
+  ActionsFn actions_;
 };
 
 extern template class JitKernel<double>;

@@ -30,6 +30,7 @@ CodePtr link_code(const DiskEntry& entry, const ModuleSpec& spec, const std::str
   code.jet = fn(kJetSymbol);
   if (spec.compact_fallback) code.jet_any_order = fn(kJetAnyOrderSymbol);
   code.initial_state = fn(kInitialStateSymbol);
+  code.action_values = fn(kActionValuesSymbol);
   code.shape = spec.shape;
   code.order = spec.order;
   code.ir_instructions = entry.ir_instructions;

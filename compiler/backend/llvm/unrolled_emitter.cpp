@@ -60,6 +60,12 @@ class UnrolledPolicy {
                              " read before it is computed");
     return remember(c, ir_.CreateLoad(real_, address(r, j)));
   }
+  // A coefficient given by the function's inputs (e.g. a state argument).
+  void provide(int r, int j, llvm::Value* v) {
+    const std::size_t c = cell(r, j);
+    computed_[c] = true;
+    remember(c, v);
+  }
   void set(int r, llvm::Value* v) {
     const std::size_t c = cell(r, k_);
     computed_[c] = true;
@@ -238,27 +244,51 @@ llvm::Function* emit_unrolled_jet(llvm::Module& m, const Decomposition& d, const
   return f;
 }
 
+namespace {
+
+// Order 0 of every auxiliary row of d, all in SSA values (no tape), then
+// out[i] = output i. `states`: the states' values (null if d has none).
+void emit_order_zero(llvm::IRBuilder<>& ir, const EmitConfig& cfg, ScalarLoader& loader, const Decomposition& d,
+                     llvm::Value* states, llvm::Value* out) {
+  llvm::Type* real = scalar_llvm_type(ir.getContext(), cfg.scalar);
+  UnrolledPolicy p(ir, cfg.scalar, d.n_vars(), d.n_states, 0);
+  RecurrenceEmitter<UnrolledPolicy> rec(p);
+  p.begin_function(nullptr);
+  for (int i = 0; i < d.n_states; ++i)
+    p.provide(i, 0, ir.CreateLoad(real, ir.CreateConstInBoundsGEP1_64(real, states, static_cast<std::uint64_t>(i))));
+  for (int v = d.n_states; v < d.n_vars(); ++v)
+    if (!computed_by_partner(d.var(v).op)) emit_row(p, rec, loader, d, v);
+  for (std::size_t i = 0; i < d.output_var.size(); ++i)
+    ir.CreateStore(p.coef(d.output_var[i], 0), ir.CreateConstInBoundsGEP1_64(real, out, i));
+}
+
+}  // namespace
+
 llvm::Function* emit_initial_state(llvm::Module& m, const Decomposition& initial, const EmitConfig& cfg,
                                    const InputCounts& counts, llvm::StringRef name) {
   check_inputs(initial, counts);
-  llvm::Function* f = declare_initial_state(m, cfg.scalar, name);
+  llvm::Function* f = declare_initial_state(m, name);
   llvm::IRBuilder<> ir(llvm::BasicBlock::Create(m.getContext(), "entry", f));
   ir.setFastMathFlags(cfg.fast_math_flags());
-  llvm::Type* real = scalar_llvm_type(m.getContext(), cfg.scalar);
-
   // As the interpreter: t = 0, default modes, no tables or branches yet.
   ScalarLoader::Sources src;
-  src.t = llvm::ConstantFP::get(real, 0.0);
+  src.t = llvm::ConstantFP::get(scalar_llvm_type(m.getContext(), cfg.scalar), 0.0);
   src.params = f->getArg(0);
   src.modes = f->getArg(1);
   ScalarLoader loader(ir, cfg.scalar, src, counts);
-  UnrolledPolicy p(ir, cfg.scalar, initial.n_vars(), initial.n_states, 0);
-  RecurrenceEmitter<UnrolledPolicy> rec(p);
-  p.begin_function(nullptr);  // order 0 only: everything stays in SSA values
-  for (int v = initial.n_states; v < initial.n_vars(); ++v)
-    if (!computed_by_partner(initial.var(v).op)) emit_row(p, rec, loader, initial, v);
-  for (std::size_t i = 0; i < initial.output_var.size(); ++i)
-    ir.CreateStore(p.coef(initial.output_var[i], 0), ir.CreateConstInBoundsGEP1_64(real, f->getArg(2), i));
+  emit_order_zero(ir, cfg, loader, initial, nullptr, f->getArg(2));
+  ir.CreateRetVoid();
+  return f;
+}
+
+llvm::Function* emit_action_values(llvm::Module& m, const Decomposition& actions, const EmitConfig& cfg,
+                                   const InputCounts& counts, llvm::StringRef name) {
+  check_inputs(actions, counts);
+  llvm::Function* f = declare_action_values(m, cfg.scalar, name);
+  llvm::IRBuilder<> ir(llvm::BasicBlock::Create(m.getContext(), "entry", f));
+  ir.setFastMathFlags(cfg.fast_math_flags());
+  ScalarLoader loader(ir, cfg.scalar, ScalarLoader::from_step_inputs(ir, cfg.scalar, f->getArg(1)), counts);
+  emit_order_zero(ir, cfg, loader, actions, f->getArg(0), f->getArg(2));
   ir.CreateRetVoid();
   return f;
 }

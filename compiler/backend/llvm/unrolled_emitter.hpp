@@ -27,6 +27,12 @@ llvm::Function* emit_unrolled_jet(llvm::Module& m, const Decomposition& d, const
 llvm::Function* emit_initial_state(llvm::Module& m, const Decomposition& initial, const EmitConfig& cfg,
                                    const InputCounts& counts, llvm::StringRef name);
 
+// Defines `void name(const T* x, const StepInputs<T>* in, T* out)`: the
+// values of the events' assignments at state x (LoweredModel::actions,
+// order 0), out[i] = output i.
+llvm::Function* emit_action_values(llvm::Module& m, const Decomposition& actions, const EmitConfig& cfg,
+                                   const InputCounts& counts, llvm::StringRef name);
+
 // Sum terms of row v's order-k coefficient (state rows: the Eq. 21 division).
 double row_cost(const Decomposition& d, int v, int k);
 
