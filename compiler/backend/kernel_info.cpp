@@ -40,6 +40,7 @@ KernelInfo make_kernel_info(const model::Model& m, const Decomposition& d) {
   info.model_name = m.name;
   info.n_states = d.n_states;
   info.n_vars = d.n_vars();
+  info.n_step_vars = d.n_step_vars;
   info.state_names = d.state_names;
   info.der_var = d.der_var;
   info.output_names = d.output_names;

@@ -167,22 +167,32 @@ Decomposition decompose_dynamics(const model::Model& m) {
   for (int i = 0; i < d.n_states; ++i) dag.state(i);
   lower::Lowering lowering(m, dag);
   Emitter emitter(m, dag, d);
-  auto root = [&](const model::ExprPtr& e) { return emitter.row(lowering.as_node(lowering.lower(e))); };
+  auto node = [&](const model::ExprPtr& e) { return lowering.as_node(lowering.lower(e)); };
 
-  for (const auto& s : m.states) d.der_var.push_back(root(s.der));
-  for (const auto& o : m.outputs) {
-    d.output_var.push_back(root(o.expr));
-    d.output_names.push_back(o.name);
+  // Lower everything first (so every table's argument is known), then emit
+  // what a step needs -- derivatives, events, switching functions -- before
+  // the outputs: rows [0, n_step_vars) suffice for integrating.
+  std::vector<int> der, outputs, events, piecewise;
+  for (const auto& s : m.states) der.push_back(node(s.der));
+  for (const auto& o : m.outputs) outputs.push_back(node(o.expr));
+  for (const auto& e : m.events) events.push_back(node(e.function));
+  for (const auto& pw : m.piecewise) piecewise.push_back(node(pw.argument));
+
+  for (int n : der) d.der_var.push_back(emitter.row(n));
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    d.event_var.push_back(emitter.row(events[i]));
+    d.event_names.push_back(m.events[i].name);
   }
-  for (const auto& e : m.events) {
-    d.event_var.push_back(root(e.function));
-    d.event_names.push_back(e.name);
-  }
-  for (const auto& pw : m.piecewise) d.piecewise_arg_var.push_back(root(pw.argument));
+  for (int n : piecewise) d.piecewise_arg_var.push_back(emitter.row(n));
   d.table_arg_var.assign(m.tables.size(), -1);
   const auto& args = lowering.table_arguments();
   for (std::size_t i = 0; i < args.size(); ++i)
     if (args[i] >= 0) d.table_arg_var[i] = emitter.row(args[i]);
+  d.n_step_vars = d.n_vars();
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    d.output_var.push_back(emitter.row(outputs[i]));
+    d.output_names.push_back(m.outputs[i].name);
+  }
   return d;
 }
 
@@ -203,6 +213,7 @@ Decomposition decompose_actions(const model::Model& m) {
       }
   // Derivatives are not part of this program; verify() wants one row per state.
   for (int i = 0; i < d.n_states; ++i) d.der_var.push_back(i);
+  d.n_step_vars = d.n_vars();
   return d;
 }
 
@@ -216,6 +227,7 @@ Decomposition decompose_initial(const model::Model& m) {
     d.output_var.push_back(emitter.row(lowering.as_node(lowering.lower(s.initial))));
     d.output_names.push_back(s.name);
   }
+  d.n_step_vars = d.n_vars();
   return d;
 }
 

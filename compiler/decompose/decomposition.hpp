@@ -98,6 +98,10 @@ struct Decomposition {
   std::vector<int> piecewise_arg_var;
   std::vector<int> table_arg_var;
 
+  // Rows [0, n_step_vars) hold everything a step needs (derivatives, event
+  // and switching functions); the rows after them only serve the outputs.
+  int n_step_vars = 0;
+
   int n_vars() const { return n_states + static_cast<int>(aux.size()); }
   const AuxVar& var(int v) const { return aux[v - n_states]; }
 };

@@ -62,6 +62,15 @@ void verify(const Decomposition& d) {
   check_rows(d.output_var, "output");
   check_rows(d.event_var, "event");
   check_rows(d.piecewise_arg_var, "piecewise argument");
+  if (d.n_step_vars < d.n_states || d.n_step_vars > d.n_vars()) fail(d.n_step_vars, "n_step_vars out of range");
+  auto in_step_prefix = [&](const std::vector<int>& rows, const char* what) {
+    for (int r : rows)
+      if (r >= d.n_step_vars) fail(r, std::string(what) + " row is not among the step rows");
+  };
+  in_step_prefix(d.der_var, "derivative");
+  in_step_prefix(d.event_var, "event");
+  in_step_prefix(d.piecewise_arg_var, "piecewise argument");
+  in_step_prefix(d.table_arg_var, "table argument");
   for (int r : d.table_arg_var)
     if (r < -1 || r >= d.n_vars()) fail(r, "table argument row out of range");
 }

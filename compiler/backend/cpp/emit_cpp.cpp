@@ -99,14 +99,7 @@ class BodyPrinter {
       o << "\n";
     }
     o << indent << "for (int k = 0; k <= order; ++k) {\n";
-    for (int v = d_.n_states; v < d_.n_vars(); ++v) {
-      const std::string st = statement(v);
-      if (st.empty()) {
-        o << indent << "  // " << row_name(v) << " = " << d_.var(v).text << " (with its pair)\n";
-        continue;
-      }
-      o << indent << "  " << st << "  // " << d_.var(v).text << "\n";
-    }
+    print_rows(o, indent, d_.n_states, d_.n_step_vars);
     if (d_.n_states > 0 && state_recurrence) {
       o << indent << "  if (k == order) break;\n";
       o << indent << "  // Eq. 21: (x)_{k+1} = (f)_k / (k + 1)\n";
@@ -115,6 +108,25 @@ class BodyPrinter {
           << "[k] / T(k + 1);\n";
     }
     o << indent << "}\n";
+    if (d_.n_step_vars < d_.n_vars()) {
+      o << indent << "// Rows only the outputs need: nothing depends on them, all orders at once.\n"
+        << indent << "if (in.skip_outputs) return;\n"
+        << indent << "for (int k = 0; k <= order; ++k) {\n";
+      print_rows(o, indent, d_.n_step_vars, d_.n_vars());
+      o << indent << "}\n";
+    }
+  }
+
+ private:
+  void print_rows(std::ostringstream& o, const char* indent, int first, int last) const {
+    for (int v = first; v < last; ++v) {
+      const std::string st = statement(v);
+      if (st.empty()) {
+        o << indent << "  // " << row_name(v) << " = " << d_.var(v).text << " (with its pair)\n";
+        continue;
+      }
+      o << indent << "  " << st << "  // " << d_.var(v).text << "\n";
+    }
   }
 
  private:
@@ -229,7 +241,7 @@ CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std
     << "  static const KernelInfo info = [] {\n"
     << "    KernelInfo i;\n"
     << "    i.model_name = " << quoted(info.model_name) << ";\n"
-    << "    i.n_states = n_states;\n    i.n_vars = n_vars;\n"
+    << "    i.n_states = n_states;\n    i.n_vars = n_vars;\n    i.n_step_vars = " << info.n_step_vars << ";\n"
     << "    i.state_names = " << list(info.state_names, string_text) << ";\n"
     << "    i.der_var = " << list(info.der_var, int_text) << ";\n"
     << "    i.output_names = " << list(info.output_names, string_text) << ";\n"

@@ -65,12 +65,16 @@ template <class T>
 void interpret_jet(const Decomposition& d, T* tape, int order, const StepInputs<T>& in) {
   const int stride = order + 1;
   for (int k = 0; k <= order; ++k) {
-    for (int v = d.n_states; v < d.n_vars(); ++v) coefficient(d, v, tape, stride, k, in);
+    for (int v = d.n_states; v < d.n_step_vars; ++v) coefficient(d, v, tape, stride, k, in);
     if (k == order) break;
     // Eq. 21: (x)_{k+1} = (f)_k / (k + 1).
     for (int i = 0; i < d.n_states; ++i)
       tape[i * stride + k + 1] = tape[d.der_var[static_cast<std::size_t>(i)] * stride + k] / T(k + 1);
   }
+  // The rows only outputs need depend on nothing after them: all orders at once.
+  if (in.skip_outputs) return;
+  for (int k = 0; k <= order; ++k)
+    for (int v = d.n_step_vars; v < d.n_vars(); ++v) coefficient(d, v, tape, stride, k, in);
 }
 
 template <class T>

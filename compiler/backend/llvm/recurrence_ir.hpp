@@ -10,7 +10,7 @@
 //   P::Row, P::Index        how a row and an order are named: row numbers and
 //                           constant ints (unrolled), or row pointers and i64
 //                           values (compact)
-//   ir(), scalar()          the IRBuilder and the scalar type
+//   ir(), scalar(), real()  the IRBuilder, the scalar type and its LLVM type
 //   order_zero()            whether k == 0 is known (unrolled: k == 0;
 //                           compact: which variant of the routine is emitted)
 //   k(), index(int), add(Index, int), sub(Index, Index), half(Index)

@@ -234,18 +234,6 @@ class SegmentedJet {
   double used_ = 0.0;
 };
 
-}  // namespace
-
-llvm::Function* emit_unrolled_jet(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg,
-                                  const InputCounts& counts, int order_k, llvm::StringRef name) {
-  check_inputs(d, counts);
-  llvm::Function* f = declare_jet(m, cfg.scalar, name);
-  SegmentedJet(m, d, cfg, counts, order_k, f).emit();
-  return f;
-}
-
-namespace {
-
 // Order 0 of every auxiliary row of d, all in SSA values (no tape), then
 // out[i] = output i. `states`: the states' values (null if d has none).
 void emit_order_zero(llvm::IRBuilder<>& ir, const EmitConfig& cfg, ScalarLoader& loader, const Decomposition& d,
@@ -263,6 +251,14 @@ void emit_order_zero(llvm::IRBuilder<>& ir, const EmitConfig& cfg, ScalarLoader&
 }
 
 }  // namespace
+
+llvm::Function* emit_unrolled_jet(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg,
+                                  const InputCounts& counts, int order_k, llvm::StringRef name) {
+  check_inputs(d, counts);
+  llvm::Function* f = declare_jet(m, cfg.scalar, name);
+  SegmentedJet(m, d, cfg, counts, order_k, f).emit();
+  return f;
+}
 
 llvm::Function* emit_initial_state(llvm::Module& m, const Decomposition& initial, const EmitConfig& cfg,
                                    const InputCounts& counts, llvm::StringRef name) {

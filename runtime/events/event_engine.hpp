@@ -1,0 +1,232 @@
+// The event engine: G-stop over one Taylor step (taylor-method.md §3,
+// design.md §3). TaylorIntegrator drives it; it can be driven by hand too
+// (tests/gstop/test_engine.cpp).
+//
+// Switching functions. Every function is a row of the kernel's tape, so
+// over a step it is a known polynomial g(s) = sum_k g_k s^k in the offset s
+// from the step start:
+//   - a model event: its row (KernelInfo::events[i].var);
+//   - a piecewise definition in branch j (b_{j-1} <= x < b_j): x - b_{j-1}
+//     and x - b_j, x its argument row (the constant subtracted from g_0);
+//   - a table in segment i: x - x_i and x - x_{i+1} (segment -1 below the
+//     first knot, n above the last: one function each).
+// Only the breakpoints next to the active branch are live: the argument is
+// continuous, so it reaches one of them before any other. A G-stop only
+// counts when the argument leaves the branch (crosses the upper point going
+// up, the lower going down, in the direction of integration), which is what
+// keeps the breakpoint just crossed from triggering again.
+//
+// A step: find() gives the earliest root s* over all live functions (each
+// with its finder: `using`, else EventOptions::default_finder); the
+// integrator advances to s* and calls fire(), which, for everything whose
+// root lies within rounding of s* (4 eps (|t| + |s*|)), in this order:
+//   1. G-stops: piecewise definitions in index order, then tables; the
+//      branch/segment switches (StepInputs::branches/table_segments);
+//   2. model events in declaration order: all assignment values are
+//      computed first, by one Kernel::action_values call at the event state
+//      (after the switches of 1., before any assignment); then each event's
+//      actions are applied in their listed order (STATE = v, MODE = v;
+//      `stop` marks the call terminal, the first stopping event is the
+//      outcome; `record` only logs). Every firing event is logged, once.
+// After an assignment or a switch, the branches and segments are checked at
+// the next step: an argument that jumped (beyond rounding) or left its
+// branch is looked up anew.
+//
+// Cooldown: an event that fired ignores its own roots for a short time, the
+// time in which its function changes by its rounding error, times
+// EventOptions::cooldown_factor (10):
+//     tau = (factor * e / |c_m|)^(1/m),
+// c_m the first non-zero Taylor coefficient (m >= 1) about the event. It is
+// taken as the larger of two estimates: from the event step's polynomial,
+// e = 4 eps sum_k |g_k| |s*|^k; and from the next step's jet, e = |g_0|
+// there, the actual amount by which the recomputed function misses zero
+// (a cancellation the first estimate cannot see). So the event's own root
+// is not found again, whether the action removes it or not (`h down -> v =
+// v`); a real root within the window is within rounding of the event.
+//
+// Also decided:
+//   - A crossing exactly at the start of an integration (g(t0) = 0 with a
+//     sign change in the event's direction) fires, with a zero-length step.
+//   - A touching (double) root is not a crossing; g identically zero never
+//     fires (poly_roots.hpp).
+//   - A root exactly at the step end fires in that step.
+//   - Initial branches/segments: from the arguments' values, at most
+//     n_switches + 1 passes (arguments may depend on other piecewise
+//     definitions); an argument exactly on a point goes by its direction of
+//     motion (the first non-zero coefficient of its row and the direction of
+//     integration), else branch j for b_{j-1} <= x (Table::segment).
+//   - gstop = false: branches and segments chosen that way at the start of
+//     every step and held over it.
+//   - Zeno guard: EventOptions::zeno_steps consecutive event steps each
+//     shorter than zeno_step end the call (IntegratorStatus::Zeno).
+//
+// No allocation per step (the log grows per event); no virtual call but
+// Kernel::action_values, once per event time that assigns.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "runtime/events/event_options.hpp"
+#include "runtime/events/root_types.hpp"
+#include "runtime/kernel/kernel.hpp"
+#include "runtime/tables/table.hpp"
+
+namespace taylorc {
+
+template <class T>
+class EventEngine {
+ public:
+  struct Hit {
+    bool found = false;
+    T s = T(0);  // signed offset of the cut from the step start
+  };
+  // Where fire() applies the actions: the integrator's state at the event.
+  struct Target {
+    const Kernel<T>* kernel = nullptr;
+    T t = T(0);  // time of the event
+    T* x = nullptr;
+    T* x_lo = nullptr;  // low parts of a compensated state (zeroed on assignment); may be null
+    T* modes = nullptr;
+    const T* params = nullptr;
+  };
+  struct Fired {
+    int n = 0;            // G-stops and events fired
+    int stop_event = -1;  // first event with `stop`, -1 if none
+    bool assigned = false;
+  };
+
+  // Sizes everything for a kernel (throws std::invalid_argument if its
+  // KernelInfo is inconsistent); afterwards nothing allocates but the log.
+  void prepare(const KernelInfo& info, int order, const EventOptions<T>& options);
+
+  // Any live function to search in a step.
+  bool has_functions() const { return !events_.empty() || (gstop_ && !switches_.empty()); }
+  const EventOptions<T>& options() const { return options_; }
+
+  // Tables (shared, immutable). Setting one makes the next step choose the
+  // segments anew.
+  void set_table(int i, std::shared_ptr<const tables::Table> table);
+  const tables::Table* table(int i) const;
+  int n_tables() const { return n_tables_; }
+  // The first table without data, -1 if none.
+  int missing_table() const;
+
+  // The discrete state the kernel reads (null pointers when there is none).
+  const std::int32_t* branches() const { return branches_.empty() ? nullptr : branches_.data(); }
+  const T* table_segments() const { return segment_data_.empty() ? nullptr : segment_data_.data(); }
+  int branch(int piecewise) const { return branches_.at(static_cast<std::size_t>(piecewise)); }
+  int segment(int table) const;  // -1 .. n
+  void fill(StepInputs<T>& in) const {
+    in.branches = branches();
+    in.table_segments = table_segments();
+  }
+
+  // Choose every branch and segment anew at the next select() (a new
+  // initial state, time, parameters, modes or direction).
+  void request_fresh() { fresh_ = true; }
+  // request_fresh(), and forget cooldowns and the Zeno count.
+  void reset();
+
+  // After a jet at the current state with the current branches: choose the
+  // branches/segments that need it. True if one changed: recompute the jet
+  // and call again (at most n_switches() + 1 times, then end_selection()).
+  bool selecting() const { return fresh_ || check_jumps_ || (!gstop_ && !switches_.empty()); }
+  bool select(const T* tape, int order, int direction);
+  void end_selection() {
+    fresh_ = false;
+    check_jumps_ = false;
+  }
+  int n_switches() const { return static_cast<int>(switches_.size()); }
+
+  // The earliest root over the step [0, h] (signed) starting at time t0.
+  Hit find(const T* tape, int order, T h, T t0);
+  // The integrator advanced by |h| (cooldowns run down).
+  void elapse(T h_abs);
+  // Applies what find() found, at the cut; `tape` is still the step's jet.
+  Fired fire(const T* tape, int order, const Target& target);
+  // Zeno guard, fed once per step (cut: the step ended on an event). True
+  // when tripped.
+  bool note_step(bool cut, T h_abs, T t);
+
+  const std::vector<EventRecord<T>>& log() const { return log_; }
+  void clear_log() { log_.clear(); }
+  // Since prepare(): G-stops of a kind (piecewise or table), and all fired.
+  std::int64_t gstop_count(EventKind kind) const;
+  std::int64_t fired_count() const { return fired_total_; }
+
+ private:
+  // A piecewise definition or a table: points p_0 < ... < p_{m-1}
+  // (breakpoints, or knots); region r in [0, m] lies between p_{r-1} and p_r
+  // (branch r; table segment r - 1).
+  struct Switch {
+    EventKind kind = EventKind::piecewise;
+    int index = 0;
+    int arg_var = 0;
+    std::vector<T> points;
+    int region = 0;
+    T ref = T(0);  // argument at the last event, and its rounding level
+    T ref_tol = T(0);
+  };
+  struct Event {
+    int var = 0;
+    events::Direction direction = events::Direction::any;
+    events::FinderKind finder = events::FinderKind::polynomial;
+    bool assigns = false;
+    T cool_left = T(0);  // cooldown still to run, in |s|
+    T cool_old = T(0);   // the event step's estimate, until the next jet's
+    bool just_fired = false;
+  };
+  struct Candidate {
+    T s;
+    int source;  // switch index, or n_switches + event index
+    int side;    // switches: -1 lower point, +1 upper
+    int crossing;
+  };
+
+  int choose_region(const Switch& sw, T x, int motion) const;
+  void set_region(Switch& sw, int region);
+  void try_point(const Switch& sw, int sw_index, const T* row, int order, T tail, int side, T h);
+  events::RootResult<T> search(events::FinderKind kind, std::span<const T> g, T h,
+                               events::Direction direction, T window);
+  T cooldown_at(const T* row, int order, T s) const;
+  T window_from_start(const T* row, int order) const;
+  void add_candidate(T s, int source, int side, events::Direction crossing);
+
+  EventOptions<T> options_;
+  events::RootOptions<T> root_options_;
+  bool gstop_ = true;
+  int n_vars_ = 0;
+  int n_tables_ = 0;
+  const KernelInfo* info_ = nullptr;
+  std::vector<Switch> switches_;
+  std::vector<Event> events_;
+  std::vector<std::int32_t> branches_;
+  std::vector<T> segment_data_;  // kTableSegmentStride per table
+  std::vector<std::shared_ptr<const tables::Table>> tables_;
+  std::vector<T> values_;  // Kernel::action_values' output
+
+  std::vector<T> g_;        // a function's coefficients, order + 1
+  std::vector<T> shifted_;  // the same re-centred
+  std::vector<Candidate> candidates_;
+  int n_candidates_ = 0;
+  T cut_ = T(0);
+
+  bool fresh_ = true;
+  bool check_jumps_ = false;
+  int tiny_run_ = 0;
+  std::vector<EventRecord<T>> log_;
+  std::array<std::int64_t, 3> counts_{};
+  std::int64_t fired_total_ = 0;
+};
+
+extern template class EventEngine<double>;
+extern template class EventEngine<long double>;
+#ifdef TAYLORC_HAS_FLOAT128
+extern template class EventEngine<__float128>;
+#endif
+
+}  // namespace taylorc

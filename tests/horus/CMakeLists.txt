@@ -1,0 +1,15 @@
+# The HORUS models (models/horus.ode, models/horus_wind.ode and the shared
+# parts in models/horus/) evaluated through the interpreter against
+# independent evaluations of horus-model.md.
+add_executable(horus_tests
+  test_atmosphere.cpp
+  test_aerodynamics.cpp
+  test_earth_guidance.cpp
+  test_controls.cpp
+  test_wind.cpp
+  test_structure.cpp
+)
+target_link_libraries(horus_tests PRIVATE compiler runtime GTest::gtest_main)
+target_compile_definitions(horus_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+taylorc_warnings(horus_tests)
+gtest_discover_tests(horus_tests DISCOVERY_TIMEOUT 60)
