@@ -7,5 +7,5 @@ add_executable(taylorc
   taylorc/cmd_jet.cpp
   taylorc/cmd_run.cpp
 )
-target_link_libraries(taylorc PRIVATE compiler runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(taylorc PRIVATE compiler compiler_llvm runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
 taylorc_warnings(taylorc)

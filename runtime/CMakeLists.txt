@@ -3,6 +3,7 @@ add_library(runtime
   kernel/kernel.cpp
   integrator/taylor_integrator.cpp
   events/root_finders.cpp
+  events/event_engine.cpp
   tables/table.cpp
   tables/table_builders.cpp
   tables/table_csv.cpp

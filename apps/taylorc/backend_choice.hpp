@@ -1,4 +1,5 @@
-// Which executor runs a model from the command line.
+// Which executor runs a model from the command line: the LLVM JIT (default)
+// or the reference interpreter.
 #pragma once
 
 #include <memory>
@@ -11,12 +12,15 @@
 namespace taylorc::cli {
 
 struct BackendChoice {
-  std::string name = "interp";
+  std::string name = "jit";
+  std::string shape = "auto";  // jit: auto | unrolled | compact
+  bool verbose = false;        // print compile time and cache use
 };
 
-void add_backend_option(CLI::App& cmd, BackendChoice& choice);
+void add_backend_options(CLI::App& cmd, BackendChoice& choice);
 
-// Loads and checks the model, decomposes it and builds the chosen kernel.
-std::unique_ptr<Kernel<double>> load_kernel(const std::string& file, const BackendChoice& choice);
+// Loads and checks the model, decomposes it and builds the chosen kernel for
+// calls at Taylor order `order` (the JIT specialises on it when unrolled).
+std::shared_ptr<const Kernel<double>> load_kernel(const std::string& file, const BackendChoice& choice, int order);
 
 }  // namespace taylorc::cli

@@ -6,6 +6,7 @@
 
 #include "apps/taylorc/commands.hpp"
 #include "compiler/backend/cpp/emit_cpp.hpp"
+#include "compiler/backend/llvm/jit_api.hpp"
 #include "compiler/check/load.hpp"
 
 namespace taylorc::cli {
@@ -58,6 +59,27 @@ void add_emit_cpp_command(CLI::App& app) {
     }
     std::cout << "wrote " << (std::filesystem::path(*dir) / name).string() << ".{hpp,cpp} (namespace taylorc::generated::"
               << src.name << ")\n";
+  });
+}
+
+void add_emit_llvm_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("emit-llvm", "print the model's kernel as LLVM IR (optimised for this CPU)");
+  struct Options {
+    std::string file;
+    int order = 0;
+    std::string shape = "auto";
+    bool unoptimised = false;
+  };
+  auto o = std::make_shared<Options>();
+  cmd->add_option("FILE", o->file, "model file (.ode)")->required();
+  cmd->add_option("--order", o->order, "Taylor order to specialise on (unrolled shape)")->check(CLI::Range(0, 200));
+  cmd->add_option("--shape", o->shape, "code shape")->check(CLI::IsMember({"auto", "unrolled", "compact"}))->capture_default_str();
+  cmd->add_flag("--unoptimised", o->unoptimised, "print the IR before the O3 pipeline");
+  cmd->callback([o] {
+    JitOptions opts;
+    opts.order = o->order;
+    opts.shape = o->shape == "unrolled" ? JitShape::Unrolled : o->shape == "compact" ? JitShape::Compact : JitShape::Auto;
+    std::cout << emit_llvm_ir(load_model_file(o->file), opts, !o->unoptimised);
   });
 }
 

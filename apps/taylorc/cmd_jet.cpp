@@ -22,7 +22,7 @@ struct JetOptions {
 };
 
 void run_jet(const JetOptions& o) {
-  const auto kernel = load_kernel(o.file, o.backend);
+  const auto kernel = load_kernel(o.file, o.backend, o.order);
   const KernelInfo& info = kernel->info();
   const RunInputs inputs = resolve_inputs(*kernel, parse_overrides(o.sets, info));
 
@@ -71,7 +71,7 @@ void add_jet_command(CLI::App& app) {
   cmd->add_option("--time", o->time, "time t of the expansion point")->capture_default_str();
   cmd->add_option("--set", o->sets, "NAME=VALUE: a parameter (NAME[i]=V, or ARRAY=v0,v1,..) or initial state");
   cmd->add_flag("--json", o->json, "print JSON");
-  add_backend_option(*cmd, o->backend);
+  add_backend_options(*cmd, o->backend);
   cmd->callback([o] { run_jet(*o); });
 }
 

@@ -63,12 +63,13 @@ void write_csv(const std::string& path, const KernelInfo& info, const std::vecto
 }
 
 int run(const RunOptions& o) {
-  const auto kernel = load_kernel(o.file, o.backend);
+  const int order = o.order > 0 ? o.order : automatic_order(o.tol);
+  const auto kernel = load_kernel(o.file, o.backend, order);
   const KernelInfo& info = kernel->info();
   const RunInputs inputs = resolve_inputs(*kernel, parse_overrides(o.sets, info));
 
   TaylorOptions<double> opts;
-  opts.order = o.order;
+  opts.order = o.order;  // 0: the integrator's automatic order, the same as above
   opts.tol_abs = o.tol;
   opts.tol_rel = o.tol;
   opts.max_steps = o.max_steps;
@@ -142,7 +143,7 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--grid", o->grid, "output spacing DT for --csv")->check(CLI::PositiveNumber);
   cmd->add_option("--csv", o->csv, "write t, states and outputs on the --grid to this file");
   cmd->add_flag("--json", o->json, "print the final report as JSON");
-  add_backend_option(*cmd, o->backend);
+  add_backend_options(*cmd, o->backend);
   cmd->callback([o] {
     if (!o->csv.empty() && o->grid <= 0.0) throw std::invalid_argument("--csv needs --grid DT");
     const int rc = run(*o);

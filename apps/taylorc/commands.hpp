@@ -15,6 +15,7 @@ struct ExitStatus {
 void add_check_command(CLI::App& app);
 void add_decompose_command(CLI::App& app);
 void add_emit_cpp_command(CLI::App& app);
+void add_emit_llvm_command(CLI::App& app);
 void add_jet_command(CLI::App& app);
 void add_run_command(CLI::App& app);
 

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   taylorc::cli::add_check_command(app);
   taylorc::cli::add_decompose_command(app);
   taylorc::cli::add_emit_cpp_command(app);
+  taylorc::cli::add_emit_llvm_command(app);
   taylorc::cli::add_jet_command(app);
   taylorc::cli::add_run_command(app);
   try {

@@ -192,7 +192,7 @@ class EventEngine {
   void try_point(const Switch& sw, int sw_index, const T* row, int order, T tail, int side, T h);
   events::RootResult<T> search(events::FinderKind kind, std::span<const T> g, T h,
                                events::Direction direction, T window);
-  T cooldown_at(const T* row, int order, T s) const;
+  T cooldown_at(const T* row, int order, T s);
   T window_from_start(const T* row, int order) const;
   void add_candidate(T s, int source, int side, events::Direction crossing);
 

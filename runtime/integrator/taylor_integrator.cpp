@@ -13,6 +13,9 @@ const char* to_string(IntegratorStatus status) {
     case IntegratorStatus::NonFinite: return "non-finite";
     case IntegratorStatus::StepTooSmall: return "step-too-small";
     case IntegratorStatus::InvalidInput: return "invalid-input";
+    case IntegratorStatus::Stopped: return "stopped";
+    case IntegratorStatus::TooManyEvents: return "too-many-events";
+    case IntegratorStatus::Zeno: return "zeno";
   }
   return "unknown";
 }
@@ -96,12 +99,14 @@ TaylorIntegrator<T>::TaylorIntegrator(const Kernel<T>& kernel, TaylorOptions<T> 
   next_lo_ = Vector<T>::Zero(n_states_);
   kernel.initial_state(params_.size() ? params_.data() : nullptr, state_.data());
   if (options_.dense_output) history_.reset(n_states_, order_);
+  engine_.prepare(info, order_, options_.events);
 }
 
 template <class T>
 void TaylorIntegrator<T>::set_time(T t) {
   time_ = ExtendedTime<T>(t);
   invalidate_steps();
+  engine_.reset();
 }
 
 template <class T>
@@ -110,28 +115,87 @@ void TaylorIntegrator<T>::set_state(const Vector<T>& x) {
   state_ = x;
   state_lo_.setZero();
   invalidate_steps();
+  engine_.reset();
 }
 
 template <class T>
 void TaylorIntegrator<T>::set_params(const Vector<T>& p) {
   assign_same_size(params_, p.data(), p.size(), "params size differs from the kernel's n_params");
+  engine_.request_fresh();
 }
 
 template <class T>
 void TaylorIntegrator<T>::set_params(const std::vector<T>& p) {
   assign_same_size(params_, p.data(), static_cast<Eigen::Index>(p.size()),
                    "params size differs from the kernel's n_params");
+  engine_.request_fresh();
 }
 
 template <class T>
 void TaylorIntegrator<T>::set_modes(const Vector<T>& m) {
   assign_same_size(modes_, m.data(), m.size(), "modes size differs from the kernel's modes");
+  engine_.request_fresh();
 }
 
 template <class T>
 void TaylorIntegrator<T>::set_modes(const std::vector<T>& m) {
   assign_same_size(modes_, m.data(), static_cast<Eigen::Index>(m.size()),
                    "modes size differs from the kernel's modes");
+  engine_.request_fresh();
+}
+
+template <class T>
+void TaylorIntegrator<T>::set_table(int i, std::shared_ptr<const tables::Table> table) {
+  engine_.set_table(i, std::move(table));
+}
+
+template <class T>
+void TaylorIntegrator<T>::set_table(int i, tables::Table table) {
+  engine_.set_table(i, std::make_shared<const tables::Table>(std::move(table)));
+}
+
+template <class T>
+void TaylorIntegrator<T>::set_table(const std::string& name, tables::Table table) {
+  const auto& tabs = info().tables;
+  for (std::size_t i = 0; i < tabs.size(); ++i)
+    if (tabs[i].name == name) return set_table(static_cast<int>(i), std::move(table));
+  throw std::out_of_range("TaylorIntegrator: the model has no table '" + name + "'");
+}
+
+template <class T>
+void TaylorIntegrator<T>::require_tables() const {
+  const int i = engine_.missing_table();
+  if (i >= 0)
+    throw std::logic_error("TaylorIntegrator: table '" + info().tables[static_cast<std::size_t>(i)].name +
+                           "' has no data (set_table)");
+}
+
+template <class T>
+std::string TaylorIntegrator<T>::event_name(const EventRecord<T>& r) const {
+  switch (r.kind) {
+    case EventKind::user: return info().events.at(static_cast<std::size_t>(r.index)).name;
+    case EventKind::table: return info().tables.at(static_cast<std::size_t>(r.index)).name;
+    case EventKind::piecewise: return "piecewise " + std::to_string(r.index);
+  }
+  return "?";
+}
+
+template <class T>
+std::string TaylorIntegrator<T>::outcome(IntegratorStatus status, int stop_event) const {
+  if (status == IntegratorStatus::Success) return "t_end";
+  if (status == IntegratorStatus::Stopped && stop_event >= 0)
+    return info().events.at(static_cast<std::size_t>(stop_event)).name;
+  return to_string(status);
+}
+
+template <class T>
+StepInputs<T> TaylorIntegrator<T>::step_inputs() const {
+  StepInputs<T> in;
+  in.t = time_.value();
+  in.params = params_.size() ? params_.data() : nullptr;
+  in.modes = modes_.size() ? modes_.data() : nullptr;
+  engine_.fill(in);
+  return in;
 }
 
 template <class T>
@@ -148,13 +212,18 @@ void TaylorIntegrator<T>::compute_jet() {
   const int stride = order_ + 1;
   for (int i = 0; i < n_states_; ++i) tape_[i * stride] = state_[i];
   // Built per step (not cached) so that copies of the integrator stay valid.
-  StepInputs<T> in;
-  in.t = time_.value();
-  in.params = params_.size() ? params_.data() : nullptr;
-  in.modes = modes_.size() ? modes_.data() : nullptr;
-  in.table_segments = table_segments_.empty() ? nullptr : table_segments_.data();
-  in.branches = branches_.empty() ? nullptr : branches_.data();
+  StepInputs<T> in = step_inputs();
+  in.skip_outputs = 1;  // a step needs rows [0, n_step_vars) only
   kernel_->jet(tape_.data(), order_, in);
+}
+
+template <class T>
+void TaylorIntegrator<T>::compute_selected_jet(int direction) {
+  compute_jet();
+  if (!engine_.selecting()) return;
+  for (int pass = 0; pass <= engine_.n_switches() && engine_.select(tape_.data(), order_, direction); ++pass)
+    compute_jet();
+  engine_.end_selection();
 }
 
 template <class T>
@@ -212,8 +281,9 @@ StepResult<T> TaylorIntegrator<T>::do_step(int direction, T bound, bool& lands) 
   if (direction != last_direction_) {
     history_.clear();  // the history holds one direction
     last_direction_ = direction;
+    engine_.request_fresh();  // ties on a breakpoint go the new way
   }
-  compute_jet();
+  compute_selected_jet(direction);
   const Proposal p = choose_step(direction, bound);
   if (p.status != IntegratorStatus::Success) return {p.status, T(0), time()};
   T h_abs = p.h_abs;
@@ -221,16 +291,50 @@ StepResult<T> TaylorIntegrator<T>::do_step(int direction, T bound, bool& lands) 
     h_abs = bound;
     lands = true;
   }
-  const T h = direction > 0 ? h_abs : -h_abs;
-  const IntegratorStatus status = advance(h);
-  if (status != IntegratorStatus::Success) return {status, T(0), time()};
-  last_h_ = p.h_abs;  // the controller's step, not the clipped one, feeds growth
-  return {IntegratorStatus::Success, h, time()};
+  T h = direction > 0 ? h_abs : -h_abs;
+  // G-stop: cut the step at the earliest root (possibly 0: an event right
+  // at the start, handled without a step).
+  typename EventEngine<T>::Hit hit;
+  if (engine_.has_functions()) hit = engine_.find(tape_.data(), order_, h, time_.hi());
+  if (hit.found) {
+    if (hit.s != h) lands = false;
+    h = hit.s;
+  }
+  if (h != T(0)) {
+    const IntegratorStatus status = advance(h);
+    if (status != IntegratorStatus::Success) {
+      lands = false;
+      return {status, T(0), time()};
+    }
+  }
+  engine_.elapse(abs_value(h));
+  // The controller's step, not the clipped one, feeds growth; after a cut,
+  // at most the caller's bound (else repeated cuts would grow it unbounded).
+  last_h_ = hit.found && p.h_abs > bound ? bound : p.h_abs;
+  StepResult<T> out{IntegratorStatus::Success, h, time()};
+  if (!hit.found) {
+    engine_.note_step(false, abs_value(h), time());
+    return out;
+  }
+  typename EventEngine<T>::Target target;
+  target.kernel = kernel_;
+  target.t = time_.hi();
+  target.x = state_.data();
+  target.x_lo = state_lo_.data();
+  target.modes = modes_.size() ? modes_.data() : nullptr;
+  target.params = params_.size() ? params_.data() : nullptr;
+  const typename EventEngine<T>::Fired fired = engine_.fire(tape_.data(), order_, target);
+  out.n_events = fired.n;
+  out.stop_event = fired.stop_event;
+  if (fired.stop_event >= 0) out.status = IntegratorStatus::Stopped;
+  else if (engine_.note_step(true, abs_value(h), time())) out.status = IntegratorStatus::Zeno;
+  return out;
 }
 
 template <class T>
 StepResult<T> TaylorIntegrator<T>::step(T max_h) {
   if (!(max_h == max_h) || max_h == T(0)) return {IntegratorStatus::InvalidInput, T(0), time()};
+  require_tables();
   bool lands = false;
   return do_step(max_h > T(0) ? 1 : -1, abs_value(max_h), lands);
 }
@@ -238,6 +342,7 @@ StepResult<T> TaylorIntegrator<T>::step(T max_h) {
 template <class T>
 template <class AfterStep>
 PropagateResult<T> TaylorIntegrator<T>::propagate(T t_end, AfterStep&& after_step) {
+  require_tables();
   PropagateResult<T> r;
   r.t = time();
   if (!math::isfinite(t_end)) {
@@ -259,16 +364,28 @@ PropagateResult<T> TaylorIntegrator<T>::propagate(T t_end, AfterStep&& after_ste
     }
     bool lands = false;
     const StepResult<T> s = do_step(direction, remaining, lands);
+    // Failed steps take none; Stopped and Zeno end a step that was taken.
+    const bool taken = s.h != T(0) || s.n_events > 0;
+    if (taken) {
+      if (lands) time_ = ExtendedTime<T>(t_end);
+      if (s.h != T(0)) {  // an event at the start of a step is no step
+        ++r.n_steps;
+        const T h_abs = abs_value(s.h);
+        if (h_abs < r.min_h) r.min_h = h_abs;
+        if (h_abs > r.max_h) r.max_h = h_abs;
+      }
+      r.n_events += s.n_events;
+      after_step();
+    }
     if (s.status != IntegratorStatus::Success) {
       r.status = s.status;
+      r.stop_event = s.stop_event;
       break;
     }
-    if (lands) time_ = ExtendedTime<T>(t_end);
-    ++r.n_steps;
-    const T h_abs = abs_value(s.h);
-    if (h_abs < r.min_h) r.min_h = h_abs;
-    if (h_abs > r.max_h) r.max_h = h_abs;
-    after_step();
+    if (options_.events.max_events != 0 && r.n_events >= options_.events.max_events) {
+      r.status = IntegratorStatus::TooManyEvents;
+      break;
+    }
     if (lands) break;
   }
   if (r.n_steps == 0) r.min_h = T(0);
@@ -318,6 +435,8 @@ GridResult<T> TaylorIntegrator<T>::propagate_grid(const std::vector<T>& grid) {
   out.status = r.status;
   out.t = r.t;
   out.n_steps = r.n_steps;
+  out.n_events = r.n_events;
+  out.stop_event = r.stop_event;
   out.states.conservativeResize(static_cast<Eigen::Index>(next), n_states_);
   return out;
 }

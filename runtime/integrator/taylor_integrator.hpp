@@ -21,6 +21,18 @@
 // solution) the step is 10x the last controller step, else the distance to
 // the target (propagate_*) or |max_h| (step), else max(1, |t|).
 //
+// Events (G-stop, runtime/events/event_engine.hpp): every step is cut to
+// end on the earliest root of a model event's function or on a piecewise
+// breakpoint or table knot the step would cross; the branches and segments
+// switch there and the events' actions run. The log (event_log()) has every
+// G-stop and event in time order; a terminal event ends propagate_* with
+// IntegratorStatus::Stopped and the event's index (outcome() names it).
+// Tables must be given (set_table) before the first step.
+//
+//     ti.set_table("wind", tables::natural_spline_table(x, y));
+//     auto r = ti.propagate_until(100.0);
+//     std::cout << ti.outcome(r);              // "t_end", or e.g. "impact"
+//
 // Instantiated for double, long double and __float128. The kernel must
 // outlive the integrator; one integrator per thread (the kernel may be
 // shared). Programmer errors (sizes, invalid options) throw
@@ -28,8 +40,11 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
+#include "runtime/events/event_engine.hpp"
 #include "runtime/integrator/dense_output.hpp"
 #include "runtime/integrator/extended_time.hpp"
 #include "runtime/integrator/step_control.hpp"
@@ -51,6 +66,12 @@ class TaylorIntegrator {
   void set_params(const std::vector<T>& p);
   void set_modes(const Vector<T>& m);
   void set_modes(const std::vector<T>& m);
+  // A table's data, by index or name (KernelInfo::tables); shared, so one
+  // table may serve many integrators. Throws std::out_of_range for an
+  // unknown table.
+  void set_table(int i, std::shared_ptr<const tables::Table> table);
+  void set_table(int i, tables::Table table);
+  void set_table(const std::string& name, tables::Table table);
 
   T time() const { return time_.hi(); }
   // The time with its low part (time() is its high part).
@@ -83,12 +104,35 @@ class TaylorIntegrator {
   StepPolynomial<T> dense() const;
   // The last step's polynomials at t (throws std::logic_error if none).
   Vector<T> evaluate_dense(T t) const;
-  // The tape of the last jet, all rows (outputs and event functions too) at
-  // the start of the last step: tape()[v * (order() + 1) + k].
+  // The tape of the last jet at the start of the last step:
+  // tape()[v * (order() + 1) + k], the rows a step needs (states, event and
+  // switching functions; rows from KernelInfo::n_step_vars on, which only
+  // outputs need, may be stale: the jet is called with skip_outputs).
   const T* tape() const { return tape_.data(); }
   // Every step since the last set_time/set_state or change of direction,
   // when options.dense_output is set.
   const DenseHistory<T>& dense_history() const { return history_; }
+
+  // Every G-stop and event since construction or clear_event_log(), in
+  // time order (options.events.log).
+  const std::vector<EventRecord<T>>& event_log() const { return engine_.log(); }
+  void clear_event_log() { engine_.clear_log(); }
+  // G-stops of a kind (piecewise or table) since construction.
+  std::int64_t gstop_count(EventKind kind) const { return engine_.gstop_count(kind); }
+  // A log entry's name: the event's, the table's, or "piecewise N".
+  std::string event_name(const EventRecord<T>& r) const;
+  // "t_end" on Success, the terminal event's name on Stopped, else the
+  // status (to_string).
+  std::string outcome(IntegratorStatus status, int stop_event) const;
+  template <class Result>
+  std::string outcome(const Result& r) const { return outcome(r.status, r.stop_event); }
+  // The active branch of a piecewise definition and segment of a table.
+  int branch(int piecewise) const { return engine_.branch(piecewise); }
+  int segment(int table) const { return engine_.segment(table); }
+  // Inputs of a kernel call at the current time and state (for outputs):
+  // pointers into this integrator, valid until it changes.
+  StepInputs<T> step_inputs() const;
+  const EventEngine<T>& events() const { return engine_; }
 
  private:
   // Outcome of the controller stage: a step magnitude, or why there is none.
@@ -97,9 +141,13 @@ class TaylorIntegrator {
     T h_abs;
   };
 
-  // The stages of a step. An event engine fits between choose_step() and
+  // The stages of a step. The event engine fits between choose_step() and
   // advance(): the jet is known, so it can shorten h to a root of g.
   void compute_jet();
+  // compute_jet, then the branches/segments the engine must choose anew
+  // (the jet recomputed when one changes).
+  void compute_selected_jet(int direction);
+  void require_tables() const;
   Proposal choose_step(int direction, T bound) const;
   IntegratorStatus advance(T h);
 
@@ -126,10 +174,8 @@ class TaylorIntegrator {
   Vector<T> next_lo_;
   Vector<T> params_;
   Vector<T> modes_;
-  // Active table segments and piecewise branches: switched by the event
-  // engine (later); empty until then, passed as null pointers.
-  std::vector<T> table_segments_;
-  std::vector<std::int32_t> branches_;
+  // Events, and the active table segments and piecewise branches.
+  EventEngine<T> engine_;
 
   std::vector<T> tape_;  // n_vars x (order + 1)
   T last_h_ = T(0);      // magnitude of the last controller step (0: none)

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include "runtime/events/event_options.hpp"
 #include "runtime/kernel/eigen_float128.hpp"
 #include "runtime/kernel/scalar_math.hpp"
 
@@ -30,6 +31,9 @@ enum class IntegratorStatus {
   NonFinite,     // a state or Taylor coefficient became inf/NaN
   StepTooSmall,  // the controller's step no longer advances the time
   InvalidInput,  // a target time or grid that cannot be integrated to
+  Stopped,        // a terminal event (`stop`) fired; the result names it
+  TooManyEvents,  // options.events.max_events reached in one call
+  Zeno,           // events accumulate: options.events.zeno_steps tiny event steps in a row
 };
 
 const char* to_string(IntegratorStatus status);
@@ -59,6 +63,9 @@ struct TaylorOptions {
   T min_step = T(0);
   // Keep every step's polynomial (see dense_history()).
   bool dense_output = false;
+
+  // G-stop: events, breakpoints and knots (runtime/events/event_options.hpp).
+  EventOptions<T> events;
 };
 
 template <class T>
@@ -66,6 +73,8 @@ struct StepResult {
   IntegratorStatus status = IntegratorStatus::Success;
   T h = T(0);  // signed step taken; 0 when no step was taken
   T t = T(0);  // time after the step
+  int n_events = 0;     // G-stops and events fired at the step's end
+  int stop_event = -1;  // Stopped: the terminal event's index
 };
 
 template <class T>
@@ -75,6 +84,8 @@ struct PropagateResult {
   std::int64_t n_steps = 0;  // steps taken by this call
   T min_h = T(0);            // smallest and largest |h| of those steps
   T max_h = T(0);
+  std::int64_t n_events = 0;  // G-stops and events fired by this call
+  int stop_event = -1;        // Stopped: the terminal event's index
 };
 
 template <class T>
@@ -82,6 +93,8 @@ struct GridResult {
   IntegratorStatus status = IntegratorStatus::Success;
   T t = T(0);
   std::int64_t n_steps = 0;
+  std::int64_t n_events = 0;
+  int stop_event = -1;
   // Row j is the state at grid[j]; only the points reached are present, so
   // states.rows() < grid.size() unless status is Success.
   StateMatrix<T> states;

@@ -114,9 +114,6 @@ class Evaluator {
   // are resolved from the order-0 values.
   const std::vector<double>& evaluate(const State& x, int order = 0) {
     const KernelInfo& in = info();
-    order_ = order;
-    const int s = order + 1;
-    tape_.assign(static_cast<std::size_t>(in.n_vars * s), 0.0);
     const double xs[7] = {x.r, x.tau, x.delta, x.V, x.gamma, x.chi, x.Q};
     const char* names[7] = {"r", "tau", "delta", "V", "gamma", "chi", "Q"};
     for (int i = 0; i < 7; ++i) state_[static_cast<std::size_t>(state_index_.at(names[i]))] = xs[i];

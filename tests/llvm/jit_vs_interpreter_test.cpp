@@ -92,6 +92,31 @@ TEST(JitUnrolled, WithoutFallbackOtherOrdersAreRejected) {
   EXPECT_NO_THROW(jit->jet(tape.data(), 11, in));
 }
 
+// StepInputs::skip_outputs: the step rows as usual, the output-only rows
+// left untouched (what integrators ask for).
+TEST(JitSkipOutputs, FillsOnlyTheStepRows) {
+  const model::Model m = load_model_file(test::model_path("kepler"));
+  const auto ref = make_interpreter<double>(m);
+  const KernelInfo& info = ref->info();
+  ASSERT_LT(info.n_step_vars, info.n_vars) << "kepler's energy output should have rows of its own";
+  const int order = 9;
+  for (JitShape shape : {JitShape::Unrolled, JitShape::Compact}) {
+    const auto jit = jit_compile(m, memory_only(shape, order));
+    const auto full = tape_of<double>(*ref, order);
+    test::Inputs<double> inputs(info);
+    std::vector<double> tape(full.size(), -1.0);
+    for (int i = 0; i < info.n_states; ++i) tape[static_cast<std::size_t>(i * (order + 1))] = full[static_cast<std::size_t>(i * (order + 1))];
+    StepInputs<double> in = inputs.step(0.375);
+    in.skip_outputs = 1;
+    jit->jet(tape.data(), order, in);
+    const auto step_end = static_cast<std::size_t>(info.n_step_vars * (order + 1));
+    for (std::size_t i = 0; i < tape.size(); ++i) {
+      if (i < step_end) EXPECT_EQ(tape[i], full[i]) << to_string(shape) << " coefficient " << i;
+      else EXPECT_EQ(tape[i], -1.0) << to_string(shape) << " coefficient " << i << " was written";
+    }
+  }
+}
+
 // long double (x86_fp80): the interpreter's extended precision, bit for bit.
 class JitLongDouble : public ::testing::TestWithParam<std::tuple<std::string, JitShape>> {};
 

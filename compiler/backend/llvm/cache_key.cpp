@@ -44,6 +44,7 @@ std::string canonical_text(const Decomposition& d) {
          std::to_string(a.scalar.index) + (a.scalar.reciprocal ? " reciprocal" : "") + " exp " + bits(a.exponent) + " partner " + std::to_string(a.partner) +
          " index " + std::to_string(a.index) + "\n";
   }
+  s += "step rows " + std::to_string(d.n_step_vars) + "\n";
   s += "der" + ints(d.der_var) + "\noutputs" + ints(d.output_var) + "\nevents" + ints(d.event_var) + "\n";
   return s;
 }

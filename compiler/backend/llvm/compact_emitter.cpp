@@ -1,6 +1,7 @@
 #include "compiler/backend/llvm/compact_emitter.hpp"
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -174,6 +175,7 @@ class CompactDriver {
         real_(scalar_llvm_type(m.getContext(), cfg.scalar)),
         tape_(f->getArg(0)),
         order_(f->getArg(1)),
+        in_(f->getArg(2)),
         loader_(ir_, cfg.scalar, ScalarLoader::from_step_inputs(ir_, cfg.scalar, f->getArg(2)), counts) {
     ir_.setFastMathFlags(cfg.fast_math_flags());
   }
@@ -181,27 +183,29 @@ class CompactDriver {
   void emit() {
     build_tables();
     load_slots();
-    for (const auto& level : plan_.levels)
-      for (const auto& s : level.selections) loader_.branch(s.piecewise, static_cast<int>(s.args.size()));
-    llvm::Value* order = ir_.CreateSExt(order_, ir_.getInt64Ty(), "order64");
-    stride_ = ir_.CreateAdd(order, ir_.getInt64(1), "stride");
+    for (const auto* levels : {&plan_.step_levels, &plan_.output_levels})
+      for (const auto& level : *levels)
+        for (const auto& s : level.selections) loader_.branch(s.piecewise, static_cast<int>(s.args.size()));
+    order64_ = ir_.CreateSExt(order_, ir_.getInt64Ty(), "order64");
+    stride_ = ir_.CreateAdd(order64_, ir_.getInt64(1), "stride");
 
-    emit_pass(ir_.getInt64(0), true);
-
-    llvm::Function* f = ir_.GetInsertBlock()->getParent();
-    llvm::BasicBlock* pre = ir_.GetInsertBlock();
-    llvm::BasicBlock* loop = llvm::BasicBlock::Create(m_.getContext(), "order", f);
-    llvm::BasicBlock* done = llvm::BasicBlock::Create(m_.getContext(), "done", f);
-    ir_.CreateCondBr(ir_.CreateICmpSGE(order, ir_.getInt64(1)), loop, done);
-    ir_.SetInsertPoint(loop);
-    llvm::PHINode* k = ir_.CreatePHI(ir_.getInt64Ty(), 2, "k");
-    k->addIncoming(ir_.getInt64(1), pre);
-    emit_state_update(k);
-    emit_pass(k, false);
-    llvm::Value* next = ir_.CreateAdd(k, ir_.getInt64(1), "k.next", true, true);
-    k->addIncoming(next, ir_.GetInsertBlock());
-    ir_.CreateCondBr(ir_.CreateICmpSLE(next, order), loop, done);
-    ir_.SetInsertPoint(done);
+    emit_pass(plan_.step_levels, ir_.getInt64(0), true);
+    for_orders_from_1("order", [&](llvm::Value* k) {
+      emit_state_update(k);
+      emit_pass(plan_.step_levels, k, false);
+    });
+    if (!plan_.output_levels.empty()) {
+      // Rows only outputs need: every order at once, unless skipped.
+      llvm::Function* f = ir_.GetInsertBlock()->getParent();
+      llvm::BasicBlock* outputs = llvm::BasicBlock::Create(m_.getContext(), "outputs", f);
+      llvm::BasicBlock* done = llvm::BasicBlock::Create(m_.getContext(), "outputs.end", f);
+      ir_.CreateCondBr(ScalarLoader::skip_outputs(ir_, cfg_.scalar, in_), done, outputs);
+      ir_.SetInsertPoint(outputs);
+      emit_pass(plan_.output_levels, ir_.getInt64(0), true);
+      for_orders_from_1("output.order", [&](llvm::Value* k) { emit_pass(plan_.output_levels, k, false); });
+      ir_.CreateBr(done);
+      ir_.SetInsertPoint(done);
+    }
     ir_.CreateRetVoid();
   }
 
@@ -210,15 +214,14 @@ class CompactDriver {
   // called with constant rows instead).
   void build_tables() {
     std::vector<std::uint32_t> data;
-    for (const auto& level : plan_.levels) {
-      offsets_.emplace_back();
-      for (const auto& g : level.groups) {
-        offsets_.back().push_back(data.size());
-        if (g.entries.size() < 2) continue;
-        for (const auto& e : g.entries)
-          for (int x : {e.w, e.a, e.b, e.c, e.slot}) data.push_back(static_cast<std::uint32_t>(x));
-      }
-    }
+    for (const auto* levels : {&plan_.step_levels, &plan_.output_levels})
+      for (const auto& level : *levels)
+        for (const auto& g : level.groups) {
+          offsets_[&g] = data.size();
+          if (g.entries.size() < 2) continue;
+          for (const auto& e : g.entries)
+            for (int x : {e.w, e.a, e.b, e.c, e.slot}) data.push_back(static_cast<std::uint32_t>(x));
+        }
     if (!data.empty()) table_ = constant_table(m_, data, "taylorc.compact.operands");
     if (d_.n_states > 0) {
       std::vector<std::uint32_t> der(d_.der_var.begin(), d_.der_var.end());
@@ -275,10 +278,27 @@ class CompactDriver {
     });
   }
 
-  void emit_pass(llvm::Value* k, bool zero) {
-    for (std::size_t l = 0; l < plan_.levels.size(); ++l) {
-      const auto& level = plan_.levels[l];
-      for (std::size_t g = 0; g < level.groups.size(); ++g) emit_group(level.groups[g], offsets_[l][g], k, zero);
+  // for (k = 1; k <= order; ++k) body(k)
+  template <class F>
+  void for_orders_from_1(const char* name, F&& body) {
+    llvm::Function* f = ir_.GetInsertBlock()->getParent();
+    llvm::BasicBlock* pre = ir_.GetInsertBlock();
+    llvm::BasicBlock* loop = llvm::BasicBlock::Create(m_.getContext(), name, f);
+    llvm::BasicBlock* done = llvm::BasicBlock::Create(m_.getContext(), std::string(name) + ".end", f);
+    ir_.CreateCondBr(ir_.CreateICmpSGE(order64_, ir_.getInt64(1)), loop, done);
+    ir_.SetInsertPoint(loop);
+    llvm::PHINode* k = ir_.CreatePHI(ir_.getInt64Ty(), 2, "k");
+    k->addIncoming(ir_.getInt64(1), pre);
+    body(k);
+    llvm::Value* next = ir_.CreateAdd(k, ir_.getInt64(1), "k.next", true, true);
+    k->addIncoming(next, ir_.GetInsertBlock());
+    ir_.CreateCondBr(ir_.CreateICmpSLE(next, order64_), loop, done);
+    ir_.SetInsertPoint(done);
+  }
+
+  void emit_pass(const std::vector<CompactPlan::Level>& levels, llvm::Value* k, bool zero) {
+    for (const auto& level : levels) {
+      for (const auto& g : level.groups) emit_group(g, offsets_.at(&g), k, zero);
       for (const auto& s : level.selections) emit_selection(s, k);
     }
   }
@@ -318,12 +338,14 @@ class CompactDriver {
   llvm::Type* real_;
   llvm::Value* tape_;
   llvm::Value* order_;
+  llvm::Value* in_;
   ScalarLoader loader_;
+  llvm::Value* order64_ = nullptr;
   llvm::Value* stride_ = nullptr;
   llvm::Value* slots_ = nullptr;
   llvm::GlobalVariable* table_ = nullptr;
   llvm::GlobalVariable* der_table_ = nullptr;
-  std::vector<std::vector<std::size_t>> offsets_;
+  std::map<const CompactPlan::Group*, std::size_t> offsets_;  // into table_
 };
 
 }  // namespace

@@ -59,22 +59,28 @@ CompactPlan plan_compact(const Decomposition& d) {
   SlotTable slots(plan.slots);
   std::vector<int> level(static_cast<std::size_t>(d.n_vars()), 0);
   // Per level: op -> group index, keeping groups in first-appearance order.
-  std::vector<std::map<AuxOp, std::size_t>> group_of;
+  std::vector<std::map<AuxOp, std::size_t>> step_groups, output_groups;
 
   for (int v = d.n_states; v < d.n_vars(); ++v) {
     const AuxVar& a = d.var(v);
+    // Output rows run after all step rows are done: only output operands
+    // count for their level.
+    const bool output = v >= d.n_step_vars;
     int lv = 1;
-    for (int arg : a.args) lv = std::max(lv, level[static_cast<std::size_t>(arg)] + 1);
+    for (int arg : a.args)
+      if (!output || arg >= d.n_step_vars) lv = std::max(lv, level[static_cast<std::size_t>(arg)] + 1);
     level[static_cast<std::size_t>(v)] = lv;
     // The second row of a pair is computed with the first.
     if (a.op == AuxOp::Cos || a.op == AuxOp::Cosh) continue;
 
+    auto& levels = output ? plan.output_levels : plan.step_levels;
+    auto& group_of = output ? output_groups : step_groups;
     const auto li = static_cast<std::size_t>(lv - 1);
-    if (plan.levels.size() <= li) {
-      plan.levels.resize(li + 1);
+    if (levels.size() <= li) {
+      levels.resize(li + 1);
       group_of.resize(li + 1);
     }
-    CompactPlan::Level& L = plan.levels[li];
+    CompactPlan::Level& L = levels[li];
     if (a.op == AuxOp::Select) {
       L.selections.push_back({v, a.index, a.args});
       continue;

@@ -39,8 +39,9 @@ struct CompactPlan {
     Scalar scalar;
   };
 
-  std::vector<Level> levels;
-  std::vector<Slot> slots;  // never empty (slot 0 is +0.0)
+  std::vector<Level> step_levels;    // rows [n_states, n_step_vars)
+  std::vector<Level> output_levels;  // rows only outputs need, levels above the step rows
+  std::vector<Slot> slots;           // never empty (slot 0 is +0.0)
 };
 
 CompactPlan plan_compact(const Decomposition& d);

@@ -98,6 +98,12 @@ ScalarLoader::Sources ScalarLoader::from_step_inputs(llvm::IRBuilder<>& ir, Scal
   return src;
 }
 
+llvm::Value* ScalarLoader::skip_outputs(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* in) {
+  llvm::StructType* st = step_inputs_type(*ir.GetInsertBlock()->getModule(), s);
+  llvm::Value* flag = ir.CreateLoad(ir.getInt32Ty(), ir.CreateStructGEP(st, in, kFieldSkipOutputs), "skip_outputs");
+  return ir.CreateICmpNE(flag, ir.getInt32(0));
+}
+
 llvm::Value* ScalarLoader::load(llvm::Value* base, int index, const char* what, int limit) {
   if (!base) throw CompileError(std::string("taylorc: LLVM backend: ") + what + " values are not available here");
   if (index < 0 || index >= limit) bad_input(std::string(what) + " index " + std::to_string(index) + " out of range");

@@ -55,6 +55,9 @@ class ScalarLoader {
   // The five StepInputs fields, loaded from `in` at the builder's position.
   static Sources from_step_inputs(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* in);
 
+  // StepInputs::skip_outputs != 0 (i1), loaded from `in` at the builder's position.
+  static llvm::Value* skip_outputs(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* in);
+
   llvm::Value* value(const Scalar& s);
   llvm::Value* t() const { return src_.t; }
   // The active branch of piecewise definition `index` (i32).

@@ -20,10 +20,13 @@ constexpr std::size_t kCxxOffsets[] = {
     offsetof(StepInputs<T>, modes),
     offsetof(StepInputs<T>, table_segments),
     offsetof(StepInputs<T>, branches),
+    offsetof(StepInputs<T>, skip_outputs),
 };
 static_assert(std::is_standard_layout_v<StepInputs<double>>);
 static_assert(std::is_standard_layout_v<StepInputs<long double>>);
-static_assert(sizeof(kCxxOffsets<double>) / sizeof(std::size_t) == kFieldBranches + 1);
+static_assert(sizeof(kCxxOffsets<double>) / sizeof(std::size_t) == kFieldSkipOutputs + 1);
+// A field added to StepInputs must be added here and in step_inputs_type().
+static_assert(sizeof(StepInputs<double>) == 48);
 
 }  // namespace
 
@@ -40,11 +43,12 @@ llvm::StructType* step_inputs_type(llvm::Module& m, ScalarType s) {
   const char* name = s == ScalarType::Double ? "taylorc.StepInputs.f64" : "taylorc.StepInputs.f80";
   if (auto* existing = llvm::StructType::getTypeByName(ctx, name)) return existing;
   llvm::Type* ptr = llvm::PointerType::getUnqual(ctx);
-  auto* type = llvm::StructType::create(ctx, {scalar_llvm_type(ctx, s), ptr, ptr, ptr, ptr}, name);
+  auto* type = llvm::StructType::create(
+      ctx, {scalar_llvm_type(ctx, s), ptr, ptr, ptr, ptr, llvm::Type::getInt32Ty(ctx)}, name);
 
   const llvm::StructLayout* layout = m.getDataLayout().getStructLayout(type);
   const std::size_t* expect = s == ScalarType::Double ? kCxxOffsets<double> : kCxxOffsets<long double>;
-  for (unsigned f = kFieldT; f <= kFieldBranches; ++f)
+  for (unsigned f = kFieldT; f <= kFieldSkipOutputs; ++f)
     if (layout->getElementOffset(f) != expect[f])
       throw CompileError("taylorc: LLVM backend: StepInputs field " + std::to_string(f) + " is at byte " +
                          std::to_string(layout->getElementOffset(f)) + " in IR but " +

@@ -27,9 +27,17 @@ const char* to_string(ScalarType s);
 llvm::Type* scalar_llvm_type(llvm::LLVMContext& ctx, ScalarType s);
 
 // Field numbers of the StepInputs struct type.
-enum StepInputsField : unsigned { kFieldT = 0, kFieldParams, kFieldModes, kFieldTableSegments, kFieldBranches };
+enum StepInputsField : unsigned {
+  kFieldT = 0,
+  kFieldParams,
+  kFieldModes,
+  kFieldTableSegments,
+  kFieldBranches,
+  kFieldSkipOutputs,
+};
 
-// { T t; ptr params; ptr modes; ptr table_segments; ptr branches }. Throws
+// { T t; ptr params; ptr modes; ptr table_segments; ptr branches;
+//   i32 skip_outputs }. Throws
 // CompileError if the module's data layout places a field elsewhere than
 // the C++ compiler does.
 llvm::StructType* step_inputs_type(llvm::Module& m, ScalarType s);

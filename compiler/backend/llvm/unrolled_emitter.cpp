@@ -178,19 +178,43 @@ class SegmentedJet {
         make_room(row_cost(d_, i, k));
         p_.set(i, body_.CreateFDiv(p_.coef(d_.der_var[static_cast<std::size_t>(i)], k - 1), p_.fp(k)));
       }
-      for (int v = d_.n_states; v < d_.n_vars(); ++v) {
-        if (computed_by_partner(d_.var(v).op)) continue;
-        make_room(row_cost(d_, v, k));
-        emit_row(p_, rec_, *loader_, d_, v);
-      }
+      emit_rows(d_.n_states, d_.n_step_vars);
     }
     body_.CreateRetVoid();
+    if (d_.n_step_vars < d_.n_vars()) emit_output_rows();
     calls_.CreateRetVoid();
     // A single segment may be inlined into the jet.
     if (segments_.size() == 1) segments_.front()->removeFnAttr(llvm::Attribute::NoInline);
   }
 
  private:
+  // Order k of rows [first, last).
+  void emit_rows(int first, int last) {
+    for (int v = first; v < last; ++v) {
+      if (computed_by_partner(d_.var(v).op)) continue;
+      make_room(row_cost(d_, v, p_.k()));
+      emit_row(p_, rec_, *loader_, d_, v);
+    }
+  }
+
+  // The rows only outputs need (after every step row, all orders), in their
+  // own segments, skipped when StepInputs::skip_outputs is set.
+  void emit_output_rows() {
+    llvm::LLVMContext& ctx = m_.getContext();
+    auto* outputs = llvm::BasicBlock::Create(ctx, "outputs", jet_);
+    auto* done = llvm::BasicBlock::Create(ctx, "done", jet_);
+    calls_.CreateCondBr(ScalarLoader::skip_outputs(calls_, cfg_.scalar, jet_->getArg(2)), done, outputs);
+    calls_.SetInsertPoint(outputs);
+    begin_segment();
+    for (int k = 0; k <= order_k_; ++k) {
+      p_.set_order(k);
+      emit_rows(d_.n_step_vars, d_.n_vars());
+    }
+    body_.CreateRetVoid();
+    calls_.CreateBr(done);
+    calls_.SetInsertPoint(done);
+  }
+
   void make_room(double cost) {
     if (used_ > 0.0 && used_ + cost > kSegmentCost) {
       body_.CreateRetVoid();

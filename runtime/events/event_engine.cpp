@@ -1,0 +1,454 @@
+#include "runtime/events/event_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "runtime/events/find_root.hpp"
+
+namespace taylorc {
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("EventEngine: " + what);
+}
+
+template <class T>
+int sign_of(T v) {
+  return (v > T(0)) - (v < T(0));
+}
+
+// sum_{k>=1} |c_k| H^k, by Horner.
+template <class T>
+T abs_tail(const T* c, int order, T H) {
+  T tail = T(0);
+  for (int k = order; k >= 1; --k) tail = tail * H + math::fabs(c[k]);
+  return tail * H;
+}
+
+// Exit directions, in time, of the lower and upper point of a region.
+events::Direction lower_exit(bool forward) { return forward ? events::Direction::down : events::Direction::up; }
+events::Direction upper_exit(bool forward) { return forward ? events::Direction::up : events::Direction::down; }
+
+// Sign of the motion of a row in the direction of integration: from its
+// first non-zero coefficient c_m (m >= 1), (-1)^m for backward; 0 if none.
+template <class T>
+int motion(const T* row, int order, int direction) {
+  for (int m = 1; m <= order; ++m) {
+    const int s = sign_of(row[m]);
+    if (s != 0) return direction > 0 || m % 2 == 0 ? s : -s;
+  }
+  return 0;
+}
+
+// (level / |c_m|)^(1/m) for the first m >= 1 with c_m != 0; 0 if none.
+template <class T>
+T time_to_change(const T* c, int order, T level) {
+  if (!(level > T(0))) return T(0);
+  for (int m = 1; m <= order; ++m) {
+    const T a = math::fabs(c[m]);
+    if (a == T(0)) continue;
+    const T r = level / a;
+    const T tau = m == 1 ? r : math::pow(r, T(1) / T(m));
+    return math::isfinite(tau) ? tau : T(0);
+  }
+  return T(0);
+}
+
+}  // namespace
+
+template <class T>
+void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptions<T>& options) {
+  require(order >= 1, "order must be >= 1");
+  require(options.max_iterations > 0, "max_iterations must be > 0");
+  require(math::isfinite(options.cooldown_factor) && options.cooldown_factor >= T(0),
+          "cooldown_factor must be finite and >= 0");
+  require(options.max_events >= 0 && options.zeno_steps >= 0, "event limits must be >= 0");
+  require(math::isfinite(options.zeno_step) && options.zeno_step >= T(0), "zeno_step must be >= 0");
+  options_ = options;
+  gstop_ = options.gstop;
+  root_options_ = {};
+  root_options_.max_iterations = options.max_iterations;
+  info_ = &info;
+  n_vars_ = info.n_vars;
+  auto valid_row = [&](int v) { return v >= 0 && v < info.n_vars; };
+
+  require(static_cast<int>(info.piecewise.size()) == info.n_piecewise,
+          "the kernel has " + std::to_string(info.n_piecewise) + " piecewise definitions but describes " +
+              std::to_string(info.piecewise.size()) + " (KernelInfo::piecewise)");
+  require(info.tables.size() == info.table_names.size(),
+          "the kernel has " + std::to_string(info.table_names.size()) + " tables but describes " +
+              std::to_string(info.tables.size()) + " (KernelInfo::tables)");
+  switches_.clear();
+  for (std::size_t p = 0; p < info.piecewise.size(); ++p) {
+    const PiecewiseInfo& pw = info.piecewise[p];
+    require(valid_row(pw.arg_var), "piecewise " + std::to_string(p) + ": argument row out of range");
+    Switch sw;
+    sw.kind = EventKind::piecewise;
+    sw.index = static_cast<int>(p);
+    sw.arg_var = pw.arg_var;
+    for (std::size_t j = 0; j < pw.breakpoints.size(); ++j) {
+      require(std::isfinite(pw.breakpoints[j]) && (j == 0 || pw.breakpoints[j] > pw.breakpoints[j - 1]),
+              "piecewise " + std::to_string(p) + ": breakpoints must be finite and increasing");
+      sw.points.push_back(T(pw.breakpoints[j]));
+    }
+    switches_.push_back(std::move(sw));
+  }
+  n_tables_ = static_cast<int>(info.tables.size());
+  for (int i = 0; i < n_tables_; ++i) {
+    // -1: the table is declared but not used (no argument, nothing to switch).
+    const int arg = info.tables[static_cast<std::size_t>(i)].arg_var;
+    require(arg == -1 || valid_row(arg),
+            "table '" + info.tables[static_cast<std::size_t>(i)].name + "': argument row out of range");
+    Switch sw;
+    sw.kind = EventKind::table;
+    sw.index = i;
+    sw.arg_var = info.tables[static_cast<std::size_t>(i)].arg_var;
+    switches_.push_back(std::move(sw));
+  }
+  branches_.assign(info.piecewise.size(), 0);
+  segment_data_.assign(static_cast<std::size_t>(n_tables_) * kTableSegmentStride, T(0));
+  tables_.assign(static_cast<std::size_t>(n_tables_), nullptr);
+
+  events_.clear();
+  for (std::size_t e = 0; e < info.events.size(); ++e) {
+    const EventInfo& ev = info.events[e];
+    require(valid_row(ev.var), "event '" + ev.name + "': row out of range");
+    Event x;
+    x.var = ev.var;
+    x.direction = ev.direction;
+    x.finder = ev.has_finder && !options.force_finder ? ev.finder : options.default_finder;
+    for (const ActionInfo& a : ev.actions) {
+      if (a.kind == ActionInfo::Kind::AssignState) {
+        require(a.target >= 0 && a.target < info.n_states, "event '" + ev.name + "': state out of range");
+      } else if (a.kind == ActionInfo::Kind::AssignMode) {
+        require(a.target >= 0 && a.target < static_cast<int>(info.mode_names.size()),
+                "event '" + ev.name + "': mode out of range");
+      } else {
+        continue;
+      }
+      require(a.value >= 0 && a.value < info.n_action_values, "event '" + ev.name + "': value out of range");
+      x.assigns = true;
+    }
+    events_.push_back(x);
+  }
+  values_.assign(static_cast<std::size_t>(info.n_action_values), T(0));
+
+  g_.assign(static_cast<std::size_t>(order) + 1, T(0));
+  shifted_.assign(static_cast<std::size_t>(order) + 1, T(0));
+  candidates_.assign(2 * switches_.size() + events_.size(), Candidate{});
+  n_candidates_ = 0;
+  log_.clear();
+  counts_ = {};
+  fired_total_ = 0;
+  reset();
+}
+
+template <class T>
+void EventEngine<T>::reset() {
+  fresh_ = true;
+  check_jumps_ = false;
+  tiny_run_ = 0;
+  for (Event& e : events_) {
+    e.cool_left = e.cool_old = T(0);
+    e.just_fired = false;
+  }
+}
+
+template <class T>
+void EventEngine<T>::set_table(int i, std::shared_ptr<const tables::Table> table) {
+  if (i < 0 || i >= n_tables_) throw std::out_of_range("EventEngine: no table " + std::to_string(i));
+  require(table != nullptr, "set_table: null table");
+  Switch& sw = switches_[branches_.size() + static_cast<std::size_t>(i)];
+  sw.points.clear();
+  for (Eigen::Index k = 0; k < table->knots().size(); ++k) sw.points.push_back(T(table->knots()[k]));
+  tables_[static_cast<std::size_t>(i)] = std::move(table);
+  set_region(sw, 0);
+  fresh_ = true;
+}
+
+template <class T>
+const tables::Table* EventEngine<T>::table(int i) const {
+  return tables_.at(static_cast<std::size_t>(i)).get();
+}
+
+template <class T>
+int EventEngine<T>::missing_table() const {
+  for (int i = 0; i < n_tables_; ++i)
+    if (!tables_[static_cast<std::size_t>(i)]) return i;
+  return -1;
+}
+
+template <class T>
+int EventEngine<T>::segment(int table) const {
+  return switches_.at(branches_.size() + static_cast<std::size_t>(table)).region - 1;
+}
+
+template <class T>
+std::int64_t EventEngine<T>::gstop_count(EventKind kind) const {
+  return counts_[static_cast<std::size_t>(kind)];
+}
+
+template <class T>
+int EventEngine<T>::choose_region(const Switch& sw, T x, int motion_sign) const {
+  const auto begin = sw.points.begin(), end = sw.points.end();
+  // Moving down: a point equal to x is above (x leaves it downwards).
+  if (motion_sign < 0) return static_cast<int>(std::lower_bound(begin, end, x) - begin);
+  const int r = static_cast<int>(std::upper_bound(begin, end, x) - begin);
+  // At rest on the last knot a table stays in its last segment (Table::segment).
+  if (motion_sign == 0 && sw.kind == EventKind::table && !sw.points.empty() && x == sw.points.back())
+    return r - 1;
+  return r;
+}
+
+template <class T>
+void EventEngine<T>::set_region(Switch& sw, int region) {
+  sw.region = region;
+  if (sw.kind == EventKind::piecewise) {
+    branches_[static_cast<std::size_t>(sw.index)] = region;
+  } else if (const tables::Table* t = tables_[static_cast<std::size_t>(sw.index)].get()) {
+    t->write_segment(region - 1, segment_data_.data() + static_cast<std::size_t>(sw.index) * kTableSegmentStride);
+  }
+}
+
+template <class T>
+bool EventEngine<T>::select(const T* tape, int order, int direction) {
+  if (!selecting()) return false;
+  const int stride = order + 1;
+  const T eps16 = T(16) * math::epsilon<T>();
+  bool changed = false;
+  for (Switch& sw : switches_) {
+    if (sw.arg_var < 0 || (sw.kind == EventKind::table && !tables_[static_cast<std::size_t>(sw.index)]))
+      continue;
+    const T* row = tape + static_cast<std::ptrdiff_t>(sw.arg_var) * stride;
+    const T x = row[0];
+    bool fresh = fresh_ || !gstop_;
+    if (!fresh) {
+      // After an event: keep the branch unless the argument jumped or is
+      // outside it (beyond rounding).
+      const T tol = sw.ref_tol + eps16 * math::fabs(x);
+      const int m = static_cast<int>(sw.points.size());
+      const bool jumped = !(math::fabs(x - sw.ref) <= tol);
+      auto pad = [&](T b) { return tol + eps16 * math::fabs(b); };
+      const bool below = sw.region > 0 && x < sw.points[sw.region - 1] - pad(sw.points[sw.region - 1]);
+      const bool above = sw.region < m && x > sw.points[sw.region] + pad(sw.points[sw.region]);
+      fresh = jumped || below || above;
+    }
+    if (!fresh) continue;
+    const int r = choose_region(sw, x, motion(row, order, direction));
+    if (r != sw.region) {
+      set_region(sw, r);
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+template <class T>
+void EventEngine<T>::add_candidate(T s, int source, int side, events::Direction crossing) {
+  candidates_[static_cast<std::size_t>(n_candidates_++)] =
+      Candidate{s, source, side, crossing == events::Direction::up ? 1 : -1};
+}
+
+template <class T>
+events::RootResult<T> EventEngine<T>::search(events::FinderKind kind, std::span<const T> g, T h,
+                                             events::Direction direction, T window) {
+  if (!(window > T(0))) return events::find_root(kind, g, h, direction, root_options_);
+  // Search [window, |h|] only: g re-centred there.
+  const T w = h > T(0) ? window : -window;
+  std::copy(g.begin(), g.end(), shifted_.begin());
+  const std::span<T> c(shifted_.data(), g.size());
+  events::taylor_shift(c, w);
+  events::RootResult<T> r = events::find_root(kind, std::span<const T>(c), h - w, direction, root_options_);
+  r.s += w;
+  return r;
+}
+
+template <class T>
+void EventEngine<T>::try_point(const Switch& sw, int sw_index, const T* row, int order, T tail, int side, T h) {
+  const T b = sw.points[static_cast<std::size_t>(side < 0 ? sw.region - 1 : sw.region)];
+  const T d0 = row[0] - b;
+  // Fast exclusion (as events::excludes_roots, the tail shared by both points).
+  const T margin = T(1) + T(2 * order + 4) * math::epsilon<T>();
+  if (math::fabs(d0) > tail * margin && math::fabs(d0) <= math::max_value<T>()) return;
+  std::copy(row, row + order + 1, g_.begin());
+  g_[0] = d0;
+  const bool forward = h > T(0);
+  const events::Direction exit = side < 0 ? lower_exit(forward) : upper_exit(forward);
+  const events::RootResult<T> r =
+      search(options_.gstop_finder, std::span<const T>(g_.data(), g_.size()), h, exit, T(0));
+  if (r.found) add_candidate(r.s, sw_index, side, r.crossing);
+}
+
+template <class T>
+typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h, T t0) {
+  n_candidates_ = 0;
+  if (!(h != T(0))) return {};
+  const int stride = order + 1;
+  const T H = math::fabs(h);
+  if (gstop_) {
+    for (std::size_t i = 0; i < switches_.size(); ++i) {
+      const Switch& sw = switches_[i];
+      if (sw.points.empty() || sw.arg_var < 0) continue;
+      const T* row = tape + static_cast<std::ptrdiff_t>(sw.arg_var) * stride;
+      const T tail = abs_tail(row, order, H);
+      if (sw.region > 0) try_point(sw, static_cast<int>(i), row, order, tail, -1, h);
+      if (sw.region < static_cast<int>(sw.points.size())) try_point(sw, static_cast<int>(i), row, order, tail, +1, h);
+    }
+  }
+  const int n_sw = static_cast<int>(switches_.size());
+  for (std::size_t i = 0; i < events_.size(); ++i) {
+    Event& e = events_[i];
+    const T* row = tape + static_cast<std::ptrdiff_t>(e.var) * stride;
+    const std::span<const T> g(row, static_cast<std::size_t>(order) + 1);
+    if (e.just_fired) {
+      // First jet after the event: how far the recomputed g misses zero.
+      e.cool_left = std::max(e.cool_old, window_from_start(row, order));
+      e.just_fired = false;
+    }
+    if (events::excludes_roots(g, h)) continue;
+    if (e.cool_left >= H) continue;
+    const events::RootResult<T> r = search(e.finder, g, h, e.direction, e.cool_left);
+    if (r.found) add_candidate(r.s, n_sw + static_cast<int>(i), 0, r.crossing);
+  }
+  if (n_candidates_ == 0) return {};
+
+  // The earliest root, and everything within rounding of it.
+  T best = math::infinity<T>();
+  for (int c = 0; c < n_candidates_; ++c) best = std::min(best, math::fabs(candidates_[static_cast<std::size_t>(c)].s));
+  const T delta = T(4) * math::epsilon<T>() * (math::fabs(t0) + best);
+  int kept = 0;
+  for (int c = 0; c < n_candidates_; ++c) {
+    const Candidate& x = candidates_[static_cast<std::size_t>(c)];
+    if (math::fabs(x.s) - best <= delta) candidates_[static_cast<std::size_t>(kept++)] = x;
+  }
+  n_candidates_ = kept;
+  cut_ = h > T(0) ? std::min(best, H) : -std::min(best, H);
+  return {true, cut_};
+}
+
+template <class T>
+void EventEngine<T>::elapse(T h_abs) {
+  for (Event& e : events_) e.cool_left = e.cool_left > h_abs ? e.cool_left - h_abs : T(0);
+}
+
+template <class T>
+T EventEngine<T>::window_from_start(const T* row, int order) const {
+  return time_to_change(row, order, options_.cooldown_factor * math::fabs(row[0]));
+}
+
+template <class T>
+T EventEngine<T>::cooldown_at(const T* row, int order, T s) {
+  // g re-centred at the root; its rounding level there.
+  std::vector<T>& c = shifted_;
+  std::copy(row, row + order + 1, c.begin());
+  const std::span<const T> g(row, static_cast<std::size_t>(order) + 1);
+  events::taylor_shift(std::span<T>(c.data(), c.size()), s);
+  const T rounding = T(4) * math::epsilon<T>() * events::poly_eval_abs(g, s);
+  const T tau = time_to_change(c.data(), order, options_.cooldown_factor * rounding);
+  return std::max(tau, math::min_normal<T>());
+}
+
+template <class T>
+typename EventEngine<T>::Fired EventEngine<T>::fire(const T* tape, int order, const Target& target) {
+  Fired out;
+  const int stride = order + 1;
+  const T eps16 = T(16) * math::epsilon<T>();
+  const int n_sw = static_cast<int>(switches_.size());
+  // Every argument at the event, to tell a jump at the next step.
+  for (Switch& sw : switches_) {
+    if (sw.arg_var < 0) continue;
+    const std::span<const T> row(tape + static_cast<std::ptrdiff_t>(sw.arg_var) * stride,
+                                 static_cast<std::size_t>(order) + 1);
+    sw.ref = events::poly_eval(row, cut_);
+    sw.ref_tol = eps16 * events::poly_eval_abs(row, cut_);
+  }
+  check_jumps_ = true;
+
+  auto log = [&](EventKind kind, int index, int crossing, int from, int to) {
+    ++out.n;
+    ++fired_total_;
+    if (kind != EventKind::user) ++counts_[static_cast<std::size_t>(kind)];
+    if (options_.log) log_.push_back(EventRecord<T>{target.t, kind, index, crossing, from, to});
+  };
+
+  // 1. G-stops, in switch order (the candidates are in source order).
+  int last = -1;
+  bool any_event = false, assigns = false;
+  for (int c = 0; c < n_candidates_; ++c) {
+    const Candidate& x = candidates_[static_cast<std::size_t>(c)];
+    if (x.source >= n_sw) {
+      any_event = true;
+      assigns = assigns || events_[static_cast<std::size_t>(x.source - n_sw)].assigns;
+      continue;
+    }
+    if (x.source == last) continue;  // both points of one region: cannot both be crossed
+    last = x.source;
+    Switch& sw = switches_[static_cast<std::size_t>(x.source)];
+    const int from = sw.region;
+    set_region(sw, from + x.side);
+    const int offset = sw.kind == EventKind::table ? -1 : 0;
+    log(sw.kind, sw.index, x.crossing, from + offset, sw.region + offset);
+  }
+  if (!any_event) return out;
+
+  // 2. Model events: values first, then the actions in order.
+  if (assigns) {
+    StepInputs<T> in;
+    in.t = target.t;
+    in.params = target.params;
+    in.modes = target.modes;
+    fill(in);
+    target.kernel->action_values(target.x, in, values_.data());
+  }
+  for (int c = 0; c < n_candidates_; ++c) {
+    const Candidate& x = candidates_[static_cast<std::size_t>(c)];
+    if (x.source < n_sw) continue;
+    const int index = x.source - n_sw;
+    Event& e = events_[static_cast<std::size_t>(index)];
+    e.cool_old = cooldown_at(tape + static_cast<std::ptrdiff_t>(e.var) * stride, order, cut_);
+    e.cool_left = e.cool_old;
+    e.just_fired = true;
+    for (const ActionInfo& a : info_->events[static_cast<std::size_t>(index)].actions) {
+      switch (a.kind) {
+        case ActionInfo::Kind::Stop:
+          if (out.stop_event < 0) out.stop_event = index;
+          break;
+        case ActionInfo::Kind::Record: break;
+        case ActionInfo::Kind::AssignState:
+          target.x[a.target] = values_[static_cast<std::size_t>(a.value)];
+          if (target.x_lo) target.x_lo[a.target] = T(0);
+          out.assigned = true;
+          break;
+        case ActionInfo::Kind::AssignMode:
+          target.modes[a.target] = values_[static_cast<std::size_t>(a.value)];
+          out.assigned = true;
+          break;
+      }
+    }
+    log(EventKind::user, index, x.crossing, -1, -1);
+  }
+  return out;
+}
+
+template <class T>
+bool EventEngine<T>::note_step(bool cut, T h_abs, T t) {
+  if (!cut) {
+    tiny_run_ = 0;
+    return false;
+  }
+  const T scale = math::fabs(t) > T(1) ? math::fabs(t) : T(1);
+  const T limit = options_.zeno_step > T(0) ? options_.zeno_step : T(1024) * math::epsilon<T>() * scale;
+  tiny_run_ = h_abs <= limit ? tiny_run_ + 1 : 0;
+  return options_.zeno_steps > 0 && tiny_run_ >= options_.zeno_steps;
+}
+
+template class EventEngine<double>;
+template class EventEngine<long double>;
+#ifdef TAYLORC_HAS_FLOAT128
+template class EventEngine<__float128>;
+#endif
+
+}  // namespace taylorc

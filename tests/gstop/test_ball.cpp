@@ -1,0 +1,175 @@
+// The bouncing ball: impact and apex times against the closed form, the
+// Zeno limit, and the issue's full model (piecewise drag, wind table, mode,
+// terminal event).
+#include <cmath>
+
+#include "runtime/tables/table_builders.hpp"
+#include "tests/gstop/gstop_support.hpp"
+
+namespace taylorc {
+namespace {
+
+using gstop_test::kernel_from;
+using gstop_test::relative_error;
+using gstop_test::times_of;
+using gstop_test::tolerance;
+
+const char* kFreeBall = R"(model ball
+param g = 9.81
+param c = 0.9
+state h = 10
+state v = 0
+der h = v
+der v = -g
+event bounce: h down -> v = -c * v
+event apex: v down -> record
+)";
+
+// h(0) = h0, v(0) = 0, h'' = -g, v -> -c v at h = 0.
+// First impact t1 = sqrt(2 h0 / g) with speed g t1; after impact n the speed
+// is c^n g t1, so the flight to the next impact lasts 2 c^n t1 and its apex
+// is half-way:
+//   impact_1 = t1,  impact_{n+1} = impact_n + 2 c^n t1,
+//   apex_0 = 0 (the start: v = 0 going down),  apex_n = impact_n + c^n t1.
+struct BallTimes {
+  std::vector<double> impacts, apexes;
+};
+
+BallTimes closed_form(double h0, double g, double c, int n) {
+  const long double t1 = std::sqrt(2.0L * h0 / g);
+  BallTimes out;
+  long double t = t1, cn = 1.0L;
+  out.apexes.push_back(0.0);
+  for (int i = 1; i <= n; ++i) {
+    out.impacts.push_back(static_cast<double>(t));
+    cn *= c;
+    out.apexes.push_back(static_cast<double>(t + cn * t1));
+    t += 2.0L * cn * t1;
+  }
+  return out;
+}
+
+TEST(BouncingBall, ImpactAndApexTimesMatchTheClosedForm) {
+  const auto k = kernel_from(kFreeBall);
+  TaylorIntegrator<double> ti(*k, tolerance(1e-15));
+  const int n = 20;
+  const BallTimes ref = closed_form(10.0, 9.81, 0.9, n);
+  // Just past impact 20, before its apex.
+  const double t_end = ref.impacts.back() + 0.5 * (ref.apexes.back() - ref.impacts.back());
+  const auto r = ti.propagate_until(t_end);
+  ASSERT_EQ(r.status, IntegratorStatus::Success) << to_string(r.status);
+  EXPECT_EQ(ti.outcome(r), "t_end");
+  const auto impacts = times_of(ti, "bounce");
+  const auto apexes = times_of(ti, "apex");
+  ASSERT_EQ(impacts.size(), static_cast<std::size_t>(n));
+  ASSERT_EQ(apexes.size(), static_cast<std::size_t>(n));  // apex_0 .. apex_19
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    worst = std::max(worst, relative_error(impacts[i], ref.impacts[i]));
+    EXPECT_LT(relative_error(impacts[i], ref.impacts[i]), 1e-12) << "impact " << i + 1;
+    if (i == 0) EXPECT_EQ(apexes[0], 0.0);
+    else EXPECT_LT(relative_error(apexes[i], ref.apexes[i]), 1e-12) << "apex " << i;
+  }
+  RecordProperty("worst_relative_impact_error", std::to_string(worst));
+  // The log is in time order, alternating apex and impact.
+  const auto& log = ti.event_log();
+  for (std::size_t i = 1; i < log.size(); ++i) EXPECT_LE(log[i - 1].t, log[i].t);
+  EXPECT_EQ(ti.gstop_count(EventKind::piecewise), 0);
+}
+
+TEST(BouncingBall, ZenoEndsWithAClearStatusAtTheAccumulationTime) {
+  const auto k = kernel_from(kFreeBall);
+  TaylorIntegrator<double> ti(*k, tolerance(1e-15));
+  const double g = 9.81, c = 0.9, t1 = std::sqrt(2.0 * 10.0 / g);
+  const double t_zeno = t1 * (1.0 + 2.0 * c / (1.0 - c));  // t1 + 2 t1 sum c^n
+  const auto r = ti.propagate_until(100.0);
+  EXPECT_EQ(r.status, IntegratorStatus::Zeno) << to_string(r.status) << " at t = " << r.t;
+  EXPECT_EQ(ti.outcome(r), "zeno");
+  EXPECT_NEAR(r.t, t_zeno, 1e-9);
+  const std::size_t bounces = times_of(ti, "bounce").size();
+  EXPECT_GT(bounces, 200u);
+  EXPECT_LT(bounces, 2000u);
+  // |v| at the end is tiny: the ball has come to rest.
+  EXPECT_LT(std::abs(ti.state()[1]), 1e-8);
+}
+
+TEST(BouncingBall, ZenoGuardOffMaxEventsStillBoundsTheCall) {
+  const auto k = kernel_from(kFreeBall);
+  TaylorOptions<double> o = tolerance(1e-15);
+  o.events.zeno_steps = 0;
+  o.events.max_events = 500;
+  TaylorIntegrator<double> ti(*k, o);
+  const auto r = ti.propagate_until(100.0);
+  EXPECT_EQ(r.status, IntegratorStatus::TooManyEvents);
+  EXPECT_EQ(r.n_events, 500);
+}
+
+// The issue's model: piecewise drag coefficient, a wind table of h, a mode
+// counting bounces, a terminal timeout.
+const char* kIssueBall = R"(model ball
+param g = 9.81
+param c = 0.9
+state h = 10
+state v = 0
+mode phase = 0
+table wind(h)
+let k = piecewise(h) {
+    < 2.0 : 0.1
+    < 5.0 : 0.1 + 0.01 * (h - 2.0)
+    else  : 0.13
+}
+der h = v
+der v = -g - k * v + wind(h)
+event bounce: h down -> v = -c * v, phase = phase + 1
+event apex: v down -> record
+event timeout: t - 30 up -> stop
+)";
+
+TEST(BouncingBall, IssueModelStopsOnTimeoutWithConsistentLog) {
+  const auto k = kernel_from(kIssueBall);
+  TaylorIntegrator<double> ti(*k, tolerance(1e-14));
+  Eigen::VectorXd x(5), y(5);
+  x << 0.0, 1.0, 3.0, 6.0, 9.0;
+  y << 0.0, 0.3, -0.2, 0.5, 0.1;
+  ti.set_table("wind", tables::natural_spline_table(x, y));
+  const auto r = ti.propagate_until(100.0);
+  ASSERT_EQ(r.status, IntegratorStatus::Stopped) << to_string(r.status);
+  EXPECT_EQ(ti.outcome(r), "timeout");
+  EXPECT_EQ(r.t, 30.0);
+  const auto bounces = times_of(ti, "bounce");
+  EXPECT_GT(bounces.size(), 3u);
+  EXPECT_EQ(ti.modes()[0], static_cast<double>(bounces.size()));
+  EXPECT_GT(ti.gstop_count(EventKind::piecewise), 2);
+  EXPECT_GT(ti.gstop_count(EventKind::table), 2);
+  // Each G-stop moves one branch/segment; consecutive entries chain.
+  int branch = -100, segment = -100;
+  for (const auto& e : ti.event_log()) {
+    if (e.kind == EventKind::user) continue;
+    EXPECT_EQ(std::abs(e.to - e.from), 1);
+    int& current = e.kind == EventKind::piecewise ? branch : segment;
+    if (current != -100) EXPECT_EQ(e.from, current);
+    current = e.to;
+    // Up-crossings go to the next branch.
+    EXPECT_EQ(e.to - e.from, e.crossing);
+  }
+  EXPECT_EQ(branch, ti.branch(0));
+  EXPECT_EQ(segment, ti.segment(0));
+  for (std::size_t i = 1; i < ti.event_log().size(); ++i)
+    EXPECT_LE(ti.event_log()[i - 1].t, ti.event_log()[i].t);
+}
+
+TEST(BouncingBall, MissingTableDataIsAnErrorNamingTheTable) {
+  const auto k = kernel_from(kIssueBall);
+  TaylorIntegrator<double> ti(*k, tolerance(1e-14));
+  try {
+    ti.propagate_until(1.0);
+    FAIL() << "no error";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'wind'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ti.set_table("nope", tables::linear_table(Eigen::Vector2d(0, 1), Eigen::Vector2d(0, 1))),
+               std::out_of_range);
+}
+
+}  // namespace
+}  // namespace taylorc
