@@ -3,7 +3,7 @@
 set(TAYLORC_BENCH_FLAGS -O3 -march=native)
 
 foreach(m kepler example13)
-  taylorc_add_model(bench_model_${m} ${PROJECT_SOURCE_DIR}/models/${m}.ode)
+  taylorc_add_model(bench_model_${m} ${PROJECT_SOURCE_DIR}/models/${m}.ode UNROLL_ORDERS 10 11 19 20 30)
   target_compile_options(bench_model_${m} PRIVATE ${TAYLORC_BENCH_FLAGS})
 endforeach()
 
@@ -17,3 +17,14 @@ add_executable(bench_root_finding bench_root_finding.cpp)
 target_link_libraries(bench_root_finding PRIVATE runtime benchmark::benchmark)
 target_compile_options(bench_root_finding PRIVATE ${TAYLORC_BENCH_FLAGS})
 taylorc_warnings(bench_root_finding)
+
+add_executable(bench_events bench_events.cpp)
+target_link_libraries(bench_events PRIVATE runtime benchmark::benchmark)
+target_compile_options(bench_events PRIVATE ${TAYLORC_BENCH_FLAGS})
+taylorc_warnings(bench_events)
+
+add_executable(bench_jit bench_jit.cpp)
+target_link_libraries(bench_jit PRIVATE compiler_llvm benchmark::benchmark)
+target_compile_options(bench_jit PRIVATE ${TAYLORC_BENCH_FLAGS})
+target_compile_definitions(bench_jit PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+taylorc_warnings(bench_jit)

@@ -2,8 +2,11 @@
 // per Taylor jet for both code shapes, against the interpreter.
 //
 //   build/bench/bench_jit --benchmark_counters_tabular=true
+//
+// Jets are timed as integrators call them (skip_outputs set).
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -45,9 +48,15 @@ void jet_loop(benchmark::State& state, const taylorc::Kernel<double>& k, int ord
   std::vector<double> x(static_cast<std::size_t>(info.n_states));
   k.initial_state(params.data(), x.data());
   std::vector<double> tape(static_cast<std::size_t>(info.n_vars * (order + 1)));
+  // Tables and branches at their first segment / branch (zeros).
+  std::vector<double> tables(info.table_names.size() * taylorc::kTableSegmentStride, 0.0);
+  std::vector<std::int32_t> branches(static_cast<std::size_t>(info.n_piecewise), 0);
   taylorc::StepInputs<double> in;
   in.params = params.data();
   in.modes = modes.data();
+  in.table_segments = tables.data();
+  in.branches = branches.data();
+  in.skip_outputs = 1;  // as an integrator calls it
   for (auto _ : state) {
     for (int i = 0; i < info.n_states; ++i) tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
     k.jet(tape.data(), order, in);
@@ -103,6 +112,8 @@ BENCHMARK_CAPTURE(jet, kepler_compact, "kepler", 2)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, functions_interp, "functions", 0)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, functions_unrolled, "functions", 1)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, functions_compact, "functions", 2)->Arg(11)->Arg(19);
+BENCHMARK_CAPTURE(jet, horus_interp, "horus", 0)->Arg(11)->Arg(19);
+BENCHMARK_CAPTURE(jet, horus_compact, "horus", 2)->Arg(11)->Arg(19);
 
 BENCHMARK_CAPTURE(compile, kepler_unrolled_cold, "kepler", JitShape::Unrolled, 0)
     ->Arg(11)->Arg(19)->Iterations(5)->Unit(benchmark::kMillisecond);

@@ -1,12 +1,18 @@
-# taylorc_add_model(<target> <model.ode> [DEPENDS <imported.ode>...])
+# taylorc_add_model(<target> <model.ode> [DEPENDS <imported.ode>...] [UNROLL_ORDERS <K>...])
 #
 # Generates the model's C++ kernel at build time with `taylorc emit-cpp` into
 # ${CMAKE_BINARY_DIR}/generated/<target>/<stem>.{hpp,cpp} (<stem> is the file
 # name without .ode) and builds it as a static library <target>. Consumers
 # `#include "<target>/<stem>.hpp"` and call
-# taylorc::generated::<model name>::make_kernel<T>().
+# taylorc::generated::<model name>::make_kernel<T>(). UNROLL_ORDERS: orders
+# for which the double kernel is compiled fully unrolled (small models).
 function(taylorc_add_model target model)
-  cmake_parse_arguments(ARG "" "" "DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "DEPENDS;UNROLL_ORDERS" ${ARGN})
+  set(unroll "")
+  if(ARG_UNROLL_ORDERS)
+    list(JOIN ARG_UNROLL_ORDERS "," unroll_list)
+    set(unroll --unroll-orders "${unroll_list}")
+  endif()
   get_filename_component(model_abs "${model}" ABSOLUTE)
   get_filename_component(stem "${model}" NAME_WE)
   set(out_dir "${CMAKE_BINARY_DIR}/generated/${target}")
@@ -17,7 +23,7 @@ function(taylorc_add_model target model)
   endforeach()
   add_custom_command(
     OUTPUT "${out_dir}/${stem}.hpp" "${out_dir}/${stem}.cpp"
-    COMMAND taylorc emit-cpp "${model_abs}" -o "${out_dir}" --stem "${stem}"
+    COMMAND taylorc emit-cpp "${model_abs}" -o "${out_dir}" --stem "${stem}" ${unroll}
     DEPENDS taylorc ${deps}
     COMMENT "taylorc: generating C++ kernel of ${model}"
     VERBATIM)

@@ -20,12 +20,29 @@ int sign_of(T v) {
   return (v > T(0)) - (v < T(0));
 }
 
-// sum_{k>=1} |c_k| H^k, by Horner.
+// sum_{k>=1} |c_k| H^k with powers[k] = H^k: four independent partial
+// sums (no Horner dependency chain), the hot loop of a step without events.
 template <class T>
-T abs_tail(const T* c, int order, T H) {
-  T tail = T(0);
-  for (int k = order; k >= 1; --k) tail = tail * H + math::fabs(c[k]);
-  return tail * H;
+T abs_tail(const T* c, const T* powers, int order) {
+  T s0 = T(0), s1 = T(0), s2 = T(0), s3 = T(0);
+  int k = 1;
+  for (; k + 3 <= order; k += 4) {
+    s0 += math::fabs(c[k]) * powers[k];
+    s1 += math::fabs(c[k + 1]) * powers[k + 1];
+    s2 += math::fabs(c[k + 2]) * powers[k + 2];
+    s3 += math::fabs(c[k + 3]) * powers[k + 3];
+  }
+  for (; k <= order; ++k) s0 += math::fabs(c[k]) * powers[k];
+  return (s0 + s1) + (s2 + s3);
+}
+
+// |g0| > tail certainly excludes a zero on the step: the margin covers the
+// rounding of the powers (k eps) and of the sum (order eps); NaN fails it.
+template <class T>
+bool excluded(T g0, T tail, int order) {
+  const T margin = T(1) + T(4 * order + 8) * math::epsilon<T>();
+  const T a = math::fabs(g0);
+  return a > tail * margin && a <= math::max_value<T>();
 }
 
 // Exit directions, in time, of the lower and upper point of a region.
@@ -138,6 +155,7 @@ void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptio
 
   g_.assign(static_cast<std::size_t>(order) + 1, T(0));
   shifted_.assign(static_cast<std::size_t>(order) + 1, T(0));
+  powers_.assign(static_cast<std::size_t>(order) + 1, T(1));
   candidates_.assign(2 * switches_.size() + events_.size(), Candidate{});
   n_candidates_ = 0;
   log_.clear();
@@ -214,7 +232,15 @@ void EventEngine<T>::set_region(Switch& sw, int region) {
 }
 
 template <class T>
-bool EventEngine<T>::select(const T* tape, int order, int direction) {
+void EventEngine<T>::record_switch(const Switch& sw, int from, int crossing, T t) {
+  const int offset = sw.kind == EventKind::table ? -1 : 0;  // region -> segment
+  ++fired_total_;
+  ++counts_[static_cast<std::size_t>(sw.kind)];
+  if (options_.log) log_.push_back(EventRecord<T>{t, sw.kind, sw.index, crossing, from + offset, sw.region + offset});
+}
+
+template <class T>
+bool EventEngine<T>::select(const T* tape, int order, int direction, T t) {
   if (!selecting()) return false;
   const int stride = order + 1;
   const T eps16 = T(16) * math::epsilon<T>();
@@ -224,22 +250,46 @@ bool EventEngine<T>::select(const T* tape, int order, int direction) {
       continue;
     const T* row = tape + static_cast<std::ptrdiff_t>(sw.arg_var) * stride;
     const T x = row[0];
-    bool fresh = fresh_ || !gstop_;
-    if (!fresh) {
-      // After an event: keep the branch unless the argument jumped or is
-      // outside it (beyond rounding).
-      const T tol = sw.ref_tol + eps16 * math::fabs(x);
-      const int m = static_cast<int>(sw.points.size());
-      const bool jumped = !(math::fabs(x - sw.ref) <= tol);
-      auto pad = [&](T b) { return tol + eps16 * math::fabs(b); };
-      const bool below = sw.region > 0 && x < sw.points[sw.region - 1] - pad(sw.points[sw.region - 1]);
-      const bool above = sw.region < m && x > sw.points[sw.region] + pad(sw.points[sw.region]);
-      fresh = jumped || below || above;
+    const int mot = motion(row, order, direction);
+    const int from = sw.region;
+    if (fresh_ || !gstop_) {
+      const int r = choose_region(sw, x, mot);
+      if (r != from) {
+        set_region(sw, r);
+        changed = true;
+      }
+      continue;
     }
-    if (!fresh) continue;
-    const int r = choose_region(sw, x, motion(row, order, direction));
-    if (r != sw.region) {
+    // After an event (check_jumps_): the branch was tracked up to here and
+    // x should be the argument at the event, ref, up to the kernel's
+    // rounding in recomputing it -- which can far exceed the polynomial's
+    // (H = r - R_earth: ulp(r) ~ 1e-9 m against ulp(H) ~ 1e-11 m), so a jump
+    // is a change beyond sqrt(eps) relative, and anything less is rounding.
+    const T ax = math::fabs(x), aref = math::fabs(sw.ref);
+    const T jump_tol = std::max(sw.ref_tol, math::sqrt(math::epsilon<T>()) * (ax > aref ? ax : aref));
+    const int m = static_cast<int>(sw.points.size());
+    int r = from, crossing = 0;
+    if (!(math::fabs(x - sw.ref) <= jump_tol)) {
+      // The argument jumped (an assignment, or a switch it depends on).
+      r = choose_region(sw, x, mot);
+    } else {
+      // On a point of its branch (within the polynomial's rounding) or past
+      // it (within the recomputation's) and moving out through it: switch
+      // now, as the G-stop search cannot see a crossing that rounding put
+      // before the step (e.g. the event reversed the motion: a bounce on a
+      // knot). Past a point but moving back in: keep, it re-enters at once.
+      const T pad = sw.ref_tol + eps16 * ax;
+      if (from < m && mot > 0 && x >= sw.points[from] - (pad + eps16 * math::fabs(sw.points[from]))) {
+        r = from + 1;
+        crossing = direction;
+      } else if (from > 0 && mot < 0 && x <= sw.points[from - 1] + (pad + eps16 * math::fabs(sw.points[from - 1]))) {
+        r = from - 1;
+        crossing = -direction;
+      }
+    }
+    if (r != from) {
       set_region(sw, r);
+      record_switch(sw, from, crossing, t);
       changed = true;
     }
   }
@@ -270,9 +320,7 @@ template <class T>
 void EventEngine<T>::try_point(const Switch& sw, int sw_index, const T* row, int order, T tail, int side, T h) {
   const T b = sw.points[static_cast<std::size_t>(side < 0 ? sw.region - 1 : sw.region)];
   const T d0 = row[0] - b;
-  // Fast exclusion (as events::excludes_roots, the tail shared by both points).
-  const T margin = T(1) + T(2 * order + 4) * math::epsilon<T>();
-  if (math::fabs(d0) > tail * margin && math::fabs(d0) <= math::max_value<T>()) return;
+  if (excluded(d0, tail, order)) return;  // the tail is shared by both points
   std::copy(row, row + order + 1, g_.begin());
   g_[0] = d0;
   const bool forward = h > T(0);
@@ -288,12 +336,17 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
   if (!(h != T(0))) return {};
   const int stride = order + 1;
   const T H = math::fabs(h);
+  // H^k once per step for every exclusion test (an overflow to inf only
+  // makes the tests fail, and the finders decide).
+  T power = T(1);
+  for (int k = 1; k <= order; ++k) powers_[static_cast<std::size_t>(k)] = power *= H;
+  const T* powers = powers_.data();
   if (gstop_) {
     for (std::size_t i = 0; i < switches_.size(); ++i) {
       const Switch& sw = switches_[i];
       if (sw.points.empty() || sw.arg_var < 0) continue;
       const T* row = tape + static_cast<std::ptrdiff_t>(sw.arg_var) * stride;
-      const T tail = abs_tail(row, order, H);
+      const T tail = abs_tail(row, powers, order);
       if (sw.region > 0) try_point(sw, static_cast<int>(i), row, order, tail, -1, h);
       if (sw.region < static_cast<int>(sw.points.size())) try_point(sw, static_cast<int>(i), row, order, tail, +1, h);
     }
@@ -308,7 +361,7 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
       e.cool_left = std::max(e.cool_old, window_from_start(row, order));
       e.just_fired = false;
     }
-    if (events::excludes_roots(g, h)) continue;
+    if (excluded(row[0], abs_tail(row, powers, order), order)) continue;
     if (e.cool_left >= H) continue;
     const events::RootResult<T> r = search(e.finder, g, h, e.direction, e.cool_left);
     if (r.found) add_candidate(r.s, n_sw + static_cast<int>(i), 0, r.crossing);
@@ -367,12 +420,6 @@ typename EventEngine<T>::Fired EventEngine<T>::fire(const T* tape, int order, co
   }
   check_jumps_ = true;
 
-  auto log = [&](EventKind kind, int index, int crossing, int from, int to) {
-    ++out.n;
-    ++fired_total_;
-    if (kind != EventKind::user) ++counts_[static_cast<std::size_t>(kind)];
-    if (options_.log) log_.push_back(EventRecord<T>{target.t, kind, index, crossing, from, to});
-  };
 
   // 1. G-stops, in switch order (the candidates are in source order).
   int last = -1;
@@ -389,8 +436,8 @@ typename EventEngine<T>::Fired EventEngine<T>::fire(const T* tape, int order, co
     Switch& sw = switches_[static_cast<std::size_t>(x.source)];
     const int from = sw.region;
     set_region(sw, from + x.side);
-    const int offset = sw.kind == EventKind::table ? -1 : 0;
-    log(sw.kind, sw.index, x.crossing, from + offset, sw.region + offset);
+    record_switch(sw, from, x.crossing, target.t);
+    ++out.n;
   }
   if (!any_event) return out;
 
@@ -428,7 +475,9 @@ typename EventEngine<T>::Fired EventEngine<T>::fire(const T* tape, int order, co
           break;
       }
     }
-    log(EventKind::user, index, x.crossing, -1, -1);
+    ++out.n;
+    ++fired_total_;
+    if (options_.log) log_.push_back(EventRecord<T>{target.t, EventKind::user, index, x.crossing, -1, -1});
   }
   return out;
 }

@@ -28,9 +28,13 @@
 //      actions are applied in their listed order (STATE = v, MODE = v;
 //      `stop` marks the call terminal, the first stopping event is the
 //      outcome; `record` only logs). Every firing event is logged, once.
-// After an assignment or a switch, the branches and segments are checked at
-// the next step: an argument that jumped (beyond rounding) or left its
-// branch is looked up anew.
+// After any event the branches and segments are checked at the next jet
+// (the event may have reversed an argument's motion or made it jump): an
+// argument on a point of its branch within rounding and moving out of it
+// switches there (a G-stop at the event time: the search could miss it when
+// rounding put the argument past the point already); one that jumped (by
+// more than sqrt(eps) relative: less is the kernel's rounding in recomputing
+// it) is looked up anew (logged with crossing 0).
 //
 // Cooldown: an event that fired ignores its own roots for a short time, the
 // time in which its function changes by its rounding error, times
@@ -135,7 +139,9 @@ class EventEngine {
   // branches/segments that need it. True if one changed: recompute the jet
   // and call again (at most n_switches() + 1 times, then end_selection()).
   bool selecting() const { return fresh_ || check_jumps_ || (!gstop_ && !switches_.empty()); }
-  bool select(const T* tape, int order, int direction);
+  // Switches made after an event are logged as G-stops at time t (crossing
+  // 0 for an argument that jumped).
+  bool select(const T* tape, int order, int direction, T t);
   void end_selection() {
     fresh_ = false;
     check_jumps_ = false;
@@ -189,6 +195,7 @@ class EventEngine {
 
   int choose_region(const Switch& sw, T x, int motion) const;
   void set_region(Switch& sw, int region);
+  void record_switch(const Switch& sw, int from, int crossing, T t);
   void try_point(const Switch& sw, int sw_index, const T* row, int order, T tail, int side, T h);
   events::RootResult<T> search(events::FinderKind kind, std::span<const T> g, T h,
                                events::Direction direction, T window);
@@ -211,6 +218,7 @@ class EventEngine {
 
   std::vector<T> g_;        // a function's coefficients, order + 1
   std::vector<T> shifted_;  // the same re-centred
+  std::vector<T> powers_;   // |h|^k of the current step
   std::vector<Candidate> candidates_;
   int n_candidates_ = 0;
   T cut_ = T(0);

@@ -58,7 +58,9 @@ struct EventRecord {
   T t = T(0);
   EventKind kind = EventKind::user;
   int index = -1;    // the event, piecewise definition or table
-  int crossing = 0;  // +1: g went up through zero as t increased, -1: down
+  // +1: g went up through zero as t increased, -1: down; 0: a G-stop entry
+  // for an argument that jumped across points (an event's assignment).
+  int crossing = 0;
   // G-stops: the branch (piecewise) or segment (table, -1 below the first
   // knot, n above the last) before and after the switch; the crossed
   // breakpoint or knot is the one between them.

@@ -221,7 +221,7 @@ template <class T>
 void TaylorIntegrator<T>::compute_selected_jet(int direction) {
   compute_jet();
   if (!engine_.selecting()) return;
-  for (int pass = 0; pass <= engine_.n_switches() && engine_.select(tape_.data(), order_, direction); ++pass)
+  for (int pass = 0; pass <= engine_.n_switches() && engine_.select(tape_.data(), order_, direction, time_.hi()); ++pass)
     compute_jet();
   engine_.end_selection();
 }

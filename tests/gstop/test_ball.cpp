@@ -77,6 +77,32 @@ TEST(BouncingBall, ImpactAndApexTimesMatchTheClosedForm) {
   EXPECT_EQ(ti.gstop_count(EventKind::piecewise), 0);
 }
 
+// The same in extended precision: impact times to ~100 ulp of the type.
+template <class T>
+void extended_ball(T tol, double max_ulps) {
+  const auto k = kernel_from<T>(kFreeBall);
+  TaylorIntegrator<T> ti(*k, tolerance<T>(tol));
+  const T g = T(9.81), c = T(0.9), t1 = math::sqrt(T(2) * T(10) / g);
+  ASSERT_EQ(ti.propagate_until(T(25)).status, IntegratorStatus::Success);
+  T expected = t1, cn = T(1);
+  int n = 0;
+  double worst = 0;
+  for (const auto& e : ti.event_log()) {
+    if (ti.event_name(e) != "bounce") continue;
+    worst = std::max(worst, static_cast<double>(math::fabs(e.t - expected) / expected / math::epsilon<T>()));
+    cn *= c;
+    expected += T(2) * cn * t1;
+    ++n;
+  }
+  EXPECT_GE(n, 10);
+  EXPECT_LT(worst, max_ulps) << "worst error in ulps";
+}
+
+TEST(BouncingBall, LongDoubleImpactTimes) { extended_ball<long double>(1e-19L, 50); }
+#ifdef TAYLORC_HAS_FLOAT128
+TEST(BouncingBall, Float128ImpactTimes) { extended_ball<__float128>(__float128(1e-33), 50); }
+#endif
+
 TEST(BouncingBall, ZenoEndsWithAClearStatusAtTheAccumulationTime) {
   const auto k = kernel_from(kFreeBall);
   TaylorIntegrator<double> ti(*k, tolerance(1e-15));
@@ -132,8 +158,10 @@ TEST(BouncingBall, IssueModelStopsOnTimeoutWithConsistentLog) {
   x << 0.0, 1.0, 3.0, 6.0, 9.0;
   y << 0.0, 0.3, -0.2, 0.5, 0.1;
   ti.set_table("wind", tables::natural_spline_table(x, y));
+  // c = 0.97: drag and bounces do not come to rest (Zeno) before t = 30.
+  ti.set_params(std::vector<double>{9.81, 0.97});
   const auto r = ti.propagate_until(100.0);
-  ASSERT_EQ(r.status, IntegratorStatus::Stopped) << to_string(r.status);
+  ASSERT_EQ(r.status, IntegratorStatus::Stopped) << to_string(r.status) << " at " << r.t;
   EXPECT_EQ(ti.outcome(r), "timeout");
   EXPECT_EQ(r.t, 30.0);
   const auto bounces = times_of(ti, "bounce");
@@ -147,7 +175,9 @@ TEST(BouncingBall, IssueModelStopsOnTimeoutWithConsistentLog) {
     if (e.kind == EventKind::user) continue;
     EXPECT_EQ(std::abs(e.to - e.from), 1);
     int& current = e.kind == EventKind::piecewise ? branch : segment;
-    if (current != -100) EXPECT_EQ(e.from, current);
+    if (current != -100) {
+      EXPECT_EQ(e.from, current);
+    }
     current = e.to;
     // Up-crossings go to the next branch.
     EXPECT_EQ(e.to - e.from, e.crossing);

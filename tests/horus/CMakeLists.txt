@@ -8,6 +8,7 @@ add_executable(horus_tests
   test_controls.cpp
   test_wind.cpp
   test_structure.cpp
+  test_trajectory.cpp
 )
 target_link_libraries(horus_tests PRIVATE compiler runtime GTest::gtest_main)
 target_compile_definitions(horus_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -37,7 +38,12 @@ inline constexpr double kJ2 = 1.0826357e-3;
 inline constexpr double kOmega = 7.292115e-5;
 inline constexpr double kG0 = 9.81;
 
-inline std::string model_path(const std::string& name) { return std::string(TAYLORC_MODELS_DIR) + "/" + name; }
+// The models' folder; TAYLORC_HORUS_MODELS_DIR overrides it (to run the tests
+// against a modified copy, e.g. to check that they fail).
+inline std::string model_path(const std::string& name) {
+  const char* dir = std::getenv("TAYLORC_HORUS_MODELS_DIR");
+  return std::string(dir && *dir ? dir : TAYLORC_MODELS_DIR) + "/" + name;
+}
 
 // Radius of the ellipsoid surface at geocentric latitude delta (Eq. 29).
 inline double surface_radius(double delta) {

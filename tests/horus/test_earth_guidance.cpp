@@ -127,22 +127,30 @@ TEST_F(Guidance, DeadBand) {
 
 TEST_F(Guidance, BankSignAndReversal) {
   const State x = State::at_altitude(60000, -75 * kDeg, -5 * kDeg, 4500, -0.5 * kDeg, 20 * kDeg);
+  const auto& minus = ev.event_info("reversal_minus");
+  const auto& plus = ev.event_info("reversal_plus");
+  ASSERT_EQ(minus.actions.size(), 1u);
+  ASSERT_EQ(plus.actions.size(), 1u);
+  EXPECT_EQ(minus.actions[0].kind, ActionInfo::Kind::AssignMode);
+  EXPECT_EQ(plus.actions[0].kind, ActionInfo::Kind::AssignMode);
   for (double s0 : {1.0, -1.0})
     for (double flip : {1.0, -1.0}) {
       ev.set_param("bank_sign0", s0);
       ev.set_mode("bank_flip", flip);
       ev.evaluate(x);
-      const double s = s0 * flip;
+      const double s = s0 * flip, chi_e = ev.output("chi_e"), db = ev.output("chi_db");
       EXPECT_EQ(ev.output("bank_sign"), s);
       EXPECT_NEAR(ev.output("sigma"), s * 60 * kDeg, 1e-15);
-      EXPECT_NEAR(ev.event("reversal"), -ev.output("chi_e") * s - ev.output("chi_db"), 1e-15);
+      // Eq. 39, -chi_e s > chi_db, split by the sign s the reversal leads to.
+      EXPECT_NEAR(ev.event("reversal_minus"), -chi_e - db, 1e-15);
+      EXPECT_NEAR(ev.event("reversal_plus"), chi_e - db, 1e-15);
+      EXPECT_NEAR(s > 0 ? ev.event("reversal_minus") : ev.event("reversal_plus"), -chi_e * s - db, 1e-15);
       // With s = +1 the heading decreases (the bank turns the vehicle left).
       EXPECT_LT(s * ev.output("f_S_TG"), 0);
-      // The reversal's action flips the mode.
-      const auto& ri = ev.event_info("reversal");
-      ASSERT_EQ(ri.actions.size(), 1u);
-      EXPECT_EQ(ri.actions[0].kind, ActionInfo::Kind::AssignMode);
-      EXPECT_EQ(ev.action_values().at(static_cast<std::size_t>(ri.actions[0].value)), -flip);
+      // The actions set the mode so that s becomes -1, resp. +1.
+      const auto v = ev.action_values();
+      EXPECT_EQ(s0 * v.at(static_cast<std::size_t>(minus.actions[0].value)), -1.0);
+      EXPECT_EQ(s0 * v.at(static_cast<std::size_t>(plus.actions[0].value)), 1.0);
     }
   // chi = 20 deg lies left of the target bearing here: chi_e < 0, and with
   // s = -1 (turning right, towards the target) no reversal is due.
@@ -150,7 +158,7 @@ TEST_F(Guidance, BankSignAndReversal) {
   ev.set_mode("bank_flip", 1);
   ev.evaluate(x);
   EXPECT_LT(ev.output("chi_e"), 0);
-  EXPECT_LT(ev.event("reversal"), 0);
+  EXPECT_LT(ev.event("reversal_plus"), 0);
 }
 
 TEST_F(Guidance, TerminalEventFunctions) {

@@ -26,15 +26,18 @@ void expect_interface(const Evaluator& ev, bool with_wind) {
                         "chi_db", "bank_sign", "rho", "T_atm", "P_atm", "a_sound", "M_mol", "V_A", "C_D", "C_L",
                         "f_D", "f_L", "f_D_TG", "f_S_TG", "f_L_TG", "g_down", "g_north"})
     EXPECT_TRUE(outputs.count(o)) << o;
-  if (with_wind)
+  if (with_wind) {
     for (const char* o : {"alpha_A", "beta_A", "sigma_A", "gamma_A", "chi_A"}) EXPECT_TRUE(outputs.count(o)) << o;
+  }
 
   struct Want {
     const char* name;
     Dir dir;
     Kind kind;
   };
-  const Want want[] = {{"reversal", Dir::up, Kind::AssignMode},     {"taem", Dir::down, Kind::Stop},
+  const Want want[] = {{"reversal_minus", Dir::up, Kind::AssignMode},
+                       {"reversal_plus", Dir::up, Kind::AssignMode},
+                       {"taem", Dir::down, Kind::Stop},
                        {"miss", Dir::up, Kind::Stop},               {"low_mach", Dir::down, Kind::Stop},
                        {"skip_out", Dir::up, Kind::Stop},           {"ground", Dir::down, Kind::Stop},
                        {"heat_flux_limit", Dir::any, Kind::Record}, {"load_limit", Dir::any, Kind::Record},

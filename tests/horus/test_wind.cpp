@@ -248,7 +248,9 @@ TEST_F(Wind, WindTablesAreSplinesOfAltitude) {
   wind.set_table("wind_east", te);
   wind.set_table("wind_down", td);
   for (const auto& t : wind.info().tables)
-    if (t.name.rfind("wind_", 0) == 0) EXPECT_EQ(t.arg_var, wind.output_var("H"));
+    if (t.name.rfind("wind_", 0) == 0) {
+      EXPECT_EQ(t.arg_var, wind.output_var("H"));
+    }
   for (double H : {1234.0, 33333.0, 77777.7, 121000.0, 149999.0, 151000.0}) {
     const State x = State::at_altitude(H, -70 * kDeg, -4 * kDeg, 5000, -1 * kDeg, 50 * kDeg);
     wind.evaluate(x);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -70,14 +71,38 @@ std::vector<T> tape_of(const Kernel<T>& k, int order, T t, const Inputs<T>& inpu
   return tape;
 }
 
+// Inputs as an integrator would set them at the initial state: each
+// piecewise definition on the branch its argument selects (iterated, since
+// arguments may depend on other piecewise values). Tables stay zero.
+template <class T>
+Inputs<T> settled_inputs(const Kernel<T>& k, T t) {
+  const KernelInfo& info = k.info();
+  Inputs<T> in(info);
+  for (int iter = 0; iter < 20; ++iter) {
+    const auto tape = tape_of(k, 0, t, in);
+    bool changed = false;
+    for (std::size_t i = 0; i < info.piecewise.size(); ++i) {
+      const auto& pw = info.piecewise[i];
+      const double arg = static_cast<double>(tape[static_cast<std::size_t>(pw.arg_var)]);
+      const auto b = static_cast<std::int32_t>(std::upper_bound(pw.breakpoints.begin(), pw.breakpoints.end(), arg) -
+                                               pw.breakpoints.begin());
+      changed = changed || b != in.branches[i];
+      in.branches[i] = b;
+    }
+    if (!changed) break;
+  }
+  return in;
+}
+
 template <class T>
 std::vector<T> tape_of(const Kernel<T>& k, int order, T t = T(0.375)) {
-  return tape_of(k, order, t, Inputs<T>(k.info()));
+  return tape_of(k, order, t, settled_inputs(k, t));
 }
 
 struct TapeComparison {
   std::size_t coefficients = 0;
-  std::size_t bitwise_equal = 0;  // value equality (long double padding ignored)
+  std::size_t bitwise_equal = 0;  // value equality (long double padding ignored; NaN equals NaN)
+  std::size_t nan = 0;            // coefficients NaN in both
   double worst = 0.0;             // max |a - b| / (largest |b| of the row)
 };
 
@@ -93,7 +118,9 @@ TapeComparison compare_tapes(const std::vector<T>& a, const std::vector<T>& b, i
     for (std::size_t k = 0; k < stride; ++k) {
       const std::size_t i = v * stride + k;
       ++c.coefficients;
-      if (a[i] == b[i]) {
+      const bool both_nan = std::isnan(a[i]) && std::isnan(b[i]);
+      c.nan += both_nan ? 1u : 0u;
+      if (a[i] == b[i] || both_nan) {
         ++c.bitwise_equal;
         continue;
       }

@@ -4,6 +4,7 @@
 // agree bit for bit; the 1e-15 bound is the documented contract.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <tuple>
 
 #include "compiler/backend/interp/interpreter.hpp"
@@ -36,6 +37,10 @@ TEST_P(JitVsInterpreter, CoefficientsAgree) {
     const auto c = compare_tapes(a, b, ref->info().n_vars, order);
     EXPECT_LE(c.worst, 1e-15) << stem << " t=" << t;
     EXPECT_EQ(c.bitwise_equal, c.coefficients) << stem << " t=" << t << ": worst relative difference " << c.worst;
+    // Inactive piecewise branches may be NaN (e.g. an atmosphere layer's
+    // formula outside its layer); the states' coefficients must not be.
+    for (int i = 0; i < ref->info().n_states * (order + 1); ++i)
+      ASSERT_TRUE(std::isfinite(b[static_cast<std::size_t>(i)])) << stem << ": test inputs give a non-finite state";
   }
   std::vector<double> xa(static_cast<std::size_t>(m.states.size())), xb(xa.size());
   const auto params = m.default_params();

@@ -90,34 +90,61 @@ class BodyPrinter {
     return "";
   }
 
-  // The body of `jet`, or of an order-0 program (no state recurrence).
-  void print(std::ostringstream& o, const char* indent, bool state_recurrence = true) const {
+  // The body of jet_impl<T, Fixed>: one lambda per order k, called in a
+  // loop that the compiler unrolls completely when the order is fixed.
+  void print_jet(std::ostringstream& o) const {
+    const char* in1 = "    ";
+    o << in1 << "const int order = Fixed > 0 ? Fixed : order_arg;\n";
+    print_row_pointers(o, in1);
+    o << in1 << "auto step_rows = [&](int k) {\n";
+    print_rows(o, in1, d_.n_states, d_.n_step_vars);
+    if (d_.n_states > 0) {
+      o << in1 << "  if (k == order) return;\n"
+        << in1 << "  // Eq. 21: (x)_{k+1} = (f)_k / (k + 1)\n";
+      for (int i = 0; i < d_.n_states; ++i)
+        o << in1 << "  " << row_name(i) << "[k + 1] = " << row_name(d_.der_var[static_cast<std::size_t>(i)])
+          << "[k] / T(k + 1);\n";
+    }
+    o << in1 << "};\n";
+    print_order_loop(o, "step_rows");
+    if (d_.n_step_vars < d_.n_vars()) {
+      o << in1 << "// Rows only the outputs need: nothing depends on them, all orders at once.\n"
+        << in1 << "if (in.skip_outputs) return;\n"
+        << in1 << "auto output_rows = [&](int k) {\n";
+      print_rows(o, in1, d_.n_step_vars, d_.n_vars());
+      o << in1 << "};\n";
+      print_order_loop(o, "output_rows");
+    }
+  }
+
+  // An order-0 program (initial values, event actions): no state recurrence.
+  void print_order0(std::ostringstream& o, const char* indent) const {
+    o << indent << "const int order = 0;\n";
+    print_row_pointers(o, indent);
+    o << indent << "{\n" << indent << "  const int k = 0;\n";
+    print_rows(o, indent, d_.n_states, d_.n_vars());
+    o << indent << "}\n";
+  }
+
+ private:
+  void print_row_pointers(std::ostringstream& o, const char* indent) const {
     o << indent << "const int s = order + 1;\n";
     for (int v = 0; v < d_.n_vars(); ++v) {
       o << indent << "[[maybe_unused]] T* const " << row_name(v) << " = tape + " << v << " * s;";
       if (v < d_.n_states) o << "  // state " << d_.state_names[static_cast<std::size_t>(v)];
       o << "\n";
     }
-    o << indent << "for (int k = 0; k <= order; ++k) {\n";
-    print_rows(o, indent, d_.n_states, d_.n_step_vars);
-    if (d_.n_states > 0 && state_recurrence) {
-      o << indent << "  if (k == order) break;\n";
-      o << indent << "  // Eq. 21: (x)_{k+1} = (f)_k / (k + 1)\n";
-      for (int i = 0; i < d_.n_states; ++i)
-        o << indent << "  " << row_name(i) << "[k + 1] = " << row_name(d_.der_var[static_cast<std::size_t>(i)])
-          << "[k] / T(k + 1);\n";
-    }
-    o << indent << "}\n";
-    if (d_.n_step_vars < d_.n_vars()) {
-      o << indent << "// Rows only the outputs need: nothing depends on them, all orders at once.\n"
-        << indent << "if (in.skip_outputs) return;\n"
-        << indent << "for (int k = 0; k <= order; ++k) {\n";
-      print_rows(o, indent, d_.n_step_vars, d_.n_vars());
-      o << indent << "}\n";
-    }
   }
 
- private:
+  static void print_order_loop(std::ostringstream& o, const char* body) {
+    o << "    if constexpr (Fixed > 0) {\n"
+      << "#pragma GCC unroll 128\n"
+      << "      for (int k = 0; k <= order; ++k) " << body << "(k);\n"
+      << "    } else {\n"
+      << "      for (int k = 0; k <= order; ++k) " << body << "(k);\n"
+      << "    }\n";
+  }
+
   void print_rows(std::ostringstream& o, const char* indent, int first, int last) const {
     for (int v = first; v < last; ++v) {
       const std::string st = statement(v);
@@ -169,10 +196,9 @@ const char* action_name(ActionInfo::Kind k) {
 // An order-0 program (initial values, event actions) as straight-line code:
 // a local tape, the body at order 0, then `target[i]` = each output.
 void print_order0_program(std::ostringstream& o, const Decomposition& d, const char* target) {
-  o << "    T tape[" << std::max(1, d.n_vars()) << "] = {};\n"
-    << "    const int order = 0;\n";
+  o << "    T tape[" << std::max(1, d.n_vars()) << "] = {};\n";
   for (int i = 0; i < d.n_states; ++i) o << "    tape[" << i << "] = x[" << i << "];\n";
-  BodyPrinter(d).print(o, "    ", false);
+  BodyPrinter(d).print_order0(o, "    ");
   for (std::size_t i = 0; i < d.output_var.size(); ++i)
     o << "    " << target << "[" << i << "] = tape[" << d.output_var[i] << "];  // " << d.output_names[i] << "\n";
   o << "    (void)in;\n";
@@ -188,7 +214,7 @@ std::string cpp_identifier(const std::string& name) {
 }
 
 CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std::string& origin,
-                   const std::string& header_name) {
+                   const std::string& header_name, const std::vector<int>& unrolled_orders) {
   const Decomposition& d = lowered.dynamics;
   const KernelInfo info = make_kernel_info(m, d);
   CppSource out;
@@ -198,7 +224,7 @@ CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std
   h << "// Generated by taylorc from " << origin << ". Do not edit: edit the model.\n"
     << "// model " << m.name << ": " << d.n_states << " states, " << d.aux.size()
     << " auxiliary variables. Tape layout: runtime/kernel/kernel.hpp.\n"
-    << "#pragma once\n\n#include <memory>\n\n"
+    << "#pragma once\n\n#include <memory>\n#include <type_traits>\n\n"
     << "#include \"runtime/kernel/kernel.hpp\"\n#include \"runtime/kernel/recurrences.hpp\"\n\n"
     << "namespace taylorc::generated::" << out.name << " {\n\n"
     << "inline constexpr int n_states = " << d.n_states << ";\n"
@@ -207,9 +233,21 @@ CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std
     << "inline constexpr int n_events = " << d.event_var.size() << ";\n"
     << "inline constexpr int n_params = " << info.n_params << ";\n\n"
     << "struct Model {\n"
+    << "  // All coefficients up to `order`; double calls at the orders the model\n"
+    << "  // was generated for run code unrolled for that order.\n"
     << "  template <class T>\n"
     << "  static void jet(T* tape, int order, const StepInputs<T>& in) {\n";
-  BodyPrinter(d).print(h, "    ");
+  if (!unrolled_orders.empty()) {
+    h << "    if constexpr (std::is_same_v<T, double>) {\n      switch (order) {\n";
+    for (int k : unrolled_orders) h << "        case " << k << ": jet_impl<T, " << k << ">(tape, order, in); return;\n";
+    h << "        default: break;\n      }\n    }\n";
+  }
+  h << "    jet_impl<T, 0>(tape, order, in);\n"
+    << "  }\n\n"
+    << "  // Fixed > 0: the order is a compile-time constant (== order_arg).\n"
+    << "  template <class T, int Fixed>\n"
+    << "  static void jet_impl(T* tape, int order_arg, const StepInputs<T>& in) {\n";
+  BodyPrinter(d).print_jet(h);
   h << "  }\n\n"
     << "  // Initial state from the parameters (order 0 of the initial-value program).\n"
     << "  template <class T>\n"

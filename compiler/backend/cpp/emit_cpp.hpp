@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "compiler/decompose/decomposition.hpp"
 
@@ -16,9 +17,12 @@ struct CppSource {
 };
 
 // `origin` is named in the banner (the model file); the .cpp includes the
-// header as `header_name`.
+// header as `header_name`. For each of `unrolled_orders` the double kernel
+// gets a variant with the order as a compile-time constant, which the
+// compiler unrolls completely (fast for small models, long to compile for
+// big ones); other orders and types run the loop over orders.
 CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std::string& origin,
-                   const std::string& header_name);
+                   const std::string& header_name, const std::vector<int>& unrolled_orders = {});
 
 // A valid C++ identifier from a model name.
 std::string cpp_identifier(const std::string& name);
