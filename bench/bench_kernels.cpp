@@ -25,7 +25,8 @@ std::unique_ptr<Kernel<double>> kernel(const std::string& model, bool generated)
   return taylorc::make_interpreter<double>(taylorc::load_model_file(std::string(TAYLORC_MODELS_DIR) + "/" + model + ".ode"));
 }
 
-// One jet per iteration at order K = range(0).
+// One jet per iteration at order K = range(0), as a step computes it (the
+// output-only rows skipped).
 void jet(benchmark::State& state, const std::string& model, bool generated) {
   const auto k = kernel(model, generated);
   const auto& info = k->info();
@@ -36,6 +37,7 @@ void jet(benchmark::State& state, const std::string& model, bool generated) {
   std::vector<double> tape(static_cast<std::size_t>(info.n_vars * (order + 1)));
   taylorc::StepInputs<double> in;
   in.params = params.data();
+  in.skip_outputs = 1;  // what an integrator step computes
   for (auto _ : state) {
     for (int i = 0; i < info.n_states; ++i) tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
     k->jet(tape.data(), order, in);

@@ -30,4 +30,10 @@ function(taylorc_add_model target model)
   add_library(${target} STATIC "${out_dir}/${stem}.cpp" "${out_dir}/${stem}.hpp")
   target_include_directories(${target} PUBLIC "${CMAKE_BINARY_DIR}/generated")
   target_link_libraries(${target} PUBLIC runtime)
+  if(ARG_UNROLL_ORDERS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # Let GCC unroll the per-coefficient sums completely once the order is a
+    # constant (its default limits stop at 16 iterations / 200 insns).
+    target_compile_options(${target} PRIVATE --param=max-completely-peel-times=64
+                                             --param=max-completely-peeled-insns=8000)
+  endif()
 endfunction()

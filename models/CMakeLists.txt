@@ -12,3 +12,8 @@ foreach(m IN LISTS TAYLORC_SHIPPED_MODELS)
   taylorc_add_model(model_${m} ${m}.ode ${unroll})
   target_link_libraries(models INTERFACE model_${m})
 endforeach()
+
+# The HORUS reentry models (the reentry application's `--backend cpp`).
+file(GLOB TAYLORC_HORUS_PARTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/horus/*.ode)
+taylorc_add_model(model_horus horus.ode DEPENDS ${TAYLORC_HORUS_PARTS})
+taylorc_add_model(model_horus_wind horus_wind.ode DEPENDS ${TAYLORC_HORUS_PARTS})

@@ -77,8 +77,10 @@ T time_to_change(const T* c, int order, T level) {
 }  // namespace
 
 template <class T>
-void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptions<T>& options) {
-  require(order >= 1, "order must be >= 1");
+void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptions<T>& options, T tolerance) {
+  require(order >= 2, "order must be >= 2");
+  require(math::isfinite(tolerance) && tolerance > T(0), "tolerance must be > 0");
+  tolerance_ = tolerance;
   require(options.max_iterations > 0, "max_iterations must be > 0");
   require(math::isfinite(options.cooldown_factor) && options.cooldown_factor >= T(0),
           "cooldown_factor must be finite and >= 0");
@@ -157,6 +159,7 @@ void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptio
   shifted_.assign(static_cast<std::size_t>(order) + 1, T(0));
   powers_.assign(static_cast<std::size_t>(order) + 1, T(1));
   candidates_.assign(2 * switches_.size() + events_.size(), Candidate{});
+  live_.assign(2 * switches_.size() + events_.size(), Live{});
   n_candidates_ = 0;
   log_.clear();
   counts_ = {};
@@ -317,17 +320,20 @@ events::RootResult<T> EventEngine<T>::search(events::FinderKind kind, std::span<
 }
 
 template <class T>
-void EventEngine<T>::try_point(const Switch& sw, int sw_index, const T* row, int order, T tail, int side, T h) {
-  const T b = sw.points[static_cast<std::size_t>(side < 0 ? sw.region - 1 : sw.region)];
-  const T d0 = row[0] - b;
-  if (excluded(d0, tail, order)) return;  // the tail is shared by both points
-  std::copy(row, row + order + 1, g_.begin());
-  g_[0] = d0;
-  const bool forward = h > T(0);
-  const events::Direction exit = side < 0 ? lower_exit(forward) : upper_exit(forward);
-  const events::RootResult<T> r =
-      search(options_.gstop_finder, std::span<const T>(g_.data(), g_.size()), h, exit, T(0));
-  if (r.found) add_candidate(r.s, sw_index, side, r.crossing);
+T EventEngine<T>::convergence_limit(const T* row, int order, T H) const {
+  // The step over which the function's polynomial is accurate to the
+  // integrator's tolerance in its own units, from its last two
+  // coefficients (as Eq. 25 for the states): (eps_g / |c_j|)^(1/j).
+  const T scale = std::max(math::fabs(row[0]), math::fabs(row[1]) * H);
+  const T eps_g = std::max(tolerance_ * scale, math::min_normal<T>());
+  T limit = math::infinity<T>();
+  for (int j = order - 1; j <= order; ++j) {
+    const T a = math::fabs(row[j]);
+    if (a == T(0)) continue;
+    const T hj = math::exp(math::log(eps_g / a) / T(j));
+    if (hj < limit) limit = hj;
+  }
+  return limit;
 }
 
 template <class T>
@@ -341,32 +347,75 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
   T power = T(1);
   for (int k = 1; k <= order; ++k) powers_[static_cast<std::size_t>(k)] = power *= H;
   const T* powers = powers_.data();
+  const int n_sw = static_cast<int>(switches_.size());
+  auto row_of = [&](int var) { return tape + static_cast<std::ptrdiff_t>(var) * stride; };
+
+  // Pass 1: the fast exclusion test for every function; the others are
+  // live, and their polynomials must be accurate over the step searched.
+  int n_live = 0;
+  T limit = H;
+  auto live = [&](int source, int side, const T* row) {
+    live_[static_cast<std::size_t>(n_live++)] = Live{source, side};
+    if (options_.control_functions) limit = std::min(limit, convergence_limit(row, order, H));
+  };
   if (gstop_) {
-    for (std::size_t i = 0; i < switches_.size(); ++i) {
-      const Switch& sw = switches_[i];
+    for (int i = 0; i < n_sw; ++i) {
+      const Switch& sw = switches_[static_cast<std::size_t>(i)];
       if (sw.points.empty() || sw.arg_var < 0) continue;
-      const T* row = tape + static_cast<std::ptrdiff_t>(sw.arg_var) * stride;
-      const T tail = abs_tail(row, powers, order);
-      if (sw.region > 0) try_point(sw, static_cast<int>(i), row, order, tail, -1, h);
-      if (sw.region < static_cast<int>(sw.points.size())) try_point(sw, static_cast<int>(i), row, order, tail, +1, h);
+      const T* row = row_of(sw.arg_var);
+      const T tail = abs_tail(row, powers, order);  // shared by both points
+      if (sw.region > 0 && !excluded(row[0] - sw.points[static_cast<std::size_t>(sw.region - 1)], tail, order))
+        live(i, -1, row);
+      if (sw.region < static_cast<int>(sw.points.size()) &&
+          !excluded(row[0] - sw.points[static_cast<std::size_t>(sw.region)], tail, order))
+        live(i, +1, row);
     }
   }
-  const int n_sw = static_cast<int>(switches_.size());
   for (std::size_t i = 0; i < events_.size(); ++i) {
     Event& e = events_[i];
-    const T* row = tape + static_cast<std::ptrdiff_t>(e.var) * stride;
-    const std::span<const T> g(row, static_cast<std::size_t>(order) + 1);
+    const T* row = row_of(e.var);
     if (e.just_fired) {
       // First jet after the event: how far the recomputed g misses zero.
       e.cool_left = std::max(e.cool_old, window_from_start(row, order));
       e.just_fired = false;
     }
-    if (excluded(row[0], abs_tail(row, powers, order), order)) continue;
-    if (e.cool_left >= H) continue;
-    const events::RootResult<T> r = search(e.finder, g, h, e.direction, e.cool_left);
-    if (r.found) add_candidate(r.s, n_sw + static_cast<int>(i), 0, r.crossing);
+    if (e.cool_left >= H || excluded(row[0], abs_tail(row, powers, order), order)) continue;
+    live(n_sw + static_cast<int>(i), 0, row);
   }
-  if (n_candidates_ == 0) return {};
+  if (n_live == 0) return {};
+
+  // A live function whose series does not converge over the step (a
+  // smaller radius than the states') would give false or missed roots:
+  // search a shorter step, which the integrator then takes.
+  bool limited = false;
+  if (limit < H && math::isfinite(t0 + limit) && t0 + limit != t0 && limit > T(0)) {
+    h = h > T(0) ? limit : -limit;
+    limited = true;
+  }
+
+  // Pass 2: the finders on the live functions.
+  const bool forward = h > T(0);
+  const T H_search = math::fabs(h);
+  for (int l = 0; l < n_live; ++l) {
+    const Live& x = live_[static_cast<std::size_t>(l)];
+    if (x.source < n_sw) {
+      const Switch& sw = switches_[static_cast<std::size_t>(x.source)];
+      const T* row = row_of(sw.arg_var);
+      std::copy(row, row + order + 1, g_.begin());
+      g_[0] = row[0] - sw.points[static_cast<std::size_t>(x.side < 0 ? sw.region - 1 : sw.region)];
+      const events::Direction exit = x.side < 0 ? lower_exit(forward) : upper_exit(forward);
+      const events::RootResult<T> r =
+          search(options_.gstop_finder, std::span<const T>(g_.data(), g_.size()), h, exit, T(0));
+      if (r.found) add_candidate(r.s, x.source, x.side, r.crossing);
+    } else {
+      Event& e = events_[static_cast<std::size_t>(x.source - n_sw)];
+      if (e.cool_left >= H_search) continue;
+      const std::span<const T> g(row_of(e.var), static_cast<std::size_t>(order) + 1);
+      const events::RootResult<T> r = search(e.finder, g, h, e.direction, e.cool_left);
+      if (r.found) add_candidate(r.s, x.source, 0, r.crossing);
+    }
+  }
+  if (n_candidates_ == 0) return limited ? Hit{false, h, true} : Hit{};
 
   // The earliest root, and everything within rounding of it.
   T best = math::infinity<T>();
@@ -419,7 +468,6 @@ typename EventEngine<T>::Fired EventEngine<T>::fire(const T* tape, int order, co
     sw.ref_tol = eps16 * events::poly_eval_abs(row, cut_);
   }
   check_jumps_ = true;
-
 
   // 1. G-stops, in switch order (the candidates are in source order).
   int last = -1;

@@ -1,6 +1,6 @@
 // The event engine: G-stop over one Taylor step (taylor-method.md §3,
-// design.md §3). TaylorIntegrator drives it; it can be driven by hand too
-// (tests/gstop/test_engine.cpp).
+// design.md §3; user-level summary in docs/events.md). TaylorIntegrator
+// drives it; it can be driven by hand too (tests/gstop/test_finders.cpp).
 //
 // Switching functions. Every function is a row of the kernel's tape, so
 // over a step it is a known polynomial g(s) = sum_k g_k s^k in the offset s
@@ -16,8 +16,11 @@
 // up, the lower going down, in the direction of integration), which is what
 // keeps the breakpoint just crossed from triggering again.
 //
-// A step: find() gives the earliest root s* over all live functions (each
-// with its finder: `using`, else EventOptions::default_finder); the
+// A step: find() rules out most functions by the fast exclusion test
+// |g_0| > sum_k |g_k| |h|^k; for the others it shortens the step if their
+// polynomials are not accurate over it (EventOptions::control_functions),
+// then gives the earliest root s* (each function with its finder: `using`,
+// else EventOptions::default_finder); the
 // integrator advances to s* and calls fire(), which, for everything whose
 // root lies within rounding of s* (4 eps (|t| + |s*|)), in this order:
 //   1. G-stops: piecewise definitions in index order, then tables; the
@@ -77,6 +80,7 @@
 #include "runtime/events/event_options.hpp"
 #include "runtime/events/root_types.hpp"
 #include "runtime/kernel/kernel.hpp"
+#include "runtime/kernel/scalar_math.hpp"
 #include "runtime/tables/table.hpp"
 
 namespace taylorc {
@@ -85,8 +89,9 @@ template <class T>
 class EventEngine {
  public:
   struct Hit {
-    bool found = false;
-    T s = T(0);  // signed offset of the cut from the step start
+    bool found = false;   // something fires at s
+    T s = T(0);           // signed offset of the cut from the step start
+    bool limited = false;  // !found: take the shorter step s, nothing fires
   };
   // Where fire() applies the actions: the integrator's state at the event.
   struct Target {
@@ -105,7 +110,10 @@ class EventEngine {
 
   // Sizes everything for a kernel (throws std::invalid_argument if its
   // KernelInfo is inconsistent); afterwards nothing allocates but the log.
-  void prepare(const KernelInfo& info, int order, const EventOptions<T>& options);
+  // `tolerance`: the integrator's (smallest) tolerance, for the accuracy of
+  // the functions' polynomials (EventOptions::control_functions).
+  void prepare(const KernelInfo& info, int order, const EventOptions<T>& options,
+               T tolerance = math::epsilon<T>());
 
   // Any live function to search in a step.
   bool has_functions() const { return !events_.empty() || (gstop_ && !switches_.empty()); }
@@ -186,6 +194,10 @@ class EventEngine {
     T cool_old = T(0);   // the event step's estimate, until the next jet's
     bool just_fired = false;
   };
+  struct Live {
+    int source = 0;  // as Candidate
+    int side = 0;
+  };
   struct Candidate {
     T s;
     int source;  // switch index, or n_switches + event index
@@ -196,7 +208,7 @@ class EventEngine {
   int choose_region(const Switch& sw, T x, int motion) const;
   void set_region(Switch& sw, int region);
   void record_switch(const Switch& sw, int from, int crossing, T t);
-  void try_point(const Switch& sw, int sw_index, const T* row, int order, T tail, int side, T h);
+  T convergence_limit(const T* row, int order, T H) const;
   events::RootResult<T> search(events::FinderKind kind, std::span<const T> g, T h,
                                events::Direction direction, T window);
   T cooldown_at(const T* row, int order, T s);
@@ -220,6 +232,8 @@ class EventEngine {
   std::vector<T> shifted_;  // the same re-centred
   std::vector<T> powers_;   // |h|^k of the current step
   std::vector<Candidate> candidates_;
+  std::vector<Live> live_;  // functions the fast test did not exclude
+  T tolerance_ = math::epsilon<T>();
   int n_candidates_ = 0;
   T cut_ = T(0);
 

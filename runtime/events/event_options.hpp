@@ -32,6 +32,13 @@ struct EventOptions {
   bool force_finder = false;
   // Finder of the breakpoint and knot functions.
   events::FinderKind gstop_finder = events::FinderKind::polynomial;
+  // Shorten a step over which a function near a root (one the fast
+  // exclusion test does not rule out) has a polynomial less accurate than
+  // the integrator's tolerance in its own units: its last two coefficients
+  // bound the step as Eq. 25 does for the states. A switching function can
+  // converge more slowly than the states (HORUS: Mach through the elliptic
+  // US76 layer); without this its polynomial gives false or missed roots.
+  bool control_functions = true;
   // Iteration bound of the paper's finders (ratio, Muller, Newton).
   int max_iterations = 100;
 

@@ -99,7 +99,7 @@ TaylorIntegrator<T>::TaylorIntegrator(const Kernel<T>& kernel, TaylorOptions<T> 
   next_lo_ = Vector<T>::Zero(n_states_);
   kernel.initial_state(params_.size() ? params_.data() : nullptr, state_.data());
   if (options_.dense_output) history_.reset(n_states_, order_);
-  engine_.prepare(info, order_, options_.events);
+  engine_.prepare(info, order_, options_.events, eps_min);
 }
 
 template <class T>
@@ -283,7 +283,8 @@ StepResult<T> TaylorIntegrator<T>::do_step(int direction, T bound, bool& lands) 
     last_direction_ = direction;
     engine_.request_fresh();  // ties on a breakpoint go the new way
   }
-  compute_selected_jet(direction);
+  const std::int64_t fired_before = engine_.fired_count();
+  compute_selected_jet(direction);  // may switch branches after an event (logged)
   const Proposal p = choose_step(direction, bound);
   if (p.status != IntegratorStatus::Success) return {p.status, T(0), time()};
   T h_abs = p.h_abs;
@@ -296,7 +297,7 @@ StepResult<T> TaylorIntegrator<T>::do_step(int direction, T bound, bool& lands) 
   // at the start, handled without a step).
   typename EventEngine<T>::Hit hit;
   if (engine_.has_functions()) hit = engine_.find(tape_.data(), order_, h, time_.hi());
-  if (hit.found) {
+  if (hit.found || hit.limited) {
     if (hit.s != h) lands = false;
     h = hit.s;
   }
@@ -314,6 +315,7 @@ StepResult<T> TaylorIntegrator<T>::do_step(int direction, T bound, bool& lands) 
   StepResult<T> out{IntegratorStatus::Success, h, time()};
   if (!hit.found) {
     engine_.note_step(false, abs_value(h), time());
+    out.n_events = static_cast<int>(engine_.fired_count() - fired_before);
     return out;
   }
   typename EventEngine<T>::Target target;
@@ -324,7 +326,7 @@ StepResult<T> TaylorIntegrator<T>::do_step(int direction, T bound, bool& lands) 
   target.modes = modes_.size() ? modes_.data() : nullptr;
   target.params = params_.size() ? params_.data() : nullptr;
   const typename EventEngine<T>::Fired fired = engine_.fire(tape_.data(), order_, target);
-  out.n_events = fired.n;
+  out.n_events = static_cast<int>(engine_.fired_count() - fired_before);
   out.stop_event = fired.stop_event;
   if (fired.stop_event >= 0) out.status = IntegratorStatus::Stopped;
   else if (engine_.note_step(true, abs_value(h), time())) out.status = IntegratorStatus::Zeno;

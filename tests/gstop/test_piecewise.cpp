@@ -162,6 +162,32 @@ der x = piecewise(x) {
   }
 }
 
+TEST(Piecewise, ArgumentConvergingSlowerThanTheStatesShortensTheStep) {
+  // x = t is a polynomial, so the steps are bounded by the target only; the
+  // argument 1/(3.5 - x) has radius 3.5 - t: over [0, 2.9] its order-19
+  // polynomial is off by ~1e-2 near the breakpoint (at x = 2.5).
+  const char* src = R"(model slow_argument
+state x = 0
+der x = piecewise(1 / (3.5 - x)) {
+    < 1 : 1
+    else : 2
+}
+)";
+  const auto k = kernel_from(src);
+  const double T = 2.9, exact = 2.5 + 2 * (T - 2.5);
+  double error[2];
+  for (bool control : {true, false}) {
+    TaylorOptions<double> o = tolerance(1e-15);
+    o.events.control_functions = control;
+    TaylorIntegrator<double> ti(*k, o);
+    ASSERT_EQ(ti.propagate_until(T).status, IntegratorStatus::Success);
+    ASSERT_EQ(ti.gstop_count(EventKind::piecewise), 1) << control;
+    error[control] = std::abs(ti.state()[0] - exact);
+  }
+  EXPECT_LT(error[1], 1e-13);
+  EXPECT_GT(error[0], 1e-6);
+}
+
 TEST(Piecewise, NestedArgumentsConvergeAtTheStart) {
   // The second piecewise's argument depends on the first.
   const char* src = R"(model nested

@@ -245,8 +245,10 @@ CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std
   h << "    jet_impl<T, 0>(tape, order, in);\n"
     << "  }\n\n"
     << "  // Fixed > 0: the order is a compile-time constant (== order_arg).\n"
+    << "  // flatten: the recurrences and the per-order lambda are inlined here,\n"
+    << "  // which the complete unrolling of the fixed-order loops relies on.\n"
     << "  template <class T, int Fixed>\n"
-    << "  static void jet_impl(T* tape, int order_arg, const StepInputs<T>& in) {\n";
+    << "  [[gnu::flatten]] static void jet_impl(T* tape, int order_arg, const StepInputs<T>& in) {\n";
   BodyPrinter(d).print_jet(h);
   h << "  }\n\n"
     << "  // Initial state from the parameters (order 0 of the initial-value program).\n"
