@@ -209,7 +209,7 @@ der x = piecewise(x) {
   const auto r = ti.propagate_until(5.0);
   EXPECT_EQ(r.status, IntegratorStatus::Zeno) << to_string(r.status);
   EXPECT_NEAR(r.t, 1.0, 1e-12);
-  EXPECT_LE(r.n_events, 200);
+  EXPECT_LE(r.n_events, 400);  // a few switches per tiny step, 100 tiny steps
 }
 
 TEST(Pathological, BackwardEventsKeepTheirDirectionInTime) {

@@ -1,0 +1,43 @@
+// The reentry subcommands (CLI11): simulate, wind, bench, optimize. Each
+// registers itself on the app and runs from its callback; errors are thrown
+// (std::exception) and reported once, in main(), as one line.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "apps/reentry/flight.hpp"
+#include "apps/reentry/kernels.hpp"
+#include "apps/reentry/wind.hpp"
+
+namespace taylorc::reentry {
+
+// A command that completed but ends with this exit code.
+struct ExitStatus {
+  int code;
+};
+
+void add_simulate_command(CLI::App& app);
+void add_wind_command(CLI::App& app);
+void add_bench_command(CLI::App& app);
+void add_optimize_command(CLI::App& app);
+
+// "a1,a2,...,a6" -> 6 numbers; throws std::invalid_argument naming `option`.
+std::array<double, 6> parse_nodes(const std::string& text, const std::string& option);
+
+// Wind options shared by simulate, bench and optimize.
+struct WindChoice {
+  std::optional<std::uint64_t> seed;
+  std::string file;
+  std::string stats_file;  // empty: <models>/data/wind_statistics_summary.csv
+  double correlation_km = 8.0;
+  bool any() const { return seed.has_value() || !file.empty(); }
+};
+void add_wind_options(CLI::App& cmd, WindChoice& w);
+// The samples the choice names (none without wind); throws on bad input.
+std::optional<WindSamples> load_wind(const WindChoice& w, const std::string& models_dir);
+
+}  // namespace taylorc::reentry

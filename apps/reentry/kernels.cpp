@@ -1,0 +1,65 @@
+#include "apps/reentry/kernels.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "compiler/backend/interp/interpreter.hpp"
+#include "compiler/backend/llvm/jit_api.hpp"
+#include "compiler/check/load.hpp"
+#include "model_horus/horus.hpp"
+#include "model_horus_wind/horus_wind.hpp"
+
+#ifndef TAYLORC_MODELS_DIR
+#define TAYLORC_MODELS_DIR "models"
+#endif
+
+namespace taylorc::reentry {
+
+Backend parse_backend(const std::string& name) {
+  if (name == "cpp") return Backend::cpp;
+  if (name == "jit") return Backend::jit;
+  if (name == "interp") return Backend::interp;
+  throw std::invalid_argument("unknown backend '" + name + "' (cpp, jit or interp)");
+}
+
+const char* to_string(Backend b) {
+  switch (b) {
+    case Backend::cpp: return "cpp";
+    case Backend::jit: return "jit";
+    case Backend::interp: return "interp";
+  }
+  return "?";
+}
+
+std::string default_models_dir() {
+  const char* dir = std::getenv("TAYLORC_MODELS_DIR");
+  return dir && *dir ? dir : TAYLORC_MODELS_DIR;
+}
+
+LoadedKernel load_horus_kernel(const KernelRequest& req) {
+  const auto start = std::chrono::steady_clock::now();
+  LoadedKernel out;
+  if (req.backend == Backend::cpp) {
+    if (req.wind) out.kernel = generated::horus_wind::make_kernel<double>();
+    else out.kernel = generated::horus::make_kernel<double>();
+    out.detail = "generated C++ (build time)";
+  } else {
+    const std::string dir = req.models_dir.empty() ? default_models_dir() : req.models_dir;
+    const model::Model m = load_model_file(dir + (req.wind ? "/horus_wind.ode" : "/horus.ode"));
+    if (req.backend == Backend::interp) {
+      out.kernel = make_interpreter<double>(m);
+      out.detail = "interpreter";
+    } else {
+      JitOptions opts;
+      opts.order = req.order;
+      out.kernel = jit_compile(m, opts);
+      if (const JitStats* s = jit_stats(*out.kernel))
+        out.detail = std::string("LLVM JIT, ") + to_string(s->shape) + ", cache " + to_string(s->cache);
+    }
+  }
+  out.load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace taylorc::reentry

@@ -1,0 +1,39 @@
+// The HORUS kernels by backend: cpp (the C++ generated at build time from
+// models/horus.ode and models/horus_wind.ode, targets model_horus and
+// model_horus_wind), jit (LLVM, compiled at run time from the model files,
+// cached in memory and on disk) or interp (the reference interpreter).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "runtime/kernel/kernel.hpp"
+
+namespace taylorc::reentry {
+
+enum class Backend { cpp, jit, interp };
+
+Backend parse_backend(const std::string& name);  // throws std::invalid_argument
+const char* to_string(Backend b);
+
+// The folder with horus.ode, horus_wind.ode and data/: $TAYLORC_MODELS_DIR,
+// else the source tree's models/ (compiled in).
+std::string default_models_dir();
+
+struct KernelRequest {
+  Backend backend = Backend::jit;
+  bool wind = false;
+  int order = 0;  // the order the kernel will run at (JIT shape choice); 0: unknown
+  std::string models_dir;  // empty: default_models_dir()
+};
+
+struct LoadedKernel {
+  std::shared_ptr<const Kernel<double>> kernel;
+  double load_ms = 0.0;  // parse + decompose + compile (cpp: construction)
+  std::string detail;     // e.g. the JIT shape and cache use
+};
+
+// Throws taylorc::CompileError (model files) or std::runtime_error.
+LoadedKernel load_horus_kernel(const KernelRequest& request);
+
+}  // namespace taylorc::reentry

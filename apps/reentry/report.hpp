@@ -1,0 +1,40 @@
+// What `reentry simulate` prints and writes: the JSON report, the readable
+// summary, the trajectory CSV.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/reentry/flight.hpp"
+
+namespace taylorc::reentry {
+
+// Where the flight's inputs came from (echoed in the report).
+struct RunContext {
+  std::string model;    // horus or horus_wind
+  std::string backend;  // cpp, jit, interp
+  double tol = 0.0;
+  std::optional<std::uint64_t> wind_seed;
+  std::string wind_file;
+  Profile profile;
+  std::array<double, 6> energy_nodes{};
+};
+
+// Keys (SI, radians unless _deg): model, backend, tol, order, wind, outcome,
+// status, t, state {r,tau,delta,V,gamma,chi,Q}, H, mach, d, d_deg,
+// E_nodes, alpha_nodes_deg, sigma_nodes_deg, bank_sign0, bank_reversals,
+// max {q_c, n_g, q_bar: [value, time]}, max_method, limits, violations
+// [{constraint, t_start, t_end}], steps, gstops {piecewise, table}, events
+// [{name, t, direction}]. Deterministic: no timing (add it yourself).
+nlohmann::ordered_json json_report(const FlightResult& r, const RunContext& ctx);
+
+// The readable summary (several lines, ends with '\n').
+std::string text_summary(const FlightResult& r, const RunContext& ctx);
+
+// t, H, tau, delta, V, gamma, chi, Mach, alpha, sigma, q_c, n_g, q_bar, d, Q
+// (SI, radians), one row per sample, 17 significant digits.
+void write_trajectory_csv(const FlightResult& r, const std::string& path);
+
+}  // namespace taylorc::reentry
