@@ -10,3 +10,4 @@ add_executable(taylorc
 )
 target_link_libraries(taylorc PRIVATE compiler compiler_llvm runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
 taylorc_warnings(taylorc)
+add_subdirectory(reentry)

@@ -128,8 +128,7 @@ int simulate(const SimulateOptions& o) {
   }
   // A flight that ended on a model event is a result, whatever the event;
   // an integrator failure (non-finite state, step limit, ...) is not.
-  const bool model_event = r.status == std::string("Stopped") || r.outcome == "t_max";
-  return model_event ? 0 : 3;
+  return r.terminal ? 0 : 3;
 }
 
 }  // namespace

@@ -274,6 +274,7 @@ FlightResult Simulator::fly(const FlightSpec& spec) const {
     rows[static_cast<std::size_t>(c)] = info.output_var[static_cast<std::size_t>(out_limit_[static_cast<std::size_t>(c)])];
     rows_ok = rows_ok && rows[static_cast<std::size_t>(c)] < info.n_step_vars;
   }
+  out.max_from_polynomials = rows_ok;
   Maximum* maxima[3] = {&out.q_c, &out.n_g, &out.q_bar};
   const auto sample = [&](double t, const double* x, const double* m) {
     ev.evaluate(t, x, params.data(), m);
@@ -298,7 +299,14 @@ FlightResult Simulator::fly(const FlightSpec& spec) const {
   std::vector<double> modes_before;
   IntegratorStatus status = IntegratorStatus::Success;
   int stop_event = -1;
-  for (;;) {
+  if (!spec.track) {
+    const PropagateResult<double> pr = ti.propagate_until(spec.t_max);
+    status = pr.status;
+    stop_event = pr.stop_event;
+    out.steps = pr.n_steps;
+    if (status == IntegratorStatus::Success) out.outcome = "t_max";
+  }
+  for (; spec.track;) {
     if (ti.time() >= spec.t_max) {
       out.outcome = "t_max";
       break;
@@ -354,6 +362,7 @@ FlightResult Simulator::fly(const FlightSpec& spec) const {
   }
   if (out.outcome.empty()) out.outcome = ti.outcome(status, stop_event);
   out.status = to_string(status);
+  out.terminal = status == IntegratorStatus::Stopped;
 
   // The end.
   out.t = ti.time();

@@ -67,6 +67,9 @@ struct FlightSpec {
   double t_max = 1e4;  // safety bound on the flight time [s]
   std::int64_t max_steps = 1'000'000;
   double csv_dt = 0.0;  // > 0: samples every csv_dt seconds (and at the end)
+  // false: only the end (outcome, state, steps, G-stops) -- the flight as a
+  // plain propagate_until, for timing the integrator alone.
+  bool track = true;
 };
 
 struct Maximum {
@@ -93,12 +96,16 @@ struct Sample {
 struct FlightResult {
   std::string outcome;  // taem, miss, low_mach, skip_out, ground, or an integrator status
   std::string status;   // the integrator's status of the last step
+  bool terminal = false;  // ended on a model's terminal event (a regular end)
   double t = 0.0;
   std::array<double, 7> state{};  // r, tau, delta, V, gamma, chi, Q
   double H = 0, mach = 0, d = 0;
   int bank_sign0 = 1;
   std::vector<double> reversals;  // times of bank reversals
   Maximum q_c, n_g, q_bar;
+  // true: maxima from the step polynomials of the rows (exact to the
+  // integration); false (rows not in the step tape): step ends + 8 points.
+  bool max_from_polynomials = false;
   std::vector<Violation> violations;
   std::int64_t steps = 0;
   int order = 0;

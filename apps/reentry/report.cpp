@@ -49,7 +49,9 @@ nlohmann::ordered_json json_report(const FlightResult& r, const RunContext& ctx)
   j["bank_sign0"] = r.bank_sign0;
   j["bank_reversals"] = r.reversals;
   j["max"] = {{"q_c", {r.q_c.value, r.q_c.t}}, {"n_g", {r.n_g.value, r.n_g.t}}, {"q_bar", {r.q_bar.value, r.q_bar.t}}};
-  j["max_method"] = "maximum of each step's Taylor polynomial (ends and interior critical points)";
+  j["max_method"] = r.max_from_polynomials
+                        ? "maximum of each step's Taylor polynomial (ends and interior critical points)"
+                        : "step ends and 8 dense-output points per step";
   j["limits"] = {{"q_c", kHeatFluxLimit}, {"n_g", kLoadLimit}, {"q_bar", kDynPressureLimit}};
   nlohmann::ordered_json viol = nlohmann::ordered_json::array();
   for (const auto& v : r.violations) viol.push_back({{"constraint", v.constraint}, {"t_start", v.t_start}, {"t_end", v.t_end}});

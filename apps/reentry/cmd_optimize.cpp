@@ -1,0 +1,4 @@
+#include "apps/reentry/commands.hpp"
+namespace taylorc::reentry {
+void add_optimize_command(CLI::App&) {}
+}

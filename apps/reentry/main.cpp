@@ -1,0 +1,30 @@
+// reentry: the HORUS-2B entry of Bergsma & Mooij 2016 flown with taylorc's
+// Taylor integrator and G-stop (docs/reentry.md).
+#include <exception>
+#include <iostream>
+#include <string>
+
+#include "apps/reentry/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"reentry: HORUS-2B entry to the TAEM interface (Taylor integration with G-stop)"};
+  app.require_subcommand(1);
+  taylorc::reentry::add_simulate_command(app);
+  taylorc::reentry::add_wind_command(app);
+  taylorc::reentry::add_bench_command(app);
+  taylorc::reentry::add_optimize_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const taylorc::reentry::ExitStatus& e) {
+    return e.code;
+  } catch (const std::exception& e) {
+    // One line: diagnostics of the model compiler may span several.
+    std::string what = e.what();
+    while (!what.empty() && what.back() == '\n') what.pop_back();
+    std::cerr << "reentry: error: " << what << '\n';
+    return 2;
+  }
+  return 0;
+}
