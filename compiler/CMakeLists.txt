@@ -21,6 +21,7 @@ add_library(compiler
   lower/lower.cpp
   decompose/decompose.cpp
   decompose/verify.cpp
+  decompose/branch_guards.cpp
   # backend/: executors of one decomposition
   backend/kernel_info.cpp
   backend/interp/interpreter.cpp

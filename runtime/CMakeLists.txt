@@ -7,6 +7,8 @@ add_library(runtime
   tables/table.cpp
   tables/table_builders.cpp
   tables/table_csv.cpp
+  rk/kernel_rhs.cpp
+  rk/rkf_integrator.cpp
 )
 target_include_directories(runtime PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(runtime PUBLIC Eigen3::Eigen quadmath)

@@ -25,6 +25,7 @@ struct BenchOptions {
   int min_runs = 5;
   std::string json;
   std::string models_dir;
+  std::string profile = "reference", alpha, sigma;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -97,7 +98,7 @@ void run_bench(const BenchOptions& o) {
         const LoadedKernel k = load_horus_kernel(req);
         const Simulator sim(k.kernel);
         FlightSpec spec;
-        spec.profile = sim.default_profile();
+        spec.profile = choose_profile(sim, o.profile, o.alpha, o.sigma);
         spec.tol = tol;
         if (with_wind) spec.wind = wind;
         FlightResult full, bare;
@@ -139,6 +140,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--tols", o->tols, "comma-separated tolerances")->capture_default_str();
   cmd->add_option("--winds", o->winds, "comma-separated: none, seed (the wind profile below)")->capture_default_str();
   add_wind_options(*cmd, o->wind);
+  add_profile_options(*cmd, o->profile, o->alpha, o->sigma, "control profile");
   cmd->add_option("--min-time", o->min_time, "seconds of timed flights per row, at least")->capture_default_str();
   cmd->add_option("--min-runs", o->min_runs, "timed flights per row, at least")->capture_default_str();
   cmd->add_option("--json", o->json, "also write the rows as JSON to this file");

@@ -1,4 +1,146 @@
+// reentry optimize: the reference control profile (optimize.hpp).
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
 #include "apps/reentry/commands.hpp"
+#include "apps/reentry/optimize.hpp"
+#include "apps/reentry/report.hpp"
+#include "runtime/integrator/step_control.hpp"
+
 namespace taylorc::reentry {
-void add_optimize_command(CLI::App&) {}
+
+namespace {
+
+struct OptimizeCli {
+  OptimizeOptions opt;
+  std::string profile = "model", alpha, sigma;
+  std::string backend = "jit";
+  WindChoice wind;
+  std::string models_dir;
+  std::string json;
+  bool verbose = false;
+};
+
+std::string nodes_text(const std::array<double, 6>& v) {
+  std::string s;
+  char buf[32];
+  for (std::size_t i = 0; i < 6; ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.4f", i ? "," : "", v[i]);
+    s += buf;
+  }
+  return s;
 }
+
+std::array<double, 6> rounded(const std::array<double, 6>& v) {
+  std::array<double, 6> r{};
+  for (std::size_t i = 0; i < 6; ++i) r[i] = std::round(v[i] * 1e4) / 1e4;
+  return r;
+}
+
+void run_optimize(OptimizeCli& c) {
+  if (!nlopt_available()) throw std::runtime_error("reentry was built without NLopt (install libnlopt-cxx-dev)");
+  if (!(c.opt.margin >= 0 && c.opt.margin < 0.5)) throw std::invalid_argument("--margin must be in [0, 0.5)");
+  c.opt.wind = load_wind(c.wind, c.models_dir);
+  KernelRequest req;
+  req.backend = parse_backend(c.backend);
+  req.wind = c.opt.wind.has_value();
+  req.order = automatic_order(c.opt.tol);
+  req.models_dir = c.models_dir;
+  const Simulator sim(load_horus_kernel(req).kernel);
+  const Profile start = choose_profile(sim, c.profile, c.alpha, c.sigma);
+  if (c.verbose)
+    c.opt.progress = [](int n, const Profile&, const FlightResult& r, bool feasible) {
+      if (n % 50 == 0)
+        std::fprintf(stderr, "  eval %d: %s Q = %.6e, q_c %.1f kW/m^2, n_g %.3f, q_bar %.1f Pa%s\n", n, r.outcome.c_str(),
+                     r.state[6], r.q_c.value / 1e3, r.n_g.value, r.q_bar.value, feasible ? " (feasible)" : "");
+    };
+  const OptimizeResult res = optimize_profile(sim, start, c.opt);
+
+  // The profile as shipped: 4 decimals; check it at several tolerances.
+  Profile shipped;
+  shipped.alpha_deg = rounded(res.best.alpha_deg);
+  shipped.sigma_deg = rounded(res.best.sigma_deg);
+  std::printf("optimize (%s, tol %g, margin %g): %d evaluations, %s; best %s\n", c.opt.algorithm.c_str(), c.opt.tol,
+              c.opt.margin, res.evals, res.stop_reason.c_str(), res.feasible ? "feasible" : "NOT feasible");
+  std::printf("  --alpha %s --sigma %s\n", nodes_text(shipped.alpha_deg).c_str(), nodes_text(shipped.sigma_deg).c_str());
+  nlohmann::ordered_json checks = nlohmann::ordered_json::array();
+  for (double tol : {c.opt.tol, 1e-10, 1e-12, 1e-14}) {
+    FlightSpec spec;
+    spec.profile = shipped;
+    spec.tol = tol;
+    spec.wind = c.opt.wind;
+    const FlightResult r = sim.fly(spec);
+    const auto cv = constraint_values(r, 0.0, c.opt.h_end_min, c.opt.h_end_max);
+    std::printf("  tol %-6g %s t = %.3f s, H = %.3f km, Mach %.4f, Q = %.6e J/m^2; q_c %.2f kW/m^2, n_g %.4f, q_bar "
+                "%.2f Pa; %zu reversals, %zu violations\n",
+                tol, r.outcome.c_str(), r.t, r.H / 1e3, r.mach, r.state[6], r.q_c.value / 1e3, r.n_g.value,
+                r.q_bar.value, r.reversals.size(), r.violations.size());
+    checks.push_back({{"tol", tol},
+                      {"outcome", r.outcome},
+                      {"t", r.t},
+                      {"H", r.H},
+                      {"mach", r.mach},
+                      {"Q", r.state[6]},
+                      {"max_q_c", r.q_c.value},
+                      {"max_n_g", r.n_g.value},
+                      {"max_q_bar", r.q_bar.value},
+                      {"violations", r.violations.size()},
+                      {"limit_slack", {-cv[0], -cv[1], -cv[2]}}});
+  }
+  std::printf("  model defaults (models/horus/guidance.ode, radians):\n");
+  const auto ode = [](const char* name, const std::array<double, 6>& v) {
+    std::printf("    param %s[6] = [", name);
+    for (std::size_t i = 0; i < 6; ++i) std::printf("%s%.4f * pi / 180", i ? ", " : "", v[i]);
+    std::printf("]\n");
+  };
+  ode("alpha_nodes", shipped.alpha_deg);
+  ode("sigma_nodes", shipped.sigma_deg);
+  if (!c.json.empty()) {
+    nlohmann::ordered_json j;
+    j["algorithm"] = c.opt.algorithm;
+    j["tol"] = c.opt.tol;
+    j["margin"] = c.opt.margin;
+    j["evaluations"] = res.evals;
+    j["stop_reason"] = res.stop_reason;
+    j["feasible"] = res.feasible;
+    j["alpha_nodes_deg"] = shipped.alpha_deg;
+    j["sigma_nodes_deg"] = shipped.sigma_deg;
+    j["Q"] = res.flight.state[6];
+    j["checks"] = checks;
+    std::ofstream out(c.json);
+    if (!out) throw std::runtime_error("cannot write '" + c.json + "'");
+    out << j.dump(2) << '\n';
+  }
+  if (!res.feasible) throw ExitStatus{4};
+}
+
+}  // namespace
+
+void add_optimize_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("optimize", "find the control profile of least heat load to TAEM within the constraints");
+  auto c = std::make_shared<OptimizeCli>();
+  cmd->add_option("--tol", c->opt.tol, "integration tolerance of the evaluations")->capture_default_str();
+  cmd->add_option("--margin", c->opt.margin, "relative margin on q_c, n_g, q_bar (and Mach at taem)")
+      ->capture_default_str();
+  cmd->add_option("--algorithm", c->opt.algorithm, "cobyla (constraints) or sbplx / neldermead (penalty)")
+      ->check(CLI::IsMember({"cobyla", "sbplx", "neldermead"}))
+      ->capture_default_str();
+  cmd->add_option("--h-end-min", c->opt.h_end_min, "lowest altitude at the end [m]")->capture_default_str();
+  cmd->add_option("--h-end-max", c->opt.h_end_max, "highest altitude at the end [m]")->capture_default_str();
+  cmd->add_option("--max-evals", c->opt.max_evals, "evaluation limit")->capture_default_str();
+  cmd->add_option("--xtol", c->opt.xtol_rel, "relative step tolerance (scaled variables)")->capture_default_str();
+  cmd->add_option("--step", c->opt.initial_step, "initial step (scaled variables, 1 = full range)")->capture_default_str();
+  add_profile_options(*cmd, c->profile, c->alpha, c->sigma, "start");
+  cmd->add_option("--backend", c->backend, "cpp, jit or interp")->check(CLI::IsMember({"cpp", "jit", "interp"}))->capture_default_str();
+  add_wind_options(*cmd, c->wind);
+  cmd->add_option("--models", c->models_dir, "folder with horus.ode, horus_wind.ode and data/");
+  cmd->add_option("--json", c->json, "write the result as JSON to this file");
+  cmd->add_flag("--verbose", c->verbose, "progress every 50 evaluations on stderr");
+  cmd->callback([c] { run_optimize(*c); });
+}
+
+}  // namespace taylorc::reentry

@@ -45,6 +45,28 @@ std::optional<WindSamples> load_wind(const WindChoice& w, const std::string& mod
   return generate_wind(read_wind_statistics(stats), *w.seed, o).smoothed;
 }
 
+Profile choose_profile(const Simulator& sim, const std::string& name, const std::string& alpha,
+                       const std::string& sigma) {
+  Profile p;
+  if (name == "reference") p = reference_profile();
+  else if (name == "model") p = sim.default_profile();
+  else throw std::invalid_argument("--profile: '" + name + "' (reference or model)");
+  if (!alpha.empty()) p.alpha_deg = parse_nodes(alpha, "--alpha");
+  if (!sigma.empty()) p.sigma_deg = parse_nodes(sigma, "--sigma");
+  check_profile(p);
+  return p;
+}
+
+void add_profile_options(CLI::App& cmd, std::string& profile, std::string& alpha, std::string& sigma,
+                         const std::string& what) {
+  cmd.add_option("--profile", profile,
+                 what + ": reference (the optimised profile, docs/reentry.md) or model (the model's default nodes)")
+      ->check(CLI::IsMember({"reference", "model"}))
+      ->capture_default_str();
+  cmd.add_option("--alpha", alpha, "angle-of-attack nodes a1,..,a6 [deg] at E_1..E_6, in [15, 40] (replace the profile's)");
+  cmd.add_option("--sigma", sigma, "bank-angle magnitude nodes s1,..,s6 [deg], in [0, 90] (replace the profile's)");
+}
+
 void add_wind_options(CLI::App& cmd, WindChoice& w) {
   cmd.add_option_function<std::uint64_t>(
       "--wind-seed", [&w](const std::uint64_t& v) { w.seed = v; },
@@ -58,10 +80,12 @@ void add_wind_options(CLI::App& cmd, WindChoice& w) {
 
 namespace {
 
+void check_nodes_syntax(const std::string& text, const std::string& option) { (void)parse_nodes(text, option); }
+
 struct SimulateOptions {
   WindChoice wind;
   std::string export_wind;
-  std::string alpha, sigma;
+  std::string profile = "reference", alpha, sigma;
   double tol = 1e-10;
   int order = 0;
   std::string backend = "jit";
@@ -78,9 +102,14 @@ int simulate(const SimulateOptions& o) {
   const Backend backend = parse_backend(o.backend);
   const std::optional<WindSamples> wind = load_wind(o.wind, o.models_dir);
   if (!o.export_wind.empty() && !wind) throw std::invalid_argument("--export-wind needs --wind-seed or --wind-file");
-  std::optional<std::array<double, 6>> alpha, sigma;
-  if (!o.alpha.empty()) alpha = parse_nodes(o.alpha, "--alpha");
-  if (!o.sigma.empty()) sigma = parse_nodes(o.sigma, "--sigma");
+  if (!o.alpha.empty()) check_nodes_syntax(o.alpha, "--alpha");
+  if (!o.sigma.empty()) check_nodes_syntax(o.sigma, "--sigma");
+  if (o.profile == "reference") {  // checkable before the kernel
+    Profile p = reference_profile();
+    if (!o.alpha.empty()) p.alpha_deg = parse_nodes(o.alpha, "--alpha");
+    if (!o.sigma.empty()) p.sigma_deg = parse_nodes(o.sigma, "--sigma");
+    check_profile(p);
+  }
   if (o.csv_dt <= 0.0) throw std::invalid_argument("--csv-dt must be positive");
 
   KernelRequest req;
@@ -92,10 +121,7 @@ int simulate(const SimulateOptions& o) {
   const Simulator sim(k.kernel);
 
   FlightSpec spec;
-  spec.profile = sim.default_profile();
-  if (alpha) spec.profile.alpha_deg = *alpha;
-  if (sigma) spec.profile.sigma_deg = *sigma;
-  check_profile(spec.profile);
+  spec.profile = choose_profile(sim, o.profile, o.alpha, o.sigma);
   spec.wind = wind;
   spec.tol = o.tol;
   spec.order = o.order;
@@ -138,8 +164,7 @@ void add_simulate_command(CLI::App& app) {
   auto o = std::make_shared<SimulateOptions>();
   add_wind_options(*cmd, o->wind);
   cmd->add_option("--export-wind", o->export_wind, "write the wind profile flown (altitude_m,v_north,v_east,v_down)");
-  cmd->add_option("--alpha", o->alpha, "angle-of-attack nodes a1,..,a6 [deg] at E_1..E_6 (default: the model's)");
-  cmd->add_option("--sigma", o->sigma, "bank-angle magnitude nodes s1,..,s6 [deg] (default: the model's)");
+  add_profile_options(*cmd, o->profile, o->alpha, o->sigma, "control profile");
   cmd->add_option("--tol", o->tol, "relative = absolute tolerance")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--order", o->order, "Taylor order (0: automatic)")->check(CLI::Range(0, 60))->capture_default_str();
   cmd->add_option("--backend", o->backend, "cpp (build-time C++), jit (LLVM) or interp")

@@ -28,6 +28,14 @@ void add_optimize_command(CLI::App& app);
 // "a1,a2,...,a6" -> 6 numbers; throws std::invalid_argument naming `option`.
 std::array<double, 6> parse_nodes(const std::string& text, const std::string& option);
 
+// The profile flown: `reference` (reference_profile()) or `model` (the
+// model's default nodes), then --alpha / --sigma (if non-empty) replace the
+// alpha or sigma nodes. Checked (check_profile).
+Profile choose_profile(const Simulator& sim, const std::string& name, const std::string& alpha,
+                       const std::string& sigma);
+void add_profile_options(CLI::App& cmd, std::string& profile, std::string& alpha, std::string& sigma,
+                         const std::string& what);
+
 // Wind options shared by simulate, bench and optimize.
 struct WindChoice {
   std::optional<std::uint64_t> seed;

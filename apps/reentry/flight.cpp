@@ -108,6 +108,13 @@ void check_profile(const Profile& p) {
   }
 }
 
+Profile reference_profile() {
+  Profile p;
+  p.alpha_deg = {40.0, 40.0, 40.0, 40.0, 40.0, 21.0105};
+  p.sigma_deg = {7.2773, 3.9853, 71.9413, 59.6515, 70.1674, 63.1281};
+  return p;
+}
+
 // ---- OutputEvaluator ---------------------------------------------------------
 
 OutputEvaluator::OutputEvaluator(const Kernel<double>& kernel) : kernel_(&kernel) {

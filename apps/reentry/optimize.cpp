@@ -1,0 +1,191 @@
+#include "apps/reentry/optimize.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#ifdef TAYLORC_HAS_NLOPT
+#include <nlopt.h>
+#endif
+
+namespace taylorc::reentry {
+
+namespace {
+
+constexpr double kTaemDistance = 0.75 * kDeg;
+constexpr double kLowMach = 2.5;
+// COBYLA ends on the active constraints within ~1e-7: count that as feasible
+// (the margin is 2 %).
+constexpr double kFeasibilityTolerance = 1e-6;
+constexpr double kObjectiveScale = 4e8;  // Q of the reference flight ~ 3.9e8 J/m^2
+
+Profile from_scaled(const double* u) {
+  Profile p;
+  for (int i = 0; i < 6; ++i) {
+    const double a = std::min(1.0, std::max(0.0, u[i])), s = std::min(1.0, std::max(0.0, u[6 + i]));
+    p.alpha_deg[static_cast<std::size_t>(i)] = kAlphaMinDeg + a * (kAlphaMaxDeg - kAlphaMinDeg);
+    p.sigma_deg[static_cast<std::size_t>(i)] = kSigmaMinDeg + s * (kSigmaMaxDeg - kSigmaMinDeg);
+  }
+  return p;
+}
+
+void to_scaled(const Profile& p, double* u) {
+  for (int i = 0; i < 6; ++i) {
+    u[i] = (p.alpha_deg[static_cast<std::size_t>(i)] - kAlphaMinDeg) / (kAlphaMaxDeg - kAlphaMinDeg);
+    u[6 + i] = (p.sigma_deg[static_cast<std::size_t>(i)] - kSigmaMinDeg) / (kSigmaMaxDeg - kSigmaMinDeg);
+  }
+}
+
+#ifdef TAYLORC_HAS_NLOPT
+struct Problem {
+  const Simulator* sim;
+  const OptimizeOptions* opts;
+  FlightSpec spec;
+  std::vector<double> last_u;
+  FlightResult last;
+  int evals = 0;
+  bool have_best = false;
+  double best_q = 0;
+  Profile best;
+  FlightResult best_flight;
+  bool best_feasible = false;
+  double best_violation = 0;
+
+  const FlightResult& evaluate(const double* u) {
+    if (!last_u.empty() && std::equal(last_u.begin(), last_u.end(), u)) return last;
+    last_u.assign(u, u + 12);
+    spec.profile = from_scaled(u);
+    last = sim->fly(spec);
+    ++evals;
+    const auto c = constraint_values(last, opts->margin, opts->h_end_min, opts->h_end_max);
+    const double worst = *std::max_element(c.begin(), c.end());
+    const bool feasible = worst <= kFeasibilityTolerance;
+    const double q = last.state[6];
+    // Any feasible point beats any infeasible one; among feasible ones the
+    // least Q, among infeasible ones the least violation.
+    const bool better = !have_best || (feasible && !best_feasible) ||
+                        (feasible && best_feasible && q < best_q) ||
+                        (!feasible && !best_feasible && worst < best_violation);
+    if (better) {
+      have_best = true;
+      best_q = q;
+      best_violation = worst;
+      best = spec.profile;
+      best_flight = last;
+      best_feasible = feasible;
+    }
+    if (opts->progress) opts->progress(evals, spec.profile, last, feasible);
+    return last;
+  }
+};
+
+double objective(unsigned, const double* u, double*, void* data) {
+  auto* p = static_cast<Problem*>(data);
+  return p->evaluate(u).state[6] / kObjectiveScale;
+}
+
+double penalised(unsigned, const double* u, double*, void* data) {
+  auto* p = static_cast<Problem*>(data);
+  const FlightResult& r = p->evaluate(u);
+  double pen = 0;
+  for (double c : constraint_values(r, p->opts->margin, p->opts->h_end_min, p->opts->h_end_max))
+    if (c > 0) pen += c * c;
+  return r.state[6] / kObjectiveScale + p->opts->penalty * pen;
+}
+
+void constraints(unsigned m, double* result, unsigned, const double* u, double*, void* data) {
+  auto* p = static_cast<Problem*>(data);
+  const auto c = constraint_values(p->evaluate(u), p->opts->margin, p->opts->h_end_min, p->opts->h_end_max);
+  for (unsigned i = 0; i < m && i < c.size(); ++i) result[i] = c[i];
+}
+
+const char* result_name(nlopt_result r) {
+  switch (r) {
+    case NLOPT_SUCCESS: return "success";
+    case NLOPT_STOPVAL_REACHED: return "stopval reached";
+    case NLOPT_FTOL_REACHED: return "ftol reached";
+    case NLOPT_XTOL_REACHED: return "xtol reached";
+    case NLOPT_MAXEVAL_REACHED: return "maxeval reached";
+    case NLOPT_MAXTIME_REACHED: return "maxtime reached";
+    case NLOPT_FAILURE: return "failure";
+    case NLOPT_INVALID_ARGS: return "invalid arguments";
+    case NLOPT_OUT_OF_MEMORY: return "out of memory";
+    case NLOPT_ROUNDOFF_LIMITED: return "roundoff limited";
+    case NLOPT_FORCED_STOP: return "forced stop";
+    default: return "?";
+  }
+}
+#endif
+
+}  // namespace
+
+std::array<double, kConstraints> constraint_values(const FlightResult& r, double m, double h_lo, double h_hi) {
+  std::array<double, kConstraints> c{};
+  c[0] = r.q_c.value / (kHeatFluxLimit * (1 - m)) - 1;
+  c[1] = r.n_g.value / (kLoadLimit * (1 - m)) - 1;
+  c[2] = r.q_bar.value / (kDynPressureLimit * (1 - m)) - 1;
+  if (r.outcome == "taem") c[3] = (kLowMach * (1 + m) - r.mach) / kLowMach;
+  else if (r.outcome == "low_mach" || r.outcome == "miss") c[3] = m + (r.d - kTaemDistance) / kTaemDistance;
+  else c[3] = 10.0;
+  c[4] = std::max(r.H - h_hi, h_lo - r.H) / 25000.0;
+  return c;
+}
+
+bool nlopt_available() {
+#ifdef TAYLORC_HAS_NLOPT
+  return true;
+#else
+  return false;
+#endif
+}
+
+OptimizeResult optimize_profile(const Simulator& sim, const Profile& start, const OptimizeOptions& opts) {
+#ifndef TAYLORC_HAS_NLOPT
+  (void)sim;
+  (void)start;
+  (void)opts;
+  throw std::runtime_error("reentry was built without NLopt (install libnlopt-cxx-dev and reconfigure)");
+#else
+  check_profile(start);
+  Problem prob;
+  prob.sim = &sim;
+  prob.opts = &opts;
+  prob.spec.tol = opts.tol;
+  prob.spec.wind = opts.wind;
+  nlopt_algorithm alg;
+  if (opts.algorithm == "cobyla") alg = NLOPT_LN_COBYLA;
+  else if (opts.algorithm == "sbplx") alg = NLOPT_LN_SBPLX;
+  else if (opts.algorithm == "neldermead") alg = NLOPT_LN_NELDERMEAD;
+  else throw std::invalid_argument("unknown algorithm '" + opts.algorithm + "' (cobyla, sbplx, neldermead)");
+  nlopt_opt o = nlopt_create(alg, 12);
+  if (!o) throw std::runtime_error("nlopt_create failed");
+  std::vector<double> lb(12, 0.0), ub(12, 1.0), step(12, opts.initial_step), u(12);
+  nlopt_set_lower_bounds(o, lb.data());
+  nlopt_set_upper_bounds(o, ub.data());
+  nlopt_set_initial_step(o, step.data());
+  nlopt_set_maxeval(o, opts.max_evals);
+  nlopt_set_xtol_rel(o, opts.xtol_rel);
+  if (alg == NLOPT_LN_COBYLA) {
+    nlopt_set_min_objective(o, objective, &prob);
+    std::vector<double> tol(kConstraints, 1e-9);
+    nlopt_add_inequality_mconstraint(o, kConstraints, constraints, &prob, tol.data());
+  } else {
+    nlopt_set_min_objective(o, penalised, &prob);
+  }
+  to_scaled(start, u.data());
+  double f = 0;
+  const nlopt_result res = nlopt_optimize(o, u.data(), &f);
+  nlopt_destroy(o);
+  if (res < 0 && res != NLOPT_ROUNDOFF_LIMITED && res != NLOPT_FORCED_STOP && !prob.have_best)
+    throw std::runtime_error(std::string("NLopt failed: ") + result_name(res));
+  OptimizeResult out;
+  out.best = prob.best;
+  out.flight = prob.best_flight;
+  out.feasible = prob.best_feasible;
+  out.evals = prob.evals;
+  out.stop_reason = result_name(res);
+  return out;
+#endif
+}
+
+}  // namespace taylorc::reentry

@@ -235,6 +235,8 @@ Decomposition decompose_initial(const model::Model& m) {
 
 LoweredModel decompose(const model::Model& m) {
   LoweredModel out{decompose_dynamics(m), decompose_initial(m), decompose_actions(m)};
+  assign_branch_guards(out.dynamics);
+  assign_branch_guards(out.actions);
   verify(out.dynamics);
   verify(out.initial);
   verify(out.actions);

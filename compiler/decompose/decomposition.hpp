@@ -79,6 +79,11 @@ struct AuxVar {
   double exponent = 0.0;  // Pow
   int partner = -1;       // Sin/Cos, Sinh/Cosh: the other row of the pair
   int index = -1;         // Select: the piecewise definition
+  // The row is needed only while piecewise definition `guard` is in branch
+  // `guard_branch` (it feeds nothing but that branch); -1: always needed.
+  // Backends may skip it otherwise: its coefficients are then unspecified.
+  int guard = -1;
+  int guard_branch = -1;
   std::string text;       // readable form of the expression it computes
 };
 
@@ -122,6 +127,10 @@ LoweredModel decompose(const model::Model& m);
 // Checks the invariants above (operands precede their users, pairs adjacent
 // and consistent, indices in range); throws std::logic_error naming the row.
 void verify(const Decomposition& d);
+
+// Marks the rows that only one branch of one piecewise definition needs
+// (AuxVar::guard), so that backends compute only the active branch.
+void assign_branch_guards(Decomposition& d);
 
 // One line per auxiliary variable, e.g. "u7 = u5 * u6    # x^2 * r".
 std::string to_string(const Decomposition& d);

@@ -39,6 +39,7 @@ void verify(const Decomposition& d) {
     if (a.op == AuxOp::Select && (a.args.empty() || a.index < 0)) fail(v, "malformed piecewise selection");
     for (int arg : a.args)
       if (arg < 0 || arg >= v) fail(v, "operand u" + std::to_string(arg) + " does not precede its user");
+    if ((a.guard >= 0) != (a.guard_branch >= 0)) fail(v, "malformed branch guard");
     const bool first = a.op == AuxOp::Sin || a.op == AuxOp::Sinh;
     const bool second = a.op == AuxOp::Cos || a.op == AuxOp::Cosh;
     if (first || second) {
@@ -79,7 +80,13 @@ std::string to_string(const Decomposition& d) {
   std::string out;
   out += "# model " + d.model_name + ": " + std::to_string(d.n_states) + " states, " +
          std::to_string(d.aux.size()) + " auxiliary variables\n";
-  for (int v = d.n_states; v < d.n_vars(); ++v) out += "u" + std::to_string(v) + " = " + d.var(v).text + "\n";
+  for (int v = d.n_states; v < d.n_vars(); ++v) {
+    const AuxVar& a = d.var(v);
+    out += "u" + std::to_string(v) + " = " + a.text;
+    if (a.guard >= 0)
+      out += "    [only in branch " + std::to_string(a.guard_branch) + " of piecewise#" + std::to_string(a.guard) + "]";
+    out += "\n";
+  }
   auto name = [&](int r) { return r < d.n_states ? d.state_names[static_cast<std::size_t>(r)] : "u" + std::to_string(r); };
   for (int i = 0; i < d.n_states; ++i)
     out += d.state_names[static_cast<std::size_t>(i)] + "' = " + name(d.der_var[static_cast<std::size_t>(i)]) + "\n";

@@ -50,6 +50,9 @@ struct RkOptions {
   // changes t, is StepTooSmall (NonFinite if non-finite values forced it).
   T max_step = T(0);
   T min_step = T(0);
+  // Fixed steps of |h| = initial_step (> 0), no error control (the
+  // embedded estimate is still computed: last_error()); for order studies.
+  bool fixed_step = false;
   // Accepted steps per propagate call; 0 = unlimited.
   std::int64_t max_steps = 10'000'000;
 

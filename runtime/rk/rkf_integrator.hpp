@@ -127,6 +127,9 @@ class RkfIntegrator {
   // the current time (else InvalidInput). Ends at grid.back().
   RkGridResult<T> propagate_grid(const std::vector<T>& grid);
 
+  // The last attempt's embedded error estimate, per component (signed,
+  // unweighted): err = (5/66) h (k7 + k8 - k1 - k6).
+  const Vector<T>& last_error() const { return err_; }
   // The magnitude of the next step the controller proposes (0: none yet).
   T next_step() const { return h_next_; }
   // Since construction: kernel calls, accepted steps, rejected attempts.
@@ -165,6 +168,8 @@ class RkfIntegrator {
   };
 
   int n_fn() const { return n_sw_ + n_ev_; }
+  // Function fn: switch fn (its argument's value) for fn < n_sw_, else
+  // model event fn - n_sw_ (its row's value).
   int fn_var(int fn) const;
   void require_tables() const;
   void invalidate();
@@ -172,7 +177,7 @@ class RkfIntegrator {
   void read_values(std::vector<T>& g) const;
   // Stage 1 at the current point (an order-1 call): regions, k1, the
   // functions' values and signs. `after_event`: regions of switches that
-  // fired are kept. Returns NonFinite for a non-finite k1.
+  // just fired are kept. NonFinite for a non-finite k1.
   IntegratorStatus start_point(int direction, bool after_event);
   T initial_step(int direction, T bound);
   // Stages 2-8 of a step h, the new state into `slot`; the error norm
@@ -182,22 +187,25 @@ class RkfIntegrator {
   // there.
   void trial(T s, Slot& slot);
   void finish_slot(Slot& slot);
-  int sign_of(T v) const { return v > T(0) ? 1 : (v < T(0) ? -1 : 0); }
-  // Does function fn cross between the step start and slot (in a way that
-  // matters: a switch leaving its region, an event in its direction)?
-  bool crosses(int fn, const Slot& slot, int direction, bool locatable_only) const;
-  T crossed_point(int fn, const Slot& slot) const;
-  T estimate(int fn, const Slot& slot) const;
+  static int sign_of(T v) { return v > T(0) ? 1 : (v < T(0) ? -1 : 0); }
+  bool locatable(int fn) const;
+  // Does fn cross between the step start and `slot` in a way that counts:
+  // a switch leaving its region, an event in its direction?
+  bool crosses(int fn, const Slot& slot, int direction) const;
+  int crossing_side(int fn, const Slot& slot) const;  // switches: +1 up, -1 down
+  T crossed_point(int fn, int side) const;            // 0 for events
+  int inside_sign(int fn, int side) const;            // sign of g - p before the root
+  T estimate(int fn, const Slot& slot) const;         // |s| of the root, linearly
   T g_tolerance(int fn, T p, T g_lo, T g_hi) const;
   Located locate(int fn, Slot* bound, int direction);
-  // Applies the firing list at the current point (already moved there).
-  // Returns the first stopping event or -1.
-  int fire(int direction, bool located);
+  // Applies firing_ at the current point (already moved there). Returns the
+  // first stopping event or -1.
+  int fire(int direction);
   void commit(Slot& slot);
 
   StepResult<T> do_step(int direction, T bound, bool& lands);
   template <class AfterStep>
-  RkResult<T> propagate(T t_end, AfterStep&& after_step, RkResult<T>* accumulate = nullptr);
+  RkResult<T> propagate(T t_end, AfterStep&& after_step);
   void store_hermite(const Slot& end);
 
   KernelRhs<T> rhs_;
@@ -214,22 +222,25 @@ class RkfIntegrator {
   std::vector<T> k_;  // stages 2..8, n each
   Vector<T> y_;       // stage argument
   Vector<T> scale_;   // eps_i of the current step
+  Vector<T> err_;     // the last error estimate
   Slot slots_[3];
   std::vector<T> g0_;     // functions at the step start
   std::vector<int> sig_;  // events: effective sign at the step start
   std::vector<T> hair_;   // events: |g| within which a just-fired one is "on" its root
-  std::vector<char> fired_now_;
+  std::vector<char> just_fired_;  // fired at the current point
+  std::vector<char> ignored_, at_bound_, candidate_;  // per step
+  std::vector<int> cand_side_;
   // Per event: direction, stop / assignment actions.
   std::vector<events::Direction> ev_dir_;
   std::vector<char> ev_stops_, ev_assigns_;
   std::vector<T> values_;  // Kernel::action_values' output
 
   // Firing list of the current cut: function, crossing (+1 up, -1 down in
-  // time), switch side.
+  // time), a switch's new region.
   struct Firing {
-    int fn;
-    int crossing;
-    int side;
+    int fn = 0;
+    int crossing = 0;
+    int to = 0;
   };
   std::vector<Firing> firing_;
   int n_firing_ = 0;

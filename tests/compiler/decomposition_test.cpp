@@ -156,3 +156,35 @@ TEST(Decomposition, TableUsedWithTwoArgumentsIsAnError) {
 
 }  // namespace
 }  // namespace taylorc
+
+namespace taylorc {
+namespace {
+
+const AuxVar* row_with_text(const Decomposition& d, const std::string& text) {
+  for (const auto& a : d.aux)
+    if (a.text == text) return &a;
+  return nullptr;
+}
+
+TEST(Decomposition, RowsOfOneBranchAreGuarded) {
+  const auto d = dynamics(
+      "model g\nstate x = 1\n"
+      "let shared = exp(x)\n"
+      "let p = piecewise(x) {\n  < 1 : sin(x) * 3\n  < 2 : shared + x^2\n  else : shared * 2\n}\n"
+      "der x = p + x^2\n");
+  // sin(x) (and its cos partner) feed only branch 0.
+  const AuxVar* s = row_with_text(d, "sin(x)");
+  ASSERT_NE(s, nullptr) << to_string(d);
+  EXPECT_EQ(s->guard, 0);
+  EXPECT_EQ(s->guard_branch, 0);
+  EXPECT_EQ(row_with_text(d, "cos(x)")->guard_branch, 0);
+  // exp(x) feeds branches 1 and 2: always computed; x^2 also feeds der x.
+  EXPECT_EQ(row_with_text(d, "exp(x)")->guard, -1) << to_string(d);
+  EXPECT_EQ(row_with_text(d, "x^2")->guard, -1);
+  // The Select itself and what uses it are unconditional.
+  for (const auto& a : d.aux)
+    if (a.op == AuxOp::Select) EXPECT_EQ(a.guard, -1);
+}
+
+}  // namespace
+}  // namespace taylorc

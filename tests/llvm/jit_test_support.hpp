@@ -113,6 +113,11 @@ TapeComparison compare_tapes(const std::vector<T>& a, const std::vector<T>& b, i
   TapeComparison c;
   const auto stride = static_cast<std::size_t>(order + 1);
   for (std::size_t v = 0; v < static_cast<std::size_t>(n_vars); ++v) {
+    // Rows of inactive piecewise branches are unspecified (AuxVar::guard):
+    // the reference `b` (the interpreter) skips them, leaving tape_of's fill.
+    bool untouched = true;
+    for (std::size_t k = 0; k < stride; ++k) untouched = untouched && b[v * stride + k] == T(-1);
+    if (untouched) continue;
     long double row_max = 0;
     for (std::size_t k = 0; k < stride; ++k) row_max = std::max(row_max, std::fabs(static_cast<long double>(b[v * stride + k])));
     for (std::size_t k = 0; k < stride; ++k) {

@@ -152,7 +152,11 @@ class BodyPrinter {
         o << indent << "  // " << row_name(v) << " = " << d_.var(v).text << " (with its pair)\n";
         continue;
       }
-      o << indent << "  " << st << "  // " << d_.var(v).text << "\n";
+      const AuxVar& a = d_.var(v);
+      // Rows only one piecewise branch needs run only while it is active.
+      const std::string guard = a.guard < 0 ? "" : "if (in.branches[" + std::to_string(a.guard) +
+                                                       "] == " + std::to_string(a.guard_branch) + ") ";
+      o << indent << "  " << guard << st << "  // " << a.text << "\n";
     }
   }
 

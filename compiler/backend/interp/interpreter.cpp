@@ -25,6 +25,7 @@ T scalar_value(const Scalar& s, const StepInputs<T>& in) {
 template <class T>
 void coefficient(const Decomposition& d, int v, T* tape, int stride, int k, const StepInputs<T>& in) {
   const AuxVar& a = d.var(v);
+  if (a.guard >= 0 && in.branches[a.guard] != a.guard_branch) return;  // an inactive branch
   auto row = [&](int r) { return tape + static_cast<std::ptrdiff_t>(r) * stride; };
   auto arg = [&](std::size_t i) { return row(a.args[i]); };
   T* w = row(v);

@@ -1,0 +1,61 @@
+// Reference control profile by trajectory optimisation (horus-model.md §5):
+// the 12 node values (alpha in [15, 40] deg, |sigma| in [0, 90] deg), the
+// objective the heat load Q at the end, subject to reaching `taem` and to
+// the path constraints with a margin m:
+//     max q_c <= 5.3e5 (1 - m),  max n_g <= 2.5 (1 - m),  max q_bar <= 1e4 (1 - m),
+// and, for the outcome, a continuous measure c_reach <= 0:
+//     taem:      (2.5 (1 + m) - Mach_end) / 2.5   (arrive with a Mach margin)
+//     low_mach:  m + (d_end - 0.75 deg) / 0.75 deg (how far from the target)
+//     miss:      m + (d_min - 0.75 deg) / 0.75 deg
+//     otherwise: 10
+// (taem at Mach 2.5 and low_mach at d = 0.75 deg are the same flight, both
+// give m: c_reach is continuous there); and the altitude at the end in a
+// window around the TAEM interface (~25 km; default 22.5-27.5 km):
+//     c_H = max(H_end - H_hi, H_lo - H_end) / 25 km.
+// (Without it, least Q flies high: alpha = 40 deg throughout, ending at
+// 37 km.) Derivative-free NLopt algorithms:
+// COBYLA with the four inequality constraints (default), or Sbplx /
+// Nelder-Mead on the objective plus a quadratic penalty. Variables scaled to
+// [0, 1] by their bounds. Deterministic: the same start gives the same result.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "apps/reentry/flight.hpp"
+
+namespace taylorc::reentry {
+
+struct OptimizeOptions {
+  double tol = 1e-8;     // integration tolerance of the evaluations
+  double margin = 0.02;  // relative margin on every constraint
+  std::string algorithm = "cobyla";  // cobyla | sbplx | neldermead
+  int max_evals = 3000;
+  double xtol_rel = 1e-7;
+  double initial_step = 0.05;  // in the scaled variables
+  double penalty = 1e3;        // sbplx / neldermead
+  double h_end_min = 22500.0, h_end_max = 27500.0;  // altitude window at the end [m]
+  std::optional<WindSamples> wind;
+  // Called after every evaluation (progress); may be empty.
+  std::function<void(int evals, const Profile&, const FlightResult&, bool feasible)> progress;
+};
+
+struct OptimizeResult {
+  Profile best;           // the best feasible profile met (else the last one)
+  FlightResult flight;    // its flight
+  bool feasible = false;  // every constraint <= 0 with the margin
+  int evals = 0;
+  std::string stop_reason;
+};
+
+// The constraint values (<= 0 feasible): q_c, n_g, q_bar, reach, altitude.
+inline constexpr int kConstraints = 5;
+std::array<double, kConstraints> constraint_values(const FlightResult& r, double margin, double h_lo = 22500.0,
+                                                   double h_hi = 27500.0);
+
+bool nlopt_available();
+// Throws std::runtime_error if NLopt is not available or fails to start.
+OptimizeResult optimize_profile(const Simulator& sim, const Profile& start, const OptimizeOptions& opts);
+
+}  // namespace taylorc::reentry

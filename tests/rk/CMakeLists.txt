@@ -1,0 +1,14 @@
+# RK tests: the RKF5(6) tableau, orders, adaptive Kepler runs, the G-stop
+# and non-G-stop variants on discontinuous models, the odeint baselines.
+add_executable(rk_tests
+  test_tableau.cpp
+  test_order.cpp
+  test_kepler.cpp
+  test_basics.cpp
+  test_discontinuous.cpp
+  test_events.cpp
+  test_no_allocation.cpp
+)
+target_link_libraries(rk_tests PRIVATE compiler runtime models Boost::boost GTest::gtest_main)
+taylorc_warnings(rk_tests)
+gtest_discover_tests(rk_tests DISCOVERY_TIMEOUT 60)
