@@ -28,3 +28,13 @@ target_link_libraries(bench_jit PRIVATE compiler_llvm benchmark::benchmark)
 target_compile_options(bench_jit PRIVATE ${TAYLORC_BENCH_FLAGS})
 target_compile_definitions(bench_jit PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 taylorc_warnings(bench_jit)
+
+# RKF5(6) vs boost::odeint (dopri5, rkf78) vs Taylor on Kepler. Its own copy
+# of the Kepler kernel, unrolled at the Taylor integrator's automatic orders
+# for the benchmark's tolerances (1e-6, 1e-9, 1e-12 -> 8, 12, 15).
+taylorc_add_model(bench_rk_model_kepler ${PROJECT_SOURCE_DIR}/models/kepler.ode UNROLL_ORDERS 8 12 15)
+target_compile_options(bench_rk_model_kepler PRIVATE ${TAYLORC_BENCH_FLAGS})
+add_executable(bench_rk bench_rk.cpp)
+target_link_libraries(bench_rk PRIVATE runtime bench_rk_model_kepler Boost::boost benchmark::benchmark)
+target_compile_options(bench_rk PRIVATE ${TAYLORC_BENCH_FLAGS})
+taylorc_warnings(bench_rk)

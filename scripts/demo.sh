@@ -1,25 +1,61 @@
 #!/usr/bin/env bash
-# The main job of `make run`: a demonstration of the compiler and runtime on
-# the shipped models (until the reentry application exists).
+# The main job of `make run`: a short taylorc demonstration, then the
+# reentry application (docs/reentry.md): the reference HORUS trajectory
+# without and with wind, its plots (paper Figs. 1-3, ground track) in out/,
+# and a short timing table.
 set -euo pipefail
 build=${1:-build}
 tc="$build/apps/taylorc"
+re="$build/apps/reentry/reentry"
 out=out
 mkdir -p "$out"
+# matplotlib comes from Debian's python3-matplotlib (scripts/install-deps.sh).
+py=/usr/bin/python3
+[ -x "$py" ] || py=python3
 
-echo "== The paper's Eq. 13 example: x' = (x^2 + 1) / cos x"
+echo "== taylorc: the paper's Eq. 13 example x' = (x^2 + 1) / cos x and a Kepler orbit"
 "$tc" decompose models/example13.ode
-"$tc" jet models/example13.ode --order 6
 "$tc" run models/example13.ode --t-end 0.5 --tol 1e-15
+"$tc" run models/kepler.ode --t-end 628.3185307179587 --tol 1e-15
 
 echo
-echo "== Kepler, e = 0.5: decomposition and 100 orbits at tol 1e-15"
-"$tc" decompose models/kepler.ode
-"$tc" run models/kepler.ode --t-end 628.3185307179587 --tol 1e-15 --json
-"$tc" run models/kepler.ode --t-end 6.283185307179586 --set e=0.9 --grid 0.1 --csv "$out/kepler_e09.csv"
-echo "(one orbit at e = 0.9 written to $out/kepler_e09.csv)"
+echo "== reentry: the reference trajectory, no wind (models/horus.ode, LLVM JIT, tol 1e-10)"
+"$re" simulate --csv "$out/reference.csv"
+"$re" simulate --json > "$out/reference.json"
 
 echo
-echo "== Pendulum and Lotka-Volterra (conserved quantities as outputs)"
-"$tc" run models/pendulum.ode --t-end 100 --tol 1e-15
-"$tc" run models/lotka_volterra.ode --t-end 50 --tol 1e-15
+echo "== reentry: the same profile through wind profile seed 1 (models/horus_wind.ode)"
+"$re" wind --seed 1 --csv "$out/wind1_samples.csv" --fine "$out/wind1_fine.csv" --export "$out/wind1.csv"
+"$re" simulate --wind-seed 1 --csv "$out/wind1_traj.csv"
+"$re" simulate --wind-seed 1 --json > "$out/wind1.json"
+echo "-- reproduced from the exported profile ($out/wind1.csv):"
+"$re" simulate --wind-file "$out/wind1.csv" | sed -n 2p
+
+echo
+echo "== reentry: three more wind profiles (seeds 2-4)"
+for s in 2 3 4; do
+  "$re" wind --seed "$s" --export "$out/wind$s.csv" > /dev/null
+  "$re" simulate --wind-seed "$s" --csv "$out/wind${s}_traj.csv" | sed -n '2p;4p;7,99p' | sed "s/^/  seed $s: /"
+done
+
+echo
+echo "== plots"
+if "$py" -c "import matplotlib" 2> /dev/null; then
+  "$py" scripts/plot_trajectory.py --csv "no wind=$out/reference.csv" --csv "wind 1=$out/wind1_traj.csv" \
+    --csv "wind 2=$out/wind2_traj.csv" --csv "wind 3=$out/wind3_traj.csv" --csv "wind 4=$out/wind4_traj.csv" \
+    --out "$out/fig1_trajectory.png" --constraints-out "$out/constraints.png"
+  "$py" scripts/plot_wind.py --samples "$out/wind1_samples.csv" --fine "$out/wind1_fine.csv" \
+    --out "$out/fig2_wind.png" --title "wind profile, seed 1"
+  "$py" scripts/plot_distance.py --csv "no wind=$out/reference.csv" --json "no wind=$out/reference.json" \
+    --csv "wind 1=$out/wind1_traj.csv" --json "wind 1=$out/wind1.json" --out "$out/fig3_distance.png"
+  "$py" scripts/plot_groundtrack.py --csv "no wind=$out/reference.csv" --csv "wind 1=$out/wind1_traj.csv" \
+    --csv "wind 2=$out/wind2_traj.csv" --csv "wind 3=$out/wind3_traj.csv" --csv "wind 4=$out/wind4_traj.csv" \
+    --out "$out/groundtrack.png"
+  ls -1 "$out"/*.png
+else
+  echo "(matplotlib not found: no plots)"
+fi
+
+echo
+echo "== timing: microseconds per reference trajectory (reentry bench; full table: docs/reentry.md)"
+"$re" bench --tols 1e-6,1e-10,1e-14 --min-time 0.2

@@ -6,7 +6,7 @@ packages=(
   libboost-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
   googletest libgtest-dev libbenchmark-dev
   llvm-19-dev libtbb-dev
-  python3 python3-matplotlib
+  python3 python3-matplotlib libnlopt-cxx-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -25,6 +25,7 @@ struct BenchOptions {
   int min_runs = 5;
   std::string json;
   std::string models_dir;
+  std::string jit_shape = "auto";
   std::string profile = "reference", alpha, sigma;
 };
 
@@ -95,6 +96,7 @@ void run_bench(const BenchOptions& o) {
         req.wind = with_wind;
         req.order = automatic_order(tol);
         req.models_dir = o.models_dir;
+        req.jit_shape = o.jit_shape;
         const LoadedKernel k = load_horus_kernel(req);
         const Simulator sim(k.kernel);
         FlightSpec spec;
@@ -144,6 +146,9 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--min-time", o->min_time, "seconds of timed flights per row, at least")->capture_default_str();
   cmd->add_option("--min-runs", o->min_runs, "timed flights per row, at least")->capture_default_str();
   cmd->add_option("--json", o->json, "also write the rows as JSON to this file");
+  cmd->add_option("--jit-shape", o->jit_shape, "JIT code shape (auto: unrolled when small)")
+      ->check(CLI::IsMember({"auto", "unrolled", "compact"}))
+      ->capture_default_str();
   cmd->add_option("--models", o->models_dir, "folder with horus.ode, horus_wind.ode and data/");
   cmd->callback([o] { run_bench(*o); });
 }

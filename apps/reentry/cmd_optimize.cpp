@@ -74,7 +74,7 @@ void run_optimize(OptimizeCli& c) {
     spec.tol = tol;
     spec.wind = c.opt.wind;
     const FlightResult r = sim.fly(spec);
-    const auto cv = constraint_values(r, 0.0, c.opt.h_end_min, c.opt.h_end_max);
+    const auto cv = constraint_values(r, 0.0, c.opt.h_end_min, c.opt.h_end_max, c.opt.mach_end_min);
     std::printf("  tol %-6g %s t = %.3f s, H = %.3f km, Mach %.4f, Q = %.6e J/m^2; q_c %.2f kW/m^2, n_g %.4f, q_bar "
                 "%.2f Pa; %zu reversals, %zu violations\n",
                 tol, r.outcome.c_str(), r.t, r.H / 1e3, r.mach, r.state[6], r.q_c.value / 1e3, r.n_g.value,
@@ -131,6 +131,8 @@ void add_optimize_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--h-end-min", c->opt.h_end_min, "lowest altitude at the end [m]")->capture_default_str();
   cmd->add_option("--h-end-max", c->opt.h_end_max, "highest altitude at the end [m]")->capture_default_str();
+  cmd->add_option("--mach-end-min", c->opt.mach_end_min, "least Mach number at taem (0: 2.5 (1 + margin))")
+      ->capture_default_str();
   cmd->add_option("--max-evals", c->opt.max_evals, "evaluation limit")->capture_default_str();
   cmd->add_option("--xtol", c->opt.xtol_rel, "relative step tolerance (scaled variables)")->capture_default_str();
   cmd->add_option("--step", c->opt.initial_step, "initial step (scaled variables, 1 = full range)")->capture_default_str();

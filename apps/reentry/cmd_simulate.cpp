@@ -94,6 +94,7 @@ struct SimulateOptions {
   bool json = false;
   bool timing = false;
   std::string models_dir;
+  std::string jit_shape = "auto";
   double t_max = 1e4;
 };
 
@@ -117,6 +118,7 @@ int simulate(const SimulateOptions& o) {
   req.wind = wind.has_value();
   req.order = o.order > 0 ? o.order : automatic_order(o.tol);
   req.models_dir = o.models_dir;
+  req.jit_shape = o.jit_shape;
   const LoadedKernel k = load_horus_kernel(req);
   const Simulator sim(k.kernel);
 
@@ -174,6 +176,9 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--csv-dt", o->csv_dt, "time step of the --csv grid [s]")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the final report as JSON");
   cmd->add_flag("--timing", o->timing, "add kernel and flight times to the report (no longer deterministic)");
+  cmd->add_option("--jit-shape", o->jit_shape, "JIT code shape (auto: unrolled when small)")
+      ->check(CLI::IsMember({"auto", "unrolled", "compact"}))
+      ->capture_default_str();
   cmd->add_option("--models", o->models_dir, "folder with horus.ode, horus_wind.ode and data/ (jit, interp)");
   cmd->add_option("--t-max", o->t_max, "safety bound on the flight time [s]")->capture_default_str();
   cmd->callback([o] {

@@ -110,8 +110,8 @@ void check_profile(const Profile& p) {
 
 Profile reference_profile() {
   Profile p;
-  p.alpha_deg = {40.0, 40.0, 40.0, 40.0, 40.0, 21.0105};
-  p.sigma_deg = {7.2773, 3.9853, 71.9413, 59.6515, 70.1674, 63.1281};
+  p.alpha_deg = {37.6642, 40.0, 40.0, 40.0, 40.0, 20.1549};
+  p.sigma_deg = {7.2243, 6.8335, 71.7467, 59.5625, 70.2355, 63.1416};
   return p;
 }
 

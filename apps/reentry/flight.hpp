@@ -59,12 +59,12 @@ struct Profile {
 void check_profile(const Profile& p);
 
 // The reference profile: least heat load to `taem` with a 2 % margin on
-// every path constraint, Mach >= 2.55 and H in 22.5-27.5 km at the end,
-// found by `reentry optimize` (COBYLA, tol 1e-8, 1227 flights) from the
-// model's default nodes, rounded to 4 decimals. No wind: taem at
-// t = 1190.6 s, H = 27.50 km, Mach 2.550, Q = 3.7199e8 J/m^2 (the model's
-// default profile: 3.9198e8), max q_c 519.4 kW/m^2, n_g 2.450, q_bar 9288 Pa,
-// 4 bank reversals, no violation at tol 1e-8 ... 1e-15.
+// every path constraint, Mach >= 2.65 and H in 22.5-27.5 km at the end,
+// found by `reentry optimize` (COBYLA, tol 1e-8, 1705 flights, 1.3 s) from
+// the model's default nodes, rounded to 4 decimals. No wind: taem at
+// t = 1190.0 s, H = 27.50 km, Mach 2.650, Q = 3.7280e8 J/m^2 (the model's
+// default profile: 3.9198e8), max q_c 519.4 kW/m^2, n_g 2.450, q_bar 9763 Pa,
+// 4 bank reversals, no violation at tol 1e-6 ... 1e-15.
 Profile reference_profile();
 
 struct FlightSpec {

@@ -53,6 +53,9 @@ LoadedKernel load_horus_kernel(const KernelRequest& req) {
     } else {
       JitOptions opts;
       opts.order = req.order;
+      if (req.jit_shape == "unrolled") opts.shape = JitShape::Unrolled;
+      else if (req.jit_shape == "compact") opts.shape = JitShape::Compact;
+      else if (req.jit_shape != "auto") throw std::invalid_argument("unknown JIT shape '" + req.jit_shape + "'");
       out.kernel = jit_compile(m, opts);
       if (const JitStats* s = jit_stats(*out.kernel))
         out.detail = std::string("LLVM JIT, ") + to_string(s->shape) + ", cache " + to_string(s->cache);

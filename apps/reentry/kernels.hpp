@@ -25,6 +25,7 @@ struct KernelRequest {
   bool wind = false;
   int order = 0;  // the order the kernel will run at (JIT shape choice); 0: unknown
   std::string models_dir;  // empty: default_models_dir()
+  std::string jit_shape = "auto";  // auto | unrolled | compact (JitShape)
 };
 
 struct LoadedKernel {

@@ -21,9 +21,10 @@ int main(int argc, char** argv) {
     return e.code;
   } catch (const std::exception& e) {
     // One line: diagnostics of the model compiler may span several.
-    std::string what = e.what();
+    std::string what = e.what(), line;
     while (!what.empty() && what.back() == '\n') what.pop_back();
-    std::cerr << "reentry: error: " << what << '\n';
+    for (char c : what) line += c == '\n' ? std::string(" | ") : std::string(1, c);
+    std::cerr << "reentry: error: " << line << '\n';
     return 2;
   }
   return 0;

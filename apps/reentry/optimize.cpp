@@ -57,7 +57,7 @@ struct Problem {
     spec.profile = from_scaled(u);
     last = sim->fly(spec);
     ++evals;
-    const auto c = constraint_values(last, opts->margin, opts->h_end_min, opts->h_end_max);
+    const auto c = constraint_values(last, opts->margin, opts->h_end_min, opts->h_end_max, opts->mach_end_min);
     const double worst = *std::max_element(c.begin(), c.end());
     const bool feasible = worst <= kFeasibilityTolerance;
     const double q = last.state[6];
@@ -88,14 +88,14 @@ double penalised(unsigned, const double* u, double*, void* data) {
   auto* p = static_cast<Problem*>(data);
   const FlightResult& r = p->evaluate(u);
   double pen = 0;
-  for (double c : constraint_values(r, p->opts->margin, p->opts->h_end_min, p->opts->h_end_max))
+  for (double c : constraint_values(r, p->opts->margin, p->opts->h_end_min, p->opts->h_end_max, p->opts->mach_end_min))
     if (c > 0) pen += c * c;
   return r.state[6] / kObjectiveScale + p->opts->penalty * pen;
 }
 
 void constraints(unsigned m, double* result, unsigned, const double* u, double*, void* data) {
   auto* p = static_cast<Problem*>(data);
-  const auto c = constraint_values(p->evaluate(u), p->opts->margin, p->opts->h_end_min, p->opts->h_end_max);
+  const auto c = constraint_values(p->evaluate(u), p->opts->margin, p->opts->h_end_min, p->opts->h_end_max, p->opts->mach_end_min);
   for (unsigned i = 0; i < m && i < c.size(); ++i) result[i] = c[i];
 }
 
@@ -119,13 +119,16 @@ const char* result_name(nlopt_result r) {
 
 }  // namespace
 
-std::array<double, kConstraints> constraint_values(const FlightResult& r, double m, double h_lo, double h_hi) {
+std::array<double, kConstraints> constraint_values(const FlightResult& r, double m, double h_lo, double h_hi,
+                                                   double mach_min) {
+  const double m_min = mach_min > 0 ? mach_min : kLowMach * (1 + m);
   std::array<double, kConstraints> c{};
   c[0] = r.q_c.value / (kHeatFluxLimit * (1 - m)) - 1;
   c[1] = r.n_g.value / (kLoadLimit * (1 - m)) - 1;
   c[2] = r.q_bar.value / (kDynPressureLimit * (1 - m)) - 1;
-  if (r.outcome == "taem") c[3] = (kLowMach * (1 + m) - r.mach) / kLowMach;
-  else if (r.outcome == "low_mach" || r.outcome == "miss") c[3] = m + (r.d - kTaemDistance) / kTaemDistance;
+  const double mm = (m_min - kLowMach) / kLowMach;  // the margin at the boundary
+  if (r.outcome == "taem") c[3] = (m_min - r.mach) / kLowMach;
+  else if (r.outcome == "low_mach" || r.outcome == "miss") c[3] = mm + (r.d - kTaemDistance) / kTaemDistance;
   else c[3] = 10.0;
   c[4] = std::max(r.H - h_hi, h_lo - r.H) / 25000.0;
   return c;

@@ -4,7 +4,8 @@
 // the path constraints with a margin m:
 //     max q_c <= 5.3e5 (1 - m),  max n_g <= 2.5 (1 - m),  max q_bar <= 1e4 (1 - m),
 // and, for the outcome, a continuous measure c_reach <= 0:
-//     taem:      (2.5 (1 + m) - Mach_end) / 2.5   (arrive with a Mach margin)
+//     taem:      (M_min - Mach_end) / 2.5, M_min = 2.5 (1 + m) unless given
+//                (arrive with a Mach margin)
 //     low_mach:  m + (d_end - 0.75 deg) / 0.75 deg (how far from the target)
 //     miss:      m + (d_min - 0.75 deg) / 0.75 deg
 //     otherwise: 10
@@ -36,6 +37,9 @@ struct OptimizeOptions {
   double initial_step = 0.05;  // in the scaled variables
   double penalty = 1e3;        // sbplx / neldermead
   double h_end_min = 22500.0, h_end_max = 27500.0;  // altitude window at the end [m]
+  // Least Mach at taem (0: 2.5 (1 + margin)); 2.65 keeps 15 of 20 wind
+  // profiles (seeds 1-20) reaching taem, against 10 with 2.55, for +0.2 % Q.
+  double mach_end_min = 2.65;
   std::optional<WindSamples> wind;
   // Called after every evaluation (progress); may be empty.
   std::function<void(int evals, const Profile&, const FlightResult&, bool feasible)> progress;
@@ -51,8 +55,9 @@ struct OptimizeResult {
 
 // The constraint values (<= 0 feasible): q_c, n_g, q_bar, reach, altitude.
 inline constexpr int kConstraints = 5;
+// mach_min: the least Mach number at taem (0: 2.5 (1 + margin)).
 std::array<double, kConstraints> constraint_values(const FlightResult& r, double margin, double h_lo = 22500.0,
-                                                   double h_hi = 27500.0);
+                                                   double h_hi = 27500.0, double mach_min = 0.0);
 
 bool nlopt_available();
 // Throws std::runtime_error if NLopt is not available or fails to start.

@@ -37,17 +37,15 @@ double portable_log(double x) {
 
 double portable_exp(double x) {
   if (!std::isfinite(x) || std::fabs(x) > 700.0) throw std::domain_error("portable_exp: argument out of range");
-  // exp(x) = exp(x / 2^k)^(2^k) with |x / 2^k| <= 1/16: Taylor series, then squaring.
-  int k = 0;
-  double y = x;
-  while (std::fabs(y) > 0.0625) {
-    y *= 0.5;  // exact
-    ++k;
-  }
+  // x = n ln2 + r, |r| <= ln2 / 2 (Cody-Waite, ln 2 split so that n ln2_hi
+  // is exact), exp(r) by its Taylor series (Horner, 22 terms), times 2^n.
+  constexpr double ln2_hi = 6.93147180369123816490e-01;
+  constexpr double ln2_lo = 1.90821492927058770002e-10;
+  const double n = std::floor(x / 0.69314718055994530942 + 0.5);
+  const double r = (x - n * ln2_hi) - n * ln2_lo;
   double p = 1.0;
-  for (int j = 18; j >= 1; --j) p = 1.0 + p * y / static_cast<double>(j);
-  for (int j = 0; j < k; ++j) p *= p;
-  return p;
+  for (int j = 22; j >= 1; --j) p = 1.0 + p * r / static_cast<double>(j);
+  return std::ldexp(p, static_cast<int>(n));
 }
 
 double PortableNormal::uniform() {

@@ -115,7 +115,7 @@ class PortableNormal {
 // Natural logarithm from + - * / and frexp/ldexp only (bit-identical on
 // every IEEE-754 platform); x > 0 finite. Relative error ~1 ulp.
 double portable_log(double x);
-// exp(x) the same way, |x| <= 700 (a few ulp: range reduction and squaring).
+// exp(x) the same way, |x| <= 700 (a few ulp).
 double portable_exp(double x);
 
 }  // namespace taylorc::reentry

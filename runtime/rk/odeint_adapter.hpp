@@ -272,15 +272,15 @@ class OdeintIntegrator {
     try {
       if (method_ == OdeintMethod::dopri5) {
         using S = ode::runge_kutta_dopri5<state_type, T, state_type, T>;
-        controlled<S> stepper(typename controlled<S>::error_checker_type(norm_),
-                              ode::default_step_adjuster<T, T>(max_dt));
+        controlled<S> stepper{typename controlled<S>::error_checker_type(norm_),
+                              ode::default_step_adjuster<T, T>(max_dt)};
         n_steps = observe ? ode::integrate_times(boost::ref(stepper), system, x, times.begin(), times.end(), dt,
                                                  observer)
                           : ode::integrate_adaptive(boost::ref(stepper), system, x, t0, t1, dt, observer);
       } else {
         using S = ode::runge_kutta_fehlberg78<state_type, T, state_type, T>;
-        controlled<S> stepper(typename controlled<S>::error_checker_type(norm_),
-                              ode::default_step_adjuster<T, T>(max_dt));
+        controlled<S> stepper{typename controlled<S>::error_checker_type(norm_),
+                              ode::default_step_adjuster<T, T>(max_dt)};
         n_steps = observe ? ode::integrate_times(boost::ref(stepper), system, x, times.begin(), times.end(), dt,
                                                  observer)
                           : ode::integrate_adaptive(boost::ref(stepper), system, x, t0, t1, dt, observer);

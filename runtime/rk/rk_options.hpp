@@ -65,6 +65,18 @@ struct RkOptions {
   // there, except terminal ones if locate_stop_events.
   bool gstop = true;
   bool locate_stop_events = true;
+  // Without G-stop: locate every model event anyway (then only the
+  // breakpoints and knots are stepped over).
+  bool locate_events = false;
+  // Muller's iteration ends when the sample is within rounding of the
+  // root (the correction or the bracket below the time resolution), the
+  // default: event times to ~1 ulp, 1-2 iterations more per root. false:
+  // the paper's criterion |g| <= max(rel |p|, abs) (p the switching point;
+  // for events, rel times the larger |g| at the bracket's ends), event times
+  // to the tolerance only -- and with them the landing on a root, which
+  // near a Zeno point (a ball coming to rest) can leave the function on the
+  // wrong side of its root.
+  bool polish_roots = true;
   // Muller iterations per root.
   int max_iterations = 50;
   // Events (G-stops and model events) per propagate call, 0 = unlimited

@@ -1,5 +1,7 @@
 #include "runtime/rk/rkf_integrator.hpp"
 
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -38,8 +40,9 @@ T min_of(T a, T b) {
 }
 
 // Root nearest x2 of the parabola through the three samples (Muller's
-// step, paper Eq. 62-65); inf/NaN when the parabola degenerates (the caller
-// falls back to bisection).
+// step, paper Eq. 62-65); NaN/inf when the parabola degenerates or has no
+// real root (near an extremum of g its vertex is no root: the caller falls
+// back to bisection).
 template <class T>
 T muller_step(T x0, T f0, T x1, T f1, T x2, T f2) {
   const T h1 = x1 - x0, h2 = x2 - x1;
@@ -47,7 +50,8 @@ T muller_step(T x0, T f0, T x1, T f1, T x2, T f2) {
   const T a = (d2 - d1) / (h1 + h2);
   const T b = a * h2 + d2;
   const T disc = b * b - T(4) * a * f2;
-  const T rad = math::sqrt(disc > T(0) ? disc : T(0));
+  if (disc < T(0)) return math::quiet_nan<T>();
+  const T rad = math::sqrt(disc);
   const T den = abs_value(b + rad) >= abs_value(b - rad) ? b + rad : b - rad;
   return x2 - T(2) * f2 / den;
 }
@@ -151,9 +155,11 @@ RkfIntegrator<T>::RkfIntegrator(const Kernel<T>& kernel, RkOptions<T> options)
   }
   g0_.assign(static_cast<std::size_t>(n_fn()), T(0));
   sig_.assign(static_cast<std::size_t>(n_ev_), 0);
-  hair_.assign(static_cast<std::size_t>(n_ev_), T(0));
+  hair_held_.assign(static_cast<std::size_t>(n_ev_), 0);
+  hair_.assign(static_cast<std::size_t>(n_fn()), T(0));
+  fired_point_.assign(static_cast<std::size_t>(n_sw_), T(0));
+  sw_held_.assign(static_cast<std::size_t>(n_sw_), 0);
   just_fired_.assign(static_cast<std::size_t>(n_fn()), 0);
-  ignored_.assign(static_cast<std::size_t>(n_fn()), 0);
   at_bound_.assign(static_cast<std::size_t>(n_fn()), 0);
   candidate_.assign(static_cast<std::size_t>(n_fn()), 0);
   cand_side_.assign(static_cast<std::size_t>(n_fn()), 0);
@@ -195,6 +201,9 @@ void RkfIntegrator<T>::invalidate() {
   fresh_ = true;
   have_hermite_ = false;
   tiny_run_ = 0;
+  for (char& c : just_fired_) c = 0;
+  for (char& c : hair_held_) c = 0;
+  for (char& c : sw_held_) c = 0;
 }
 
 template <class T>
@@ -309,21 +318,36 @@ IntegratorStatus RkfIntegrator<T>::start_point(int direction, bool after_event) 
   for (int pass = 0; pass <= n_sw_; ++pass) {
     bool changed = false;
     for (int i = 0; i < n_sw_; ++i) {
-      if (after_event && just_fired_[static_cast<std::size_t>(i)]) continue;
+      const std::size_t k = static_cast<std::size_t>(i);
       const int var = rhs_.switch_set(i).arg_var;
+      const T v = rhs_.value(var);
       const int motion = sign_of(rhs_.derivative(var) * T(direction));
       const int from = rhs_.switch_set(i).region;
-      const int to = rhs_.region_for(i, rhs_.value(var), motion);
+      int to = rhs_.region_for(i, v, motion);
+      if (after_event && sw_held_[k] && to != from) {
+        // Switched at point p (at this time), the argument left within
+        // rounding on the old side: the new region holds if the argument
+        // moves into it; if it turned back (an event's action), the region
+        // follows it.
+        const T p = fired_point_[k];
+        const int head = motion != 0 && p == p ? rhs_.region_for(i, p, motion) : from;
+        if (head == from && abs_value(v - p) <= hair_[k]) to = from;
+      }
       if (to == from) continue;
       rhs_.set_region(i, to);
+      sw_held_[k] = 0;
       changed = true;
       if (after_event && options_.gstop) {
-        // A switch after an event (its argument jumped, or sits on a point):
-        // a G-stop at the event time, crossing 0.
+        // A switch after an event: a G-stop at the event time; crossing 0
+        // for an argument that an assignment made jump (g0_ still holds the
+        // values before the actions).
         const SwitchSet<T>& s = rhs_.switch_set(i);
+        const T before = g0_[k];
+        const bool jumped = abs_value(v - before) > math::sqrt(math::epsilon<T>()) * max_of(T(1), abs_value(before));
+        const int crossing = jumped ? 0 : (to > from ? 1 : -1) * direction;
         ++counts_[static_cast<std::size_t>(s.kind)];
         if (options_.log)
-          log_.push_back(EventRecord<T>{time_.hi(), s.kind, s.index, 0, rhs_.log_value(i, from), rhs_.log_value(i, to)});
+          log_.push_back(EventRecord<T>{time_.hi(), s.kind, s.index, crossing, rhs_.log_value(i, from), rhs_.log_value(i, to)});
       }
     }
     if (!changed) break;
@@ -337,10 +361,17 @@ IntegratorStatus RkfIntegrator<T>::start_point(int direction, bool after_event) 
     const T g = g0_[static_cast<std::size_t>(fn)];
     const int motion = sign_of(rhs_.derivative(fn_var(fn)) * T(direction));
     int& sig = sig_[static_cast<std::size_t>(j)];
-    if (after_event && just_fired_[static_cast<std::size_t>(fn)] && abs_value(g) <= hair_[static_cast<std::size_t>(j)]) {
-      if (motion != 0) sig = motion;  // else keep the post-crossing sign fire() set
+    char& held = hair_held_[static_cast<std::size_t>(j)];
+    if (after_event && just_fired_[static_cast<std::size_t>(fn)] && abs_value(g) <= hair_[static_cast<std::size_t>(fn)]) {
+      // On the root just fired: the sign is that of the motion (else the
+      // post-crossing sign fire() set), held while g stays within the hair.
+      if (motion != 0) sig = motion;
+      held = 1;
+    } else if (held && abs_value(g) <= hair_[static_cast<std::size_t>(fn)]) {
+      // Still on the root it fired on earlier (another event fired here).
     } else {
       sig = g != T(0) ? sign_of(g) : motion;
+      held = 0;
     }
   }
   have_k1_ = true;
@@ -460,8 +491,13 @@ void RkfIntegrator<T>::trial(T s, Slot& slot) {
 }
 
 template <class T>
-void RkfIntegrator<T>::finish_slot(Slot& slot) {
-  eval(time_.hi() + (time_.lo() + slot.s), slot.x.data(), slot.f.data());
+void RkfIntegrator<T>::finish_slot(Slot& slot, const T* t_exact) {
+  // The time exactly as the step will leave it (commit(), or the target a
+  // clipped step lands on), so that the functions' values here are the ones
+  // the next step starts from.
+  ExtendedTime<T> t_end = time_;
+  t_end.add(slot.s);
+  eval(t_exact ? *t_exact : t_end.value(), slot.x.data(), slot.f.data());
   read_values(slot.g);
 }
 
@@ -470,7 +506,8 @@ void RkfIntegrator<T>::finish_slot(Slot& slot) {
 template <class T>
 bool RkfIntegrator<T>::locatable(int fn) const {
   if (fn < n_sw_) return options_.gstop;
-  return options_.gstop || (options_.locate_stop_events && ev_stops_[static_cast<std::size_t>(fn - n_sw_)]);
+  return options_.gstop || options_.locate_events ||
+         (options_.locate_stop_events && ev_stops_[static_cast<std::size_t>(fn - n_sw_)]);
 }
 
 template <class T>
@@ -478,12 +515,18 @@ bool RkfIntegrator<T>::crosses(int fn, const Slot& slot, int direction) const {
   const T v = slot.g[static_cast<std::size_t>(fn)];
   if (fn < n_sw_) {
     if (!options_.gstop || !(v == v)) return false;
-    return rhs_.region_for(fn, v) != rhs_.switch_set(fn).region;
+    if (rhs_.region_for(fn, v) == rhs_.switch_set(fn).region) return false;
+    // Just switched at p, the argument still within rounding of p on the old
+    // side: not a crossing back.
+    const std::size_t k = static_cast<std::size_t>(fn);
+    return !(sw_held_[k] && abs_value(v - fired_point_[k]) <= hair_[k]);
   }
   const int j = fn - n_sw_;
   const int s0 = sig_[static_cast<std::size_t>(j)];
   if (s0 == 0 || !(v == v)) return false;
   if (sign_of(v) == s0) return false;
+  // A function held on its root crosses only once clear of it.
+  if (hair_held_[static_cast<std::size_t>(j)] && abs_value(v) <= hair_[static_cast<std::size_t>(fn)]) return false;
   const bool up = (s0 < 0) == (direction > 0);
   return events::accepts(ev_dir_[static_cast<std::size_t>(j)], up ? events::Direction::up : events::Direction::down);
 }
@@ -520,6 +563,9 @@ T RkfIntegrator<T>::estimate(int fn, const Slot& slot) const {
 
 template <class T>
 T RkfIntegrator<T>::g_tolerance(int fn, T p, T g_lo, T g_hi) const {
+  // To rounding: the iteration ends on the time resolution (or g = 0).
+  if (options_.polish_roots) return T(0);
+  // The paper's |g| <= eps_abs, in the function's own units.
   const T scale = fn < n_sw_ ? abs_value(p) : max_of(abs_value(g_lo), abs_value(g_hi));
   return max_of(abs_min_, rel_min_ * scale);
 }
@@ -591,18 +637,24 @@ typename RkfIntegrator<T>::Located RkfIntegrator<T>::locate(int fn, Slot* bound,
     Slot* cur = free_slot();
     trial(x2, *cur);
     const T f2 = cur->g[k] - p;
+    if (std::getenv("RKDBG")) std::fprintf(stderr, "  locate fn %d it %d x2 %.6e f2 %.6e lo %.6e hi %.6e\n", fn, it, (double)x2, (double)f2, (double)lo, (double)hi);
     if (!(f2 == f2) || !math::isfinite(f2)) {
       // No value there: shrink towards the inside end.
       x2 = lo + (x2 - lo) / T(2);
       continue;
     }
-    if (sign_of(f2) == in_sign) {
+    const bool inside = sign_of(f2) == in_sign;
+    if (inside) {
       lo = x2;
     } else {
       hi = x2;
       out = cur;
     }
-    if (f2 == T(0) || abs_value(f2) <= tol) {
+    // Converged: |g| within tolerance on the crossed side, or on the inside
+    // when the inside end is not itself within tolerance of zero (else a
+    // function that starts on a root just fired would "converge" at once
+    // next to the start, short of its real crossing).
+    if (f2 == T(0) || (abs_value(f2) <= tol && (!inside || abs_value(f_lo) > tol))) {
       r.slot = cur;
       break;
     }
@@ -611,11 +663,13 @@ typename RkfIntegrator<T>::Located RkfIntegrator<T>::locate(int fn, Slot* bound,
       break;
     }
     T x3 = muller_step(x0, f0, x1, f1, x2, f2);
-    if (abs_value(x3 - x2) <= time_tol(x2)) {
+    const bool in_bracket = strictly_between(x3, lo, hi);
+    // A correction below the time resolution towards a root in the bracket.
+    if (in_bracket && abs_value(x3 - x2) <= time_tol(x2)) {
       r.slot = cur;
       break;
     }
-    if (!strictly_between(x3, lo, hi)) x3 = lo + (hi - lo) / T(2);
+    if (!in_bracket) x3 = lo + (hi - lo) / T(2);
     x0 = x1;
     f0 = f1;
     x1 = x2;
@@ -638,10 +692,22 @@ void RkfIntegrator<T>::commit(Slot& slot) {
   for (int j = 0; j < n_ev_; ++j) {
     const T g = slot.g[static_cast<std::size_t>(n_sw_ + j)];
     int& sig = sig_[static_cast<std::size_t>(j)];
+    char& held = hair_held_[static_cast<std::size_t>(j)];
+    if (held && abs_value(g) <= hair_[static_cast<std::size_t>(n_sw_ + j)]) continue;  // still on its root
+    held = 0;
     if (g != T(0)) sig = sign_of(g);
     else if (sig != 0) sig = -sig;
   }
   g0_.swap(slot.g);
+  // A switch held on its point is released once its argument is in its
+  // region or clear of the point.
+  for (int i = 0; i < n_sw_; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (!sw_held_[k]) continue;
+    const T v = g0_[k];
+    if (rhs_.region_for(i, v) == rhs_.switch_set(i).region || !(abs_value(v - fired_point_[k]) <= hair_[k]))
+      sw_held_[k] = 0;
+  }
   for (char& c : just_fired_) c = 0;
   ++total_steps_;
 }
@@ -673,6 +739,10 @@ int RkfIntegrator<T>::fire(int direction) {
     }
     const SwitchSet<T>& s = rhs_.switch_set(f.fn);
     const int from = s.region;
+    if (f.to == from + 1) fired_point_[static_cast<std::size_t>(f.fn)] = s.points[static_cast<std::size_t>(from)];
+    else if (f.to == from - 1) fired_point_[static_cast<std::size_t>(f.fn)] = s.points[static_cast<std::size_t>(f.to)];
+    else fired_point_[static_cast<std::size_t>(f.fn)] = math::quiet_nan<T>();
+    sw_held_[static_cast<std::size_t>(f.fn)] = 1;
     rhs_.set_region(f.fn, f.to);
     ++counts_[static_cast<std::size_t>(s.kind)];
     if (options_.log)
@@ -714,7 +784,7 @@ int RkfIntegrator<T>::fire(int direction) {
 // ---------------------------------------------------------------- stepping
 
 template <class T>
-StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands) {
+StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, const T* target) {
   lands = false;
   StepResult<T> out;
   out.t = time();
@@ -744,7 +814,7 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands) {
         const bool up = (s > 0) == (direction > 0);
         if (!events::accepts(ev_dir_[static_cast<std::size_t>(j)], up ? events::Direction::up : events::Direction::down))
           continue;
-        hair_[static_cast<std::size_t>(j)] = T(0);
+        hair_[static_cast<std::size_t>(n_sw_ + j)] = T(0);
         firing_[static_cast<std::size_t>(n_firing_++)] = Firing{n_sw_ + j, up ? 1 : -1, 0};
       }
       if (n_firing_ > 0) {
@@ -783,7 +853,7 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands) {
     err = attempt(h, *end);
     if (options_.fixed_step && err < math::infinity<T>()) err = T(0);  // no control: accept
     if (err <= T(1)) {
-      finish_slot(*end);
+      finish_slot(*end, clipped ? target : nullptr);
       for (int i = 0; i < n_ && err <= T(1); ++i)
         if (!math::isfinite(end->f[i])) err = math::infinity<T>();
     }
@@ -810,7 +880,6 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands) {
   int primary = -1;
   bool end_fire = false;
   for (int fn = 0; fn < n_fn(); ++fn) {
-    ignored_[static_cast<std::size_t>(fn)] = 0;
     at_bound_[static_cast<std::size_t>(fn)] = 0;
     const bool c = crosses(fn, *end, direction);
     candidate_[static_cast<std::size_t>(fn)] = c ? 1 : 0;
@@ -824,16 +893,17 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands) {
     store_hermite(*end);
     commit(*end);
     tiny_run_ = 0;
+    lands = clipped;
+    if (lands && target) time_ = ExtendedTime<T>(*target);
     out.h = end->s;
     out.t = time();
-    lands = clipped;
     if (!end_fire) return out;
     // Without G-stop: events fire at the end of the step that crossed.
     n_firing_ = 0;
     for (int fn = n_sw_; fn < n_fn(); ++fn) {
       if (!candidate_[static_cast<std::size_t>(fn)]) continue;
       const int j = fn - n_sw_;
-      hair_[static_cast<std::size_t>(j)] = T(0);
+      hair_[static_cast<std::size_t>(fn)] = T(0);
       // The sign before the crossing was -(the sign at the end) (commit set it).
       const int s_end = sig_[static_cast<std::size_t>(j)];
       const bool up = (s_end > 0) == (direction > 0);
@@ -862,7 +932,7 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands) {
     T best = math::infinity<T>();
     for (int fn = 0; fn < n_fn(); ++fn) {
       const std::size_t k = static_cast<std::size_t>(fn);
-      if (fn == bound_fn || ignored_[k] || at_bound_[k] || !locatable(fn) || !crosses(fn, *cut_slot, direction)) continue;
+      if (fn == bound_fn || at_bound_[k] || !locatable(fn) || !crosses(fn, *cut_slot, direction)) continue;
       const T e = estimate(fn, *cut_slot);
       if (e < best || pick < 0) {
         best = e;
@@ -872,14 +942,13 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands) {
     if (pick < 0) break;
     if (pick < n_sw_) cand_side_[static_cast<std::size_t>(pick)] = crossing_side(pick, *cut_slot);
     const Located loc = locate(pick, cut_slot, direction);
+    if (std::getenv("RKDBG")) std::fprintf(stderr, " pick %d at_start %d s %.6e\n", pick, loc.at_start, loc.slot ? (double)loc.slot->s : 0.0);
     if (loc.at_start) {
-      if (pick >= n_sw_ && just_fired_[static_cast<std::size_t>(pick)]) {
-        // The event's own root, just fired: not a new crossing.
-        ignored_[static_cast<std::size_t>(pick)] = 1;
-        continue;
-      }
       // A root at the step start: switch / fire there, no step (what fired
-      // at this point before stays marked).
+      // at this point before stays marked). For an event that just fired
+      // here this means its function went straight back across its root
+      // against the motion it started with (a ball at rest on the ground):
+      // it fires again, and a run of such zero-length steps is Zeno.
       n_firing_ = 0;
       if (pick < n_sw_) {
         const int side = crossing_side(pick, *cut_slot);
@@ -889,7 +958,7 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands) {
       } else {
         const int j = pick - n_sw_;
         const bool up = (sig_[static_cast<std::size_t>(j)] < 0) == (direction > 0);
-        hair_[static_cast<std::size_t>(j)] = g_tolerance(pick, T(0), g0_[static_cast<std::size_t>(pick)], T(0));
+        hair_[static_cast<std::size_t>(pick)] = g_tolerance(pick, T(0), g0_[static_cast<std::size_t>(pick)], T(0));
         firing_[static_cast<std::size_t>(n_firing_++)] = Firing{pick, up ? 1 : -1, 0};
       }
       const int stop = fire(direction);
@@ -905,8 +974,11 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands) {
       }
       return out;
     }
-    if (loc.slot == cut_slot && bound_fn >= 0) {
-      at_bound_[static_cast<std::size_t>(pick)] = 1;  // a root at the same cut
+    // A root at the same cut, to the time resolution (e.g. two tables of
+    // one argument with the same knot): fires with it.
+    const T same = T(16) * math::epsilon<T>() * (abs_value(time_.hi()) + abs_value(cut_slot->s));
+    if (bound_fn >= 0 && (loc.slot == cut_slot || abs_value(loc.slot->s - cut_slot->s) <= same)) {
+      at_bound_[static_cast<std::size_t>(pick)] = 1;
       continue;
     }
     cut_slot = loc.slot;
@@ -915,13 +987,15 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands) {
   }
 
   if (bound_fn < 0) {
-    // Only ignored roots: the step stands as it is.
+    // Nothing crossed after all (cannot happen: a candidate is located or
+    // fires at the start); the step stands as it is.
     store_hermite(*end);
     commit(*end);
     tiny_run_ = 0;
+    lands = clipped;
+    if (lands && target) time_ = ExtendedTime<T>(*target);
     out.h = end->s;
     out.t = time();
-    lands = clipped;
     return out;
   }
 
@@ -930,28 +1004,37 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands) {
   // tolerance of zero there).
   Slot& cut = *cut_slot;
   n_firing_ = 0;
+  if (std::getenv("RKDBG")) std::fprintf(stderr, " cut fn %d s %.6e g %.6e %.6e\n", bound_fn, (double)cut_slot->s, (double)cut_slot->g[0], (double)cut_slot->g[1]);
   for (int fn = 0; fn < n_fn(); ++fn) {
     const std::size_t k = static_cast<std::size_t>(fn);
-    if (ignored_[k]) continue;
     const bool shows = crosses(fn, cut, direction);
     bool fires = fn == bound_fn || at_bound_[k] || shows;
     // Side of a switch's crossing: from the cut if it shows there, else from
     // the full step.
     const int side = fn < n_sw_ ? (shows ? crossing_side(fn, cut) : cand_side_[k]) : 0;
     if (!fires && candidate_[k]) {
+      // A root within rounding of the cut in time (16 eps (|t| + |s|), the
+      // distance from the secant slope) fires with it; a later one, even
+      // within the location tolerance, is found by the next step.
       const T p = crossed_point(fn, side);
       const T g = cut.g[k] - p;
-      fires = abs_value(g) <= g_tolerance(fn, p, g0_[k] - p, g);
+      const T slope = (g - (g0_[k] - p)) / cut.s;
+      const T dt = abs_value(g / slope);
+      fires = dt <= T(16) * math::epsilon<T>() * (abs_value(time_.hi()) + abs_value(cut.s));
     }
     if (!fires) continue;
     if (fn < n_sw_) {
       if (side == 0) continue;
+      const T p = crossed_point(fn, side);
+      const T floor = T(8) * math::epsilon<T>() * max_of(abs_value(p), abs_value(cut.g[k]));
+      hair_[k] = T(2) * max_of(max_of(g_tolerance(fn, p, g0_[k] - p, cut.g[k] - p), abs_value(cut.g[k] - p)), floor);
       firing_[static_cast<std::size_t>(n_firing_++)] = Firing{fn, side * direction, rhs_.switch_set(fn).region + side};
     } else {
       const int j = fn - n_sw_;
       const bool up = (sig_[static_cast<std::size_t>(j)] < 0) == (direction > 0);
       const T g = cut.g[k];
-      hair_[static_cast<std::size_t>(j)] = T(2) * max_of(g_tolerance(fn, T(0), g0_[k], g), abs_value(g));
+      const T floor = T(8) * math::epsilon<T>() * abs_value(g0_[k]);
+      hair_[k] = T(2) * max_of(max_of(g_tolerance(fn, T(0), g0_[k], g), abs_value(g)), floor);
       firing_[static_cast<std::size_t>(n_firing_++)] = Firing{fn, up ? 1 : -1, 0};
     }
   }
@@ -960,11 +1043,12 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands) {
   store_hermite(cut);
   const bool at_end = cut.s == h_full;
   commit(cut);
+  lands = clipped && at_end;
+  if (lands && target) time_ = ExtendedTime<T>(*target);  // events at the target are logged there
   const int stop = fire(direction);
   out.n_events = n_firing_;
   out.h = cut.s;
   out.t = time();
-  lands = clipped && at_end;
   const IntegratorStatus st = start_point(direction, true);
   if (st != IntegratorStatus::Success) return fail(st);
   if (stop >= 0) {
@@ -987,7 +1071,7 @@ StepResult<T> RkfIntegrator<T>::step(T max_h) {
   if (!(max_h == max_h) || max_h == T(0)) return {IntegratorStatus::InvalidInput, T(0), time()};
   require_tables();
   bool lands = false;
-  return do_step(max_h > T(0) ? 1 : -1, abs_value(max_h), lands);
+  return do_step(max_h > T(0) ? 1 : -1, abs_value(max_h), lands, nullptr);
 }
 
 template <class T>
@@ -1014,7 +1098,7 @@ RkResult<T> RkfIntegrator<T>::propagate(T t_end, AfterStep&& after_step) {
       break;
     }
     bool lands = false;
-    const StepResult<T> s = do_step(direction, remaining, lands);
+    const StepResult<T> s = do_step(direction, remaining, lands, &t_end);
     const bool taken = s.h != T(0) || s.n_events > 0;
     if (taken) {
       if (lands) time_ = ExtendedTime<T>(t_end);

@@ -186,7 +186,7 @@ class RkfIntegrator {
   // Stages 2-6 and the new state (a cut of an accepted step), then f and g
   // there.
   void trial(T s, Slot& slot);
-  void finish_slot(Slot& slot);
+  void finish_slot(Slot& slot, const T* t_exact = nullptr);
   static int sign_of(T v) { return v > T(0) ? 1 : (v < T(0) ? -1 : 0); }
   bool locatable(int fn) const;
   // Does fn cross between the step start and `slot` in a way that counts:
@@ -203,7 +203,9 @@ class RkfIntegrator {
   int fire(int direction);
   void commit(Slot& slot);
 
-  StepResult<T> do_step(int direction, T bound, bool& lands);
+  // One step, |h| <= bound; `lands`: it was clipped to exactly bound, and
+  // then the time is set to *target (if given) before any event fires.
+  StepResult<T> do_step(int direction, T bound, bool& lands, const T* target);
   template <class AfterStep>
   RkResult<T> propagate(T t_end, AfterStep&& after_step);
   void store_hermite(const Slot& end);
@@ -226,9 +228,12 @@ class RkfIntegrator {
   Slot slots_[3];
   std::vector<T> g0_;     // functions at the step start
   std::vector<int> sig_;  // events: effective sign at the step start
-  std::vector<T> hair_;   // events: |g| within which a just-fired one is "on" its root
+  std::vector<char> hair_held_;  // events: sig_ from the motion, g still within hair_
+  std::vector<T> hair_;   // |g - p| within which a just-fired function is "on" its root
+  std::vector<T> fired_point_;  // switches: the point of the last switch
+  std::vector<char> sw_held_;   // switches: region set at fired_point_, argument still within hair_ of it
   std::vector<char> just_fired_;  // fired at the current point
-  std::vector<char> ignored_, at_bound_, candidate_;  // per step
+  std::vector<char> at_bound_, candidate_;  // per step
   std::vector<int> cand_side_;
   // Per event: direction, stop / assignment actions.
   std::vector<events::Direction> ev_dir_;

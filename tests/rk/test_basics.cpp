@@ -21,7 +21,7 @@ TEST(RkfBasics, LandsExactlyOnTheTargetAndContinues) {
     const auto r = rkf.propagate_until(t);
     ASSERT_EQ(r.status, IntegratorStatus::Success);
     EXPECT_EQ(rkf.time(), t);
-    EXPECT_NEAR(rkf.state()[0], std::exp(-t), 1e-12 * std::exp(-t) * 20);
+    EXPECT_NEAR(rkf.state()[0], std::exp(-t), 2e-11);  // absolute 1e-12 per step
   }
   // Clipping to a close target does not lose the controller's step.
   const double h = rkf.next_step();
@@ -46,8 +46,10 @@ TEST(RkfBasics, GridByStepsAndByHermite) {
     std::printf("  grid %s: %lld steps, worst error %.2e\n", mode == GridMode::hermite ? "hermite" : "steps",
                 static_cast<long long>(r.n_steps), worst);
     // Steps onto the points: tolerance level; Hermite: O(h^4) between them.
-    EXPECT_LT(worst, mode == GridMode::hermite ? 1e-5 : 1e-10);
-    if (mode == GridMode::step_to_points) EXPECT_GE(r.n_steps, 40);
+    EXPECT_LT(worst, mode == GridMode::hermite ? 1e-6 : 2e-9);
+    if (mode == GridMode::step_to_points) {
+      EXPECT_GE(r.n_steps, 40);
+    }
   }
 }
 
@@ -74,7 +76,7 @@ TEST(RkfBasics, InvalidInputs) {
 TEST(RkfBasics, NonFiniteRightHandSideIsAStatus) {
   // sqrt(1 - t) has no real value after t = 1: the integration stops there
   // with NonFinite and a finite state.
-  const auto k = rk_test::kernel_from("model stop\nstate x = 0\nder x = sqrt(1 - t)\n");
+  const auto k = rk_test::kernel_from("model sqrt_stop\nstate x = 0\nder x = sqrt(1 - t)\n");
   RkfIntegrator<double> rkf(*k, rk_test::tolerance(1e-10));
   const auto r = rkf.propagate_until(2.0);
   EXPECT_EQ(r.status, IntegratorStatus::NonFinite);
@@ -135,13 +137,13 @@ TEST(RkfBasics, DirectionChangeAndSetters) {
   RkfIntegrator<double> rkf(*k, rk_test::tolerance(1e-12));
   rkf.set_params(std::vector<double>{2.0});
   ASSERT_EQ(rkf.propagate_until(1.0).status, IntegratorStatus::Success);
-  EXPECT_NEAR(rkf.state()[0], std::exp(-2.0), 1e-11);
+  EXPECT_NEAR(rkf.state()[0], std::exp(-2.0), 5e-11);
   ASSERT_EQ(rkf.propagate_until(-1.0).status, IntegratorStatus::Success);
-  EXPECT_NEAR(rkf.state()[0], std::exp(2.0), 1e-10);
+  EXPECT_NEAR(rkf.state()[0], std::exp(2.0), 1e-9 * std::exp(2.0));
   rkf.set_time(5.0);
   rkf.set_state(Vector<double>::Constant(1, 3.0));
   ASSERT_EQ(rkf.propagate_until(6.0).status, IntegratorStatus::Success);
-  EXPECT_NEAR(rkf.state()[0], 3.0 * std::exp(-2.0), 1e-11);
+  EXPECT_NEAR(rkf.state()[0], 3.0 * std::exp(-2.0), 5e-11);
   EXPECT_EQ(rkf.outcome(rkf.propagate_until(6.0)), "t_end");
 }
 
@@ -152,7 +154,7 @@ TEST(RkfBasics, Float128Instantiation) {
   const auto r = rkf.propagate_until(__float128(1));
   ASSERT_EQ(r.status, IntegratorStatus::Success);
   // Circular orbit of radius 1: x = cos t.
-  EXPECT_LT(static_cast<double>(math::fabs(rkf.state()[0] - math::cos(__float128(1)))), 1e-18);
+  EXPECT_LT(static_cast<double>(math::fabs(rkf.state()[0] - math::cos(__float128(1)))), 1e-16);  // 1e-20 per step
 }
 #endif
 

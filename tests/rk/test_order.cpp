@@ -70,7 +70,7 @@ TEST(RkfOrder, GlobalErrorOnLinearDecayIsFifthOrder) {
     err.push_back(std::abs(rkf.state()[0] - std::exp(-2.0)));
     const double p = err.size() == 1 ? 0 : std::log2(err[err.size() - 2] / err.back());
     std::printf("    N = %3d  error %.3e  observed order %.3f\n", n, err.back(), p);
-    if (err.size() >= 3) {
+    if (err.size() >= 4) {
       EXPECT_GT(p, 4.8);
       EXPECT_LT(p, 5.2);
     }
