@@ -38,7 +38,11 @@ struct RkOptions {
   // Step factor after a step with error norm E (local error ~ h^6):
   //     f = safety * E^(-1/6), clamped to [max_shrink, max_growth];
   // no growth on the step after a rejection; a non-finite stage or error
-  // rejects with max_shrink.
+  // rejects with max_shrink. The safety factor 0.9 is the usual choice
+  // (Hairer-Norsett-Wanner; odeint's too): the next step aims at 0.9^6 ~ 0.53
+  // of the tolerance, so that the error's variation from step to step
+  // rarely causes a rejection (which costs 7 evaluations), for ~11% more
+  // steps than aiming at the tolerance itself.
   T safety = T(0.9);
   T max_growth = T(5);
   T max_shrink = T(0.2);
@@ -68,9 +72,17 @@ struct RkOptions {
   // Without G-stop: locate every model event anyway (then only the
   // breakpoints and knots are stepped over).
   bool locate_events = false;
+  // Without G-stop: an event whose actions only assign modes (a bank
+  // reversal) applies them at every stage whose state has crossed its root
+  // -- the mode that holds at each stage, as guidance logic evaluated inside
+  // a right-hand side behaves -- and fires at the end of the step. false:
+  // the modes change only at the step end.
+  bool stage_modes = true;
   // Muller's iteration ends when the sample is within rounding of the
-  // root (the correction or the bracket below the time resolution), the
-  // default: event times to ~1 ulp, 1-2 iterations more per root. false:
+  // root (|g| within 16 eps of the argument's magnitude -- of g at the
+  // step start for events --, or the sign-change bracket below the time
+  // resolution), the default: event times to rounding, 1-2 iterations more
+  // per root. false:
   // the paper's criterion |g| <= max(rel |p|, abs) (p the switching point;
   // for events, rel times the larger |g| at the bracket's ends), event times
   // to the tolerance only -- and with them the landing on a root, which

@@ -1,7 +1,5 @@
 #include "runtime/rk/rkf_integrator.hpp"
 
-#include <cstdio>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -181,8 +179,23 @@ RkfIntegrator<T>::RkfIntegrator(const Kernel<T>& kernel, RkOptions<T> options)
     ev_dir_.push_back(e.direction);
     ev_stops_.push_back(stops ? 1 : 0);
     ev_assigns_.push_back(assigns ? 1 : 0);
+    // Without G-stop, an event that only assigns modes (and records) sets
+    // them at every stage whose state has crossed (stage_modes).
+    bool modes_only = !stops;
+    bool any_mode = false;
+    for (const ActionInfo& a : e.actions) {
+      if (a.kind == ActionInfo::Kind::AssignState) modes_only = false;
+      if (a.kind == ActionInfo::Kind::AssignMode) any_mode = true;
+    }
+    if (!options_.gstop && options_.stage_modes && !options_.locate_events && modes_only && any_mode)
+      stage_mode_events_.push_back(static_cast<int>(ev_dir_.size()) - 1);
   }
   values_.assign(static_cast<std::size_t>(info.n_action_values), T(0));
+  stage_values_.assign(static_cast<std::size_t>(info.n_action_values), T(0));
+  mode_base_ = rhs_.modes();
+  desired_ = rhs_.modes();
+  stage_modes_used_ = rhs_.modes();
+  stage_crossed_.assign(static_cast<std::size_t>(n_ev_), 0);
   keep_hermite_ = options_.grid == GridMode::hermite;
   if (keep_hermite_) {
     her_x0_ = Vector<T>::Zero(n_);
@@ -298,8 +311,47 @@ int RkfIntegrator<T>::fn_var(int fn) const {
 
 template <class T>
 void RkfIntegrator<T>::eval(T t, const T* x, T* f, int order) {
-  if (options_.gstop) rhs_.eval_held(t, x, f, order);
-  else rhs_.eval_selected(t, x, f, order);
+  if (options_.gstop) {
+    rhs_.eval_held(t, x, f, order);
+    return;
+  }
+  rhs_.eval_selected(t, x, f, order);
+  if (stage_mode_events_.empty()) return;
+  // The modes that hold at this stage: those at the step start, changed by
+  // the mode-assigning events whose functions have crossed here.
+  bool crossed = false;
+  for (int j : stage_mode_events_) {
+    const bool c = event_crosses(j, rhs_.value(info().events[static_cast<std::size_t>(j)].var), direction_);
+    stage_crossed_[static_cast<std::size_t>(j)] = c ? 1 : 0;
+    crossed = crossed || c;
+  }
+  const Eigen::Index nm = mode_base_.size();
+  T* modes = rhs_.modes_data();
+  for (Eigen::Index m = 0; m < nm; ++m) desired_[m] = mode_base_[m];
+  if (crossed) {
+    // Assignment values from this stage's state with the step's modes.
+    for (Eigen::Index m = 0; m < nm; ++m) modes[m] = mode_base_[m];
+    rhs_.kernel().action_values(x, rhs_.inputs(t), stage_values_.data());
+    for (int j : stage_mode_events_) {
+      if (!stage_crossed_[static_cast<std::size_t>(j)]) continue;
+      for (const ActionInfo& a : info().events[static_cast<std::size_t>(j)].actions)
+        if (a.kind == ActionInfo::Kind::AssignMode) desired_[a.target] = stage_values_[static_cast<std::size_t>(a.value)];
+    }
+    // The call above used the modes of the previous stage: redo it unless
+    // they were these.
+    bool same = true;
+    for (Eigen::Index m = 0; m < nm; ++m) same = same && stage_modes_used_[m] == desired_[m];
+    for (Eigen::Index m = 0; m < nm; ++m) modes[m] = desired_[m];
+    if (!same) rhs_.eval_selected(t, x, f, order);
+  } else {
+    bool same = true;
+    for (Eigen::Index m = 0; m < nm; ++m) same = same && modes[m] == desired_[m];
+    if (!same) {
+      for (Eigen::Index m = 0; m < nm; ++m) modes[m] = desired_[m];
+      rhs_.eval_selected(t, x, f, order);
+    }
+  }
+  for (Eigen::Index m = 0; m < nm; ++m) stage_modes_used_[m] = modes[m];
 }
 
 template <class T>
@@ -356,6 +408,8 @@ IntegratorStatus RkfIntegrator<T>::start_point(int direction, bool after_event) 
   for (int i = 0; i < n_; ++i)
     if (!math::isfinite(k1[i]) || !math::isfinite(x[i])) return IntegratorStatus::NonFinite;
   read_values(g0_);
+  for (Eigen::Index m = 0; m < mode_base_.size(); ++m) mode_base_[m] = rhs_.modes()[m];
+  stage_modes_used_ = mode_base_;
   for (int j = 0; j < n_ev_; ++j) {
     const int fn = n_sw_ + j;
     const T g = g0_[static_cast<std::size_t>(fn)];
@@ -521,12 +575,16 @@ bool RkfIntegrator<T>::crosses(int fn, const Slot& slot, int direction) const {
     const std::size_t k = static_cast<std::size_t>(fn);
     return !(sw_held_[k] && abs_value(v - fired_point_[k]) <= hair_[k]);
   }
-  const int j = fn - n_sw_;
+  return event_crosses(fn - n_sw_, v, direction);
+}
+
+template <class T>
+bool RkfIntegrator<T>::event_crosses(int j, T v, int direction) const {
   const int s0 = sig_[static_cast<std::size_t>(j)];
   if (s0 == 0 || !(v == v)) return false;
   if (sign_of(v) == s0) return false;
   // A function held on its root crosses only once clear of it.
-  if (hair_held_[static_cast<std::size_t>(j)] && abs_value(v) <= hair_[static_cast<std::size_t>(fn)]) return false;
+  if (hair_held_[static_cast<std::size_t>(j)] && abs_value(v) <= hair_[static_cast<std::size_t>(n_sw_ + j)]) return false;
   const bool up = (s0 < 0) == (direction > 0);
   return events::accepts(ev_dir_[static_cast<std::size_t>(j)], up ? events::Direction::up : events::Direction::down);
 }
@@ -563,8 +621,13 @@ T RkfIntegrator<T>::estimate(int fn, const Slot& slot) const {
 
 template <class T>
 T RkfIntegrator<T>::g_tolerance(int fn, T p, T g_lo, T g_hi) const {
-  // To rounding: the iteration ends on the time resolution (or g = 0).
-  if (options_.polish_roots) return T(0);
+  if (options_.polish_roots) {
+    // To rounding: g within its own rounding noise, estimated from the
+    // magnitude of the argument (switches) or of g at the step start
+    // (events); else the iteration ends on the time resolution.
+    const T scale = fn < n_sw_ ? max_of(abs_value(p), abs_value(g_lo + p)) : abs_value(g_lo);
+    return T(16) * math::epsilon<T>() * scale;
+  }
   // The paper's |g| <= eps_abs, in the function's own units.
   const T scale = fn < n_sw_ ? abs_value(p) : max_of(abs_value(g_lo), abs_value(g_hi));
   return max_of(abs_min_, rel_min_ * scale);
@@ -637,7 +700,6 @@ typename RkfIntegrator<T>::Located RkfIntegrator<T>::locate(int fn, Slot* bound,
     Slot* cur = free_slot();
     trial(x2, *cur);
     const T f2 = cur->g[k] - p;
-    if (std::getenv("RKDBG")) std::fprintf(stderr, "  locate fn %d it %d x2 %.6e f2 %.6e lo %.6e hi %.6e\n", fn, it, (double)x2, (double)f2, (double)lo, (double)hi);
     if (!(f2 == f2) || !math::isfinite(f2)) {
       // No value there: shrink towards the inside end.
       x2 = lo + (x2 - lo) / T(2);
@@ -658,18 +720,27 @@ typename RkfIntegrator<T>::Located RkfIntegrator<T>::locate(int fn, Slot* bound,
       r.slot = cur;
       break;
     }
-    if (abs_value(hi - lo) <= time_tol(hi)) {
+    // Converged: the sign-change bracket is within the time resolution
+    // (the sample on the crossed side is the cut).
+    if (abs_value(hi - lo) <= T(4) * time_tol(hi)) {
       r.slot = out;
       break;
     }
     T x3 = muller_step(x0, f0, x1, f1, x2, f2);
-    const bool in_bracket = strictly_between(x3, lo, hi);
-    // A correction below the time resolution towards a root in the bracket.
-    if (in_bracket && abs_value(x3 - x2) <= time_tol(x2)) {
-      r.slot = cur;
-      break;
+    const T mid = lo + (hi - lo) / T(2);
+    if (abs_value(x3 - x2) <= time_tol(x2)) {
+      // Muller has converged from one side: a sample just past its root on
+      // the other side closes the bracket (so the cut is on the crossed
+      // side, to the resolution, and a root is confirmed, not assumed).
+      const T d = T(2) * time_tol(x2);
+      const T other = inside ? hi : lo;
+      x3 = x2 + (other > x2 ? d : -d);
+      if (!strictly_between(x3, lo, hi)) x3 = mid;
+    } else if (!strictly_between(x3, lo, hi) || abs_value(x3 - x2) > abs_value(x2 - x1) / T(2)) {
+      // Outside the bracket (or NaN), or the steps stopped shrinking (Muller
+      // next to an extremum of g, two roots close together): bisect.
+      x3 = mid;
     }
-    if (!in_bracket) x3 = lo + (hi - lo) / T(2);
     x0 = x1;
     f0 = f1;
     x1 = x2;
@@ -683,6 +754,12 @@ typename RkfIntegrator<T>::Located RkfIntegrator<T>::locate(int fn, Slot* bound,
 
 template <class T>
 void RkfIntegrator<T>::commit(Slot& slot) {
+  // Stage modes (without G-stop) were the stages' own: the point's modes are
+  // the step's until an event assigns them.
+  if (!stage_mode_events_.empty()) {
+    T* modes = rhs_.modes_data();
+    for (Eigen::Index m = 0; m < mode_base_.size(); ++m) modes[m] = mode_base_[m];
+  }
   state_.swap(slot.x);
   state_lo_.swap(slot.x_lo);
   k1_.swap(slot.f);
@@ -786,6 +863,7 @@ int RkfIntegrator<T>::fire(int direction) {
 template <class T>
 StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, const T* target) {
   lands = false;
+  direction_ = direction;
   StepResult<T> out;
   out.t = time();
   if (direction != last_direction_) {
@@ -942,7 +1020,6 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
     if (pick < 0) break;
     if (pick < n_sw_) cand_side_[static_cast<std::size_t>(pick)] = crossing_side(pick, *cut_slot);
     const Located loc = locate(pick, cut_slot, direction);
-    if (std::getenv("RKDBG")) std::fprintf(stderr, " pick %d at_start %d s %.6e\n", pick, loc.at_start, loc.slot ? (double)loc.slot->s : 0.0);
     if (loc.at_start) {
       // A root at the step start: switch / fire there, no step (what fired
       // at this point before stays marked). For an event that just fired
@@ -1004,7 +1081,6 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
   // tolerance of zero there).
   Slot& cut = *cut_slot;
   n_firing_ = 0;
-  if (std::getenv("RKDBG")) std::fprintf(stderr, " cut fn %d s %.6e g %.6e %.6e\n", bound_fn, (double)cut_slot->s, (double)cut_slot->g[0], (double)cut_slot->g[1]);
   for (int fn = 0; fn < n_fn(); ++fn) {
     const std::size_t k = static_cast<std::size_t>(fn);
     const bool shows = crosses(fn, cut, direction);

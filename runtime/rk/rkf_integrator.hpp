@@ -23,48 +23,62 @@
 //
 // Without G-stop (options.gstop = false), as the paper's RKF did: every
 // stage evaluates the model with the branch / table segment its own state
-// selects (KernelRhs::eval_selected), so the method steps over
-// breakpoints and knots and its error there is limited by the jump, not by
-// the tolerance. Model events are detected by the sign of their function
-// at the step ends and fire at the end of the step that crossed (their
-// actions, e.g. a mode flip, then hold from there); terminal events
-// (`stop`) are located like G-stops when locate_stop_events (default), so
-// the integration ends on them.
+// selects (KernelRhs::eval_selected), and -- stage_modes -- with the modes
+// its own state implies: an event that only assigns modes (a bank reversal)
+// whose function has crossed at that stage's state applies its assignment
+// for that stage. So the method steps over breakpoints, knots and mode
+// changes, and its error there is limited by the jumps, not by the
+// tolerance (the embedded estimate is even blind to a jump inside a step:
+// stages 1, 7 sit at its start and 6, 8 at its end, and the jump cancels in
+// k7 + k8 - k1 - k6). Model events are detected by the sign of their
+// function at the step ends and fire at the end of the step that crossed;
+// terminal events (`stop`) are located like G-stops when locate_stop_events
+// (default), so the integration ends on them (locate_events: all events).
 //
-// With G-stop: the branches and segments are held over a step (the stages
-// see a smooth model). After an accepted step, a switching point that the
+// With G-stop: the branches, segments and modes are held over a step (the
+// stages see a smooth model). After an accepted step, a switching point the
 // argument crossed (its region at the step end differs) or a model event
 // whose function changed sign (in its direction) is located on the step by
 // Muller's method (paper Eq. 62-65; first interior point by false
 // position) applied to g(s) = the function at the RKF solution of a step of
-// size s from the step start -- each sample is a true RKF step (stages 2-6;
-// 6 evaluations with the function's own), so the cut lands on the
+// size s from the step start -- each sample is a true RKF step (stages 2-6
+// and the function's own call: 6 evaluations), so the cut lands on the
 // integrator's own solution, not on an interpolant. The iteration keeps the
-// sign-change bracket (a sample outside it is replaced by bisection) and
-// stops when |g| <= max(rel |p|, abs) (switching point p; for events
-// max(rel max|g(ends)|, abs)), when the bracket or the correction is below
-// the time resolution, or after max_iterations. The step is cut there
-// (its error is below the accepted full step's), the earliest of all roots
-// wins (functions that cross within the cut are located in turn), and
-// then, at the cut: the crossed branches/segments switch (G-stop entries in
-// the log), the model events fire -- assignment values all from
-// Kernel::action_values at the event state, then actions in order
-// (state/mode assignments, record, stop) -- and every other branch/segment
-// is chosen afresh from the state there (an argument exactly on a point
-// goes by its direction of motion, from an order-1 jet). So the next step
-// sees the new equations from its first stage.
+// sign-change bracket (a sample outside it, or a step that does not halve,
+// is replaced by bisection; a one-sided convergence is confirmed by a sample
+// just across) and stops when |g| is at its rounding level or the bracket
+// is below the time resolution (polish_roots, default), or at the paper's
+// |g| <= max(rel |p|, abs) (polish_roots = false). The step is cut there
+// (its error is below the accepted full step's); the earliest of all roots
+// wins (functions that cross before the cut are located in turn; roots
+// within rounding of the cut fire with it), and then, at the cut: the
+// crossed branches/segments switch (G-stop entries in the log), the model
+// events fire -- assignment values all from Kernel::action_values at the
+// event state, then actions in order (state/mode assignments, record,
+// stop) -- and every other branch/segment is chosen afresh from the state
+// there (an argument exactly on a point goes by its direction of motion,
+// from an order-1 jet). The next step sees the new equations from stage 1.
 //
 // Not re-triggering a root just fired: a switch's region is set to the one
-// it entered whatever side of the point rounding left the argument on; a
-// fired event's function, if within the location tolerance of zero after
-// the actions, takes the sign of its motion (order-1 jet) as its sign at
-// the next step's start. A switch found outside its region at a step start
-// (it turned back exactly at the point) switches there with a zero-length
-// step. A root exactly at a step end fires in that step; a crossing
-// exactly at the start of the integration (g = 0, moving in the event's
-// direction) fires with a zero-length step. Detection is by the step ends,
-// as the paper's Muller: a function that crosses and crosses back within
-// one step is not seen.
+// it entered whatever side of the point rounding left the argument on, and
+// held while the argument stays within rounding of the point (if an action
+// turns the argument back, the region follows it); a fired event's
+// function within rounding of zero takes the sign of its motion (order-1
+// jet), held the same way. A function found across its root at a step
+// start (it turned back there) fires with a zero-length step; a run of
+// those is Zeno. A root exactly at a step end fires in that step; a
+// crossing exactly at the start of the integration (g = 0, moving in the
+// event's direction) fires with a zero-length step. Detection is by the
+// step ends, as the paper's Muller: a function that crosses and crosses
+// back within one step is not seen.
+//
+// Time is double-length (ExtendedTime) and, with options.compensated, the
+// state update a two-sum compensated sum, as in TaylorIntegrator. The first
+// step is Hairer-Norsett-Wanner's estimate (starting_step.hpp) unless
+// options.initial_step is given; propagate_* keep the controller's step
+// across calls and across a clipping to the target. propagate_grid: every
+// grid time a step end (GridMode::step_to_points, default) or cubic Hermite
+// interpolation inside the steps (GridMode::hermite).
 //
 // Instantiated for double, long double and __float128. The kernel must
 // outlive the integrator; one integrator per thread. Programmer errors
@@ -192,6 +206,7 @@ class RkfIntegrator {
   // Does fn cross between the step start and `slot` in a way that counts:
   // a switch leaving its region, an event in its direction?
   bool crosses(int fn, const Slot& slot, int direction) const;
+  bool event_crosses(int j, T v, int direction) const;
   int crossing_side(int fn, const Slot& slot) const;  // switches: +1 up, -1 down
   T crossed_point(int fn, int side) const;            // 0 for events
   int inside_sign(int fn, int side) const;            // sign of g - p before the root
@@ -239,6 +254,12 @@ class RkfIntegrator {
   std::vector<events::Direction> ev_dir_;
   std::vector<char> ev_stops_, ev_assigns_;
   std::vector<T> values_;  // Kernel::action_values' output
+  // Without G-stop: mode-assigning events applied per stage (stage_modes).
+  std::vector<int> stage_mode_events_;
+  std::vector<char> stage_crossed_;
+  std::vector<T> stage_values_;
+  Vector<T> mode_base_, desired_, stage_modes_used_;
+  int direction_ = 1;
 
   // Firing list of the current cut: function, crossing (+1 up, -1 down in
   // time), a switch's new region.

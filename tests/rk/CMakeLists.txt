@@ -8,7 +8,9 @@ add_executable(rk_tests
   test_discontinuous.cpp
   test_events.cpp
   test_no_allocation.cpp
+  test_horus.cpp
 )
 target_link_libraries(rk_tests PRIVATE compiler runtime models Boost::boost GTest::gtest_main)
+target_compile_definitions(rk_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 taylorc_warnings(rk_tests)
 gtest_discover_tests(rk_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,14 @@
+# The reentry application (apps/reentry): wind profiles, flights, reports,
+# the command line.
+add_executable(reentry_tests
+  test_wind.cpp
+  test_flight.cpp
+  test_cli.cpp
+)
+target_link_libraries(reentry_tests PRIVATE reentry_lib GTest::gtest_main)
+target_compile_definitions(reentry_tests PRIVATE
+  TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+  REENTRY_EXE="$<TARGET_FILE:reentry>")
+add_dependencies(reentry_tests reentry)
+taylorc_warnings(reentry_tests)
+gtest_discover_tests(reentry_tests TEST_PREFIX "reentry." DISCOVERY_TIMEOUT 60)
