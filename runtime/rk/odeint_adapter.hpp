@@ -161,6 +161,9 @@ class OdeintIntegrator {
   void set_params(const Vector<T>& p) { rhs_.set_params(p.data(), p.size()); }
   void set_modes(const Vector<T>& m) { rhs_.set_modes(m.data(), m.size()); }
   void set_table(int i, std::shared_ptr<const tables::Table> table) { rhs_.set_table(i, std::move(table)); }
+  void set_table(const std::string& name, std::shared_ptr<const tables::Table> table) {
+    rhs_.set_table(name, std::move(table));
+  }
 
   T time() const { return t_; }
   Vector<T> state() const {

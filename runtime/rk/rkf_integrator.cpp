@@ -634,8 +634,7 @@ T RkfIntegrator<T>::g_tolerance(int fn, T p, T g_lo, T g_hi) const {
 }
 
 template <class T>
-typename RkfIntegrator<T>::Located RkfIntegrator<T>::locate(int fn, Slot* bound, int direction) {
-  (void)direction;
+typename RkfIntegrator<T>::Located RkfIntegrator<T>::locate(int fn, Slot* bound) {
   const std::int64_t calls_before = rhs_.calls();
   Located r;
   const int side = fn < n_sw_ ? crossing_side(fn, *bound) : 0;
@@ -1019,7 +1018,7 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
     }
     if (pick < 0) break;
     if (pick < n_sw_) cand_side_[static_cast<std::size_t>(pick)] = crossing_side(pick, *cut_slot);
-    const Located loc = locate(pick, cut_slot, direction);
+    const Located loc = locate(pick, cut_slot);
     if (loc.at_start) {
       // A root at the step start: switch / fire there, no step (what fired
       // at this point before stays marked). For an event that just fired

@@ -212,7 +212,9 @@ class RkfIntegrator {
   int inside_sign(int fn, int side) const;            // sign of g - p before the root
   T estimate(int fn, const Slot& slot) const;         // |s| of the root, linearly
   T g_tolerance(int fn, T p, T g_lo, T g_hi) const;
-  Located locate(int fn, Slot* bound, int direction);
+  // Muller on the step for fn's root in (0, bound->s]; the cut's slot, or
+  // at_start when the function is across its root at the step start.
+  Located locate(int fn, Slot* bound);
   // Applies firing_ at the current point (already moved there). Returns the
   // first stopping event or -1.
   int fire(int direction);
