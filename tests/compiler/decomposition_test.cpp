@@ -182,8 +182,11 @@ TEST(Decomposition, RowsOfOneBranchAreGuarded) {
   EXPECT_EQ(row_with_text(d, "exp(x)")->guard, -1) << to_string(d);
   EXPECT_EQ(row_with_text(d, "x^2")->guard, -1);
   // The Select itself and what uses it are unconditional.
-  for (const auto& a : d.aux)
-    if (a.op == AuxOp::Select) EXPECT_EQ(a.guard, -1);
+  for (const auto& a : d.aux) {
+    if (a.op == AuxOp::Select) {
+      EXPECT_EQ(a.guard, -1);
+    }
+  }
 }
 
 }  // namespace
