@@ -1,6 +1,7 @@
 // The `reentry` executable: reports, determinism, files, and one-line
 // errors with a non-zero exit code for bad input.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <sys/wait.h>
 
@@ -18,7 +19,10 @@ struct Result {
   std::string out, err;
 };
 
-std::string temp(const std::string& name) { return std::string(::testing::TempDir()) + "/reentry_cli_" + name; }
+// Per process: ctest runs the tests of this file in parallel processes.
+std::string temp(const std::string& name) {
+  return std::string(::testing::TempDir()) + "/reentry_cli_" + std::to_string(::getpid()) + "_" + name;
+}
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
