@@ -3,36 +3,12 @@
 // counter interposes malloc/calloc/realloc and forwards to glibc's own.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstddef>
 
 #include "runtime/integrator/taylor_integrator.hpp"
 #include "tests/support/integrator_fixtures.hpp"
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
-#define TAYLORC_COUNT_MALLOC 1
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* malloc(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t n, std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, n);
-}
-}
-#endif
+#include "tests/support/malloc_counter.hpp"
 
 namespace taylorc {
 namespace {
