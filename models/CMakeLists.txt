@@ -17,3 +17,6 @@ endforeach()
 file(GLOB TAYLORC_HORUS_PARTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/horus/*.ode)
 taylorc_add_model(model_horus horus.ode DEPENDS ${TAYLORC_HORUS_PARTS})
 taylorc_add_model(model_horus_wind horus_wind.ode DEPENDS ${TAYLORC_HORUS_PARTS})
+# The same no-wind physics in Earth-fixed Cartesian states (the paper's RKF
+# states without wind).
+taylorc_add_model(model_horus_cartesian horus_cartesian.ode DEPENDS ${TAYLORC_HORUS_PARTS})

@@ -6,7 +6,13 @@ add_library(reentry_lib STATIC
   csv.cpp
   wind.cpp
   kernels.cpp
+  output_evaluator.cpp
   flight.cpp
+  flight_taylor.cpp
+  flight_rk.cpp
+  reference.cpp
+  compare.cpp
+  cmd_compare.cpp
   report.cpp
   cmd_simulate.cpp
   cmd_wind.cpp
@@ -15,8 +21,8 @@ add_library(reentry_lib STATIC
   optimize.cpp
 )
 target_include_directories(reentry_lib PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(reentry_lib PUBLIC compiler compiler_llvm runtime model_horus model_horus_wind
-                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(reentry_lib PUBLIC compiler compiler_llvm runtime model_horus model_horus_wind model_horus_cartesian
+                      CLI11::CLI11 nlohmann_json::nlohmann_json Boost::boost)
 target_compile_definitions(reentry_lib PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 # The wind generator rounds every operation as IEEE-754 says (portable seeds).
 set_source_files_properties(wind.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -89,6 +89,8 @@ struct SimulateOptions {
   double tol = 1e-10;
   int order = 0;
   std::string backend = "jit";
+  std::string integrator = "tsi";
+  bool cartesian = false;
   std::string csv;
   double csv_dt = 1.0;
   bool json = false;
@@ -101,6 +103,7 @@ struct SimulateOptions {
 int simulate(const SimulateOptions& o) {
   // Everything that can be checked before the (possibly slow) kernel.
   const Backend backend = parse_backend(o.backend);
+  const Integrator integrator = parse_integrator(o.integrator);
   const std::optional<WindSamples> wind = load_wind(o.wind, o.models_dir);
   if (!o.export_wind.empty() && !wind) throw std::invalid_argument("--export-wind needs --wind-seed or --wind-file");
   if (!o.alpha.empty()) check_nodes_syntax(o.alpha, "--alpha");
@@ -116,6 +119,9 @@ int simulate(const SimulateOptions& o) {
   KernelRequest req;
   req.backend = backend;
   req.wind = wind.has_value();
+  req.cartesian = o.cartesian;
+  if (req.wind && req.cartesian) throw std::invalid_argument("--cartesian flies the model without wind");
+  if (integrator != Integrator::tsi && o.order != 0) throw std::invalid_argument("--order is the Taylor order (tsi only)");
   req.order = o.order > 0 ? o.order : automatic_order(o.tol);
   req.models_dir = o.models_dir;
   req.jit_shape = o.jit_shape;
@@ -125,6 +131,7 @@ int simulate(const SimulateOptions& o) {
   FlightSpec spec;
   spec.profile = choose_profile(sim, o.profile, o.alpha, o.sigma);
   spec.wind = wind;
+  spec.integrator = integrator;
   spec.tol = o.tol;
   spec.order = o.order;
   spec.t_max = o.t_max;
@@ -138,7 +145,8 @@ int simulate(const SimulateOptions& o) {
   if (!o.export_wind.empty()) write_wind_csv(*wind, o.export_wind);
 
   RunContext ctx;
-  ctx.model = wind ? "horus_wind" : "horus";
+  ctx.model = model_name(req);
+  ctx.integrator = o.integrator;
   ctx.backend = o.backend;
   ctx.tol = o.tol;
   ctx.wind_seed = o.wind.seed;
@@ -172,6 +180,13 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--backend", o->backend, "cpp (build-time C++), jit (LLVM) or interp")
       ->check(CLI::IsMember({"cpp", "jit", "interp"}))
       ->capture_default_str();
+  cmd->add_option("--integrator", o->integrator,
+                  "tsi (Taylor, G-stop), rkf56 (RKF5(6) without G-stop, as the paper's), rkf56-gstop, "
+                  "dopri5 or rkf78 (boost::odeint, no G-stop)")
+      ->check(CLI::IsMember({"tsi", "rkf56", "rkf56-gstop", "dopri5", "rkf78"}))
+      ->capture_default_str();
+  cmd->add_flag("--cartesian", o->cartesian,
+                "fly horus_cartesian.ode: the same physics in Earth-fixed Cartesian states (no wind)");
   cmd->add_option("--csv", o->csv, "write the trajectory on a time grid (dense output) to this file");
   cmd->add_option("--csv-dt", o->csv_dt, "time step of the --csv grid [s]")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the final report as JSON");

@@ -1,4 +1,4 @@
-// The reentry subcommands (CLI11): simulate, wind, bench, optimize. Each
+// The reentry subcommands (CLI11): simulate, wind, bench, optimize, compare. Each
 // registers itself on the app and runs from its callback; errors are thrown
 // (std::exception) and reported once, in main(), as one line.
 #pragma once
@@ -24,6 +24,7 @@ void add_simulate_command(CLI::App& app);
 void add_wind_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
 
 // "a1,a2,...,a6" -> 6 numbers; throws std::invalid_argument naming `option`.
 std::array<double, 6> parse_nodes(const std::string& text, const std::string& option);

@@ -1,25 +1,33 @@
 // One HORUS entry flight, from the initial state of the model (Table 1) to
-// its terminal event, with the Taylor integrator and its G-stop engine, and
-// what the application reports about it (horus-model.md §5-7).
+// its terminal event, and what the application reports about it
+// (horus-model.md §5-7). The integrator is a choice (FlightSpec::integrator):
+// the Taylor integrator with its G-stop engine (default), RKF5(6) without or
+// with G-stop, or boost::odeint's dopri5 / rkf78 (no G-stop), the paper's
+// comparison (experiments.md E2-E5).
 //
-//   auto kernel = make_horus_kernel(Backend::jit, /*wind=*/false, order);
+//   auto kernel = load_horus_kernel({.backend = Backend::jit}).kernel;
 //   Simulator sim(kernel);
-//   FlightSpec spec;                          // the model's default profile
-//   spec.profile = sim.default_profile();
+//   FlightSpec spec;
+//   spec.profile = reference_profile();
 //   FlightResult r = sim.fly(spec);           // r.outcome == "taem"
 //
 // What is tracked, per step of the integrator:
-//   - maxima of q_c, n_g, q_bar: the maximum of the step's Taylor polynomial
-//     of each (its tape row): the step ends and every interior critical
-//     point (sign changes of the derivative on 16 sub-intervals, refined by
-//     bisection), so a peak inside a step is found to the accuracy of the
-//     polynomial, not of a sampling grid;
+//   - maxima of q_c, n_g, q_bar: with the Taylor integrator the maximum of
+//     the step's Taylor polynomial of each (its tape row): the step ends and
+//     every interior critical point (sign changes of the derivative on 16
+//     sub-intervals, refined by bisection), so a peak inside a step is found
+//     to the accuracy of the polynomial, not of a sampling grid; with the
+//     Runge-Kutta integrators the step ends (their steps are short);
 //   - bank reversals: the steps at whose end the mode bank_flip changed;
 //   - constraint violations: from the `record` events heat_flux_limit,
-//     load_limit, dynamic_pressure_limit in the event log (roots of the
-//     step polynomials, so intervals inside one step are seen);
-//   - optionally samples on a time grid (dense output: the step polynomial
-//     of the state, outputs by an order-0 jet with the modes of that step).
+//     load_limit, dynamic_pressure_limit in the event log;
+//   - optionally samples on a time grid: the Taylor integrator's dense
+//     output (the step polynomial of the state, outputs by an order-0 jet
+//     with the modes of that step); the Runge-Kutta integrators step onto
+//     the grid times.
+// The model is horus.ode, horus_wind.ode or horus_cartesian.ode (Earth-fixed
+// Cartesian states): the report's state (r, tau, delta, V, gamma, chi, Q) is
+// the spherical one in every case, from the Cartesian model's outputs.
 #pragma once
 
 #include <array>
@@ -30,6 +38,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/reentry/output_evaluator.hpp"
 #include "apps/reentry/wind.hpp"
 #include "runtime/kernel/kernel.hpp"
 #include "runtime/tables/table.hpp"
@@ -67,12 +76,25 @@ void check_profile(const Profile& p);
 // 4 bank reversals, no violation at tol 1e-6 ... 1e-15.
 Profile reference_profile();
 
+// The integrator of a flight (reentry simulate --integrator).
+enum class Integrator {
+  tsi,          // Taylor series, G-stop on every discontinuity
+  rkf56,        // RKF5(6) without G-stop (the paper's baseline)
+  rkf56_gstop,  // RKF5(6) with G-stop (Muller's method on the step)
+  dopri5,       // boost::odeint runge_kutta_dopri5, no G-stop
+  rkf78,        // boost::odeint runge_kutta_fehlberg78, no G-stop
+};
+// "tsi", "rkf56", "rkf56-gstop", "dopri5", "rkf78"; throws std::invalid_argument.
+Integrator parse_integrator(const std::string& name);
+const char* to_string(Integrator i);
+
 struct FlightSpec {
   Profile profile;
+  Integrator integrator = Integrator::tsi;
   // Wind samples (horus_wind kernels only; none: all-zero tables).
   std::optional<WindSamples> wind;
   double tol = 1e-10;  // relative = absolute tolerance
-  int order = 0;       // 0: automatic
+  int order = 0;       // Taylor order, 0: automatic (tsi only)
   double t_max = 1e4;  // safety bound on the flight time [s]
   std::int64_t max_steps = 1'000'000;
   double csv_dt = 0.0;  // > 0: samples every csv_dt seconds (and at the end)
@@ -86,6 +108,9 @@ struct Maximum {
   double t = 0.0;
 };
 
+enum class MaxMethod { step_polynomials, dense_points, step_ends };
+const char* describe(MaxMethod m);
+
 struct Violation {
   std::string constraint;  // "q_c", "n_g" or "q_bar"
   double t_start = 0.0, t_end = 0.0;
@@ -95,6 +120,13 @@ struct LoggedEvent {
   std::string name;
   double t = 0.0;
   int crossing = 0;  // +1 up, -1 down
+};
+
+// A G-stop of the flight: where a piecewise definition switched branch or a
+// table its segment.
+struct LoggedGStop {
+  double t = 0.0;
+  std::string what;  // e.g. "H = 86000 (piecewise 3)", "alpha_profile knot 4"
 };
 
 // One row of the trajectory CSV (SI, radians).
@@ -112,34 +144,29 @@ struct FlightResult {
   int bank_sign0 = 1;
   std::vector<double> reversals;  // times of bank reversals
   Maximum q_c, n_g, q_bar;
-  // true: maxima from the step polynomials of the rows (exact to the
-  // integration); false (rows not in the step tape): step ends + 8 points.
-  bool max_from_polynomials = false;
+  // How the maxima were found: the step polynomials of the rows (Taylor,
+  // exact to the integration), the Taylor step ends and 8 dense-output
+  // points (rows not in the step tape), or the Runge-Kutta step ends.
+  MaxMethod max_method = MaxMethod::step_ends;
   std::vector<Violation> violations;
   std::int64_t steps = 0;
-  int order = 0;
+  int order = 0;  // the Taylor order; the method's order for the others
+  std::string integrator;          // to_string(FlightSpec::integrator)
+  std::int64_t rejected_steps = 0;  // Runge-Kutta integrators
+  std::int64_t rhs_calls = 0;       // Runge-Kutta integrators: kernel calls
   std::int64_t gstops_piecewise = 0, gstops_table = 0;
   std::vector<LoggedEvent> events;  // model events (records, reversals, terminal)
+  std::vector<LoggedGStop> gstops;  // G-stops in time order (G-stop integrators)
   std::vector<Sample> samples;
 };
 
-// Output values at a state, from an order-0 jet, the branch of every
-// piecewise definition and the segment of every table chosen from the
-// values (iterated: some switching arguments depend on other branches).
-class OutputEvaluator {
- public:
-  explicit OutputEvaluator(const Kernel<double>& kernel);
-  void set_tables(std::vector<std::shared_ptr<const tables::Table>> tables);
-  // Evaluates all rows at (t, x); outputs then available by index.
-  void evaluate(double t, const double* x, const double* params, const double* modes);
-  int output_index(const std::string& name) const;  // throws if absent
-  double output(int index) const;
-
- private:
-  const Kernel<double>* kernel_;
-  std::vector<std::shared_ptr<const tables::Table>> tables_;
-  std::vector<double> tape_, segments_;
-  std::vector<std::int32_t> branches_;
+// What every flight starts from: parameters (the model's defaults with the
+// profile's nodes and the bank sign towards the target), the tables (pchip
+// controls, wind), the initial state (Table 1) and modes.
+struct FlightStart {
+  std::vector<double> params, x0, modes;
+  std::vector<std::shared_ptr<const tables::Table>> tables;
+  int bank_sign0 = 1;
 };
 
 class Simulator {
@@ -157,6 +184,22 @@ class Simulator {
   // Throws std::invalid_argument for an invalid spec (profile out of
   // bounds, wind on a kernel without wind tables, bad tolerance).
   FlightResult fly(const FlightSpec& spec) const;
+  // The start of the flight `spec` describes (checked as fly() does).
+  FlightStart start(const FlightSpec& spec) const;
+
+  // The spherical state (r, tau, delta, V, gamma, chi, Q) of the model's
+  // state x, by the evaluator's outputs for a Cartesian model (`ev` must
+  // have evaluated x).
+  template <class T>
+  std::array<T, 7> spherical_state(const T* x, const OutputEvaluatorT<T>& ev) const {
+    std::array<T, 7> s{};
+    for (int i = 0; i < 6; ++i)
+      s[static_cast<std::size_t>(i)] = cartesian_ ? ev.output(out_spherical_[static_cast<std::size_t>(i)]) : x[i];
+    s[6] = x[6];
+    return s;
+  }
+  bool cartesian() const { return cartesian_; }
+  int limit_output(int c) const { return out_limit_[static_cast<std::size_t>(c)]; }
 
  private:
   std::shared_ptr<const Kernel<double>> kernel_;
@@ -165,6 +208,8 @@ class Simulator {
   std::array<int, 3> t_wind_{-1, -1, -1};
   int t_alpha_ = -1, t_sigma_ = -1;
   std::array<int, 3> out_limit_{-1, -1, -1};  // outputs q_c, n_g, q_bar
+  bool cartesian_ = false;                    // states x, y, z, vx, vy, vz, Q
+  std::array<int, 6> out_spherical_{};        // outputs r, tau, delta, V, gamma, chi
 };
 
 }  // namespace taylorc::reentry

@@ -8,6 +8,7 @@
 #include "compiler/backend/llvm/jit_api.hpp"
 #include "compiler/check/load.hpp"
 #include "model_horus/horus.hpp"
+#include "model_horus_cartesian/horus_cartesian.hpp"
 #include "model_horus_wind/horus_wind.hpp"
 
 #ifndef TAYLORC_MODELS_DIR
@@ -37,16 +38,23 @@ std::string default_models_dir() {
   return dir && *dir ? dir : TAYLORC_MODELS_DIR;
 }
 
+std::string model_name(const KernelRequest& req) {
+  if (req.wind && req.cartesian) throw std::invalid_argument("the Cartesian HORUS model has no wind");
+  return req.wind ? "horus_wind" : req.cartesian ? "horus_cartesian" : "horus";
+}
+
 LoadedKernel load_horus_kernel(const KernelRequest& req) {
   const auto start = std::chrono::steady_clock::now();
+  const std::string name = model_name(req);
   LoadedKernel out;
   if (req.backend == Backend::cpp) {
     if (req.wind) out.kernel = generated::horus_wind::make_kernel<double>();
+    else if (req.cartesian) out.kernel = generated::horus_cartesian::make_kernel<double>();
     else out.kernel = generated::horus::make_kernel<double>();
     out.detail = "generated C++ (build time)";
   } else {
     const std::string dir = req.models_dir.empty() ? default_models_dir() : req.models_dir;
-    const model::Model m = load_model_file(dir + (req.wind ? "/horus_wind.ode" : "/horus.ode"));
+    const model::Model m = load_model_file(dir + "/" + name + ".ode");
     if (req.backend == Backend::interp) {
       out.kernel = make_interpreter<double>(m);
       out.detail = "interpreter";

@@ -1,6 +1,8 @@
-// The HORUS kernels by backend: cpp (the C++ generated at build time from
-// models/horus.ode and models/horus_wind.ode, targets model_horus and
-// model_horus_wind), jit (LLVM, compiled at run time from the model files,
+// The HORUS kernels by model and backend. Models: horus.ode (spherical
+// states, no wind), horus_wind.ode (spherical, wind tables) and
+// horus_cartesian.ode (Earth-fixed Cartesian states, no wind: the paper's
+// fastest RKF set-up). Backends: cpp (the C++ generated at build time,
+// targets model_horus, model_horus_wind, model_horus_cartesian), jit (LLVM, compiled at run time from the model files,
 // cached in memory and on disk) or interp (the reference interpreter).
 #pragma once
 
@@ -23,6 +25,7 @@ std::string default_models_dir();
 struct KernelRequest {
   Backend backend = Backend::jit;
   bool wind = false;
+  bool cartesian = false;  // horus_cartesian.ode (no wind)
   int order = 0;  // the order the kernel will run at (JIT shape choice); 0: unknown
   std::string models_dir;  // empty: default_models_dir()
   std::string jit_shape = "auto";  // auto | unrolled | compact (JitShape)
@@ -33,6 +36,9 @@ struct LoadedKernel {
   double load_ms = 0.0;  // parse + decompose + compile (cpp: construction)
   std::string detail;     // e.g. the JIT shape and cache use
 };
+
+// "horus", "horus_wind" or "horus_cartesian".
+std::string model_name(const KernelRequest& request);
 
 // Throws taylorc::CompileError (model files) or std::runtime_error.
 LoadedKernel load_horus_kernel(const KernelRequest& request);

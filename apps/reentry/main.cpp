@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   taylorc::reentry::add_wind_command(app);
   taylorc::reentry::add_bench_command(app);
   taylorc::reentry::add_optimize_command(app);
+  taylorc::reentry::add_compare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -27,6 +27,7 @@ nlohmann::ordered_json json_report(const FlightResult& r, const RunContext& ctx)
   nlohmann::ordered_json j;
   j["model"] = ctx.model;
   j["backend"] = ctx.backend;
+  j["integrator"] = ctx.integrator;
   j["tol"] = ctx.tol;
   j["order"] = r.order;
   if (ctx.wind_seed) j["wind"] = {{"source", "seed"}, {"seed", *ctx.wind_seed}};
@@ -49,14 +50,16 @@ nlohmann::ordered_json json_report(const FlightResult& r, const RunContext& ctx)
   j["bank_sign0"] = r.bank_sign0;
   j["bank_reversals"] = r.reversals;
   j["max"] = {{"q_c", {r.q_c.value, r.q_c.t}}, {"n_g", {r.n_g.value, r.n_g.t}}, {"q_bar", {r.q_bar.value, r.q_bar.t}}};
-  j["max_method"] = r.max_from_polynomials
-                        ? "maximum of each step's Taylor polynomial (ends and interior critical points)"
-                        : "step ends and 8 dense-output points per step";
+  j["max_method"] = describe(r.max_method);
   j["limits"] = {{"q_c", kHeatFluxLimit}, {"n_g", kLoadLimit}, {"q_bar", kDynPressureLimit}};
   nlohmann::ordered_json viol = nlohmann::ordered_json::array();
   for (const auto& v : r.violations) viol.push_back({{"constraint", v.constraint}, {"t_start", v.t_start}, {"t_end", v.t_end}});
   j["violations"] = viol;
   j["steps"] = r.steps;
+  if (ctx.integrator != "tsi") {
+    j["rejected_steps"] = r.rejected_steps;
+    j["rhs_calls"] = r.rhs_calls;
+  }
   j["gstops"] = {{"piecewise", r.gstops_piecewise}, {"table", r.gstops_table}};
   nlohmann::ordered_json ev = nlohmann::ordered_json::array();
   for (const auto& e : r.events)
@@ -71,7 +74,8 @@ std::string text_summary(const FlightResult& r, const RunContext& ctx) {
   if (ctx.wind_seed) o << " (wind seed " << *ctx.wind_seed << ")";
   else if (!ctx.wind_file.empty()) o << " (wind file " << ctx.wind_file << ")";
   else o << " (no wind)";
-  o << ", backend " << ctx.backend << ", tol " << fmt("%g", ctx.tol) << ", order " << r.order << "\n";
+  o << ", backend " << ctx.backend << ", integrator " << ctx.integrator << ", tol " << fmt("%g", ctx.tol)
+    << ", order " << r.order << "\n";
   o << "outcome: " << r.outcome << " at t = " << fmt("%.3f", r.t) << " s: H = " << fmt("%.3f", r.H / 1000.0)
     << " km, Mach " << fmt("%.4f", r.mach) << ", d = " << fmt("%.4f", r.d / kDeg) << " deg\n";
   o << "  final V = " << fmt("%.3f", r.state[3]) << " m/s, gamma = " << fmt("%.4f", r.state[4] / kDeg)
@@ -94,7 +98,9 @@ std::string text_summary(const FlightResult& r, const RunContext& ctx) {
     for (const auto& v : r.violations)
       o << "  " << v.constraint << " from t = " << fmt("%.3f", v.t_start) << " to " << fmt("%.3f", v.t_end) << " s\n";
   }
-  o << "steps " << r.steps << ", G-stops " << r.gstops_piecewise + r.gstops_table << " (piecewise "
+  o << "steps " << r.steps;
+  if (ctx.integrator != "tsi") o << " (" << r.rejected_steps << " rejected, " << r.rhs_calls << " RHS calls)";
+  o << ", G-stops " << r.gstops_piecewise + r.gstops_table << " (piecewise "
     << r.gstops_piecewise << ", table " << r.gstops_table << "), model events " << r.events.size() << "\n";
   return o.str();
 }

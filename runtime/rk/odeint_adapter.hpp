@@ -1,11 +1,78 @@
 // boost::odeint baselines on a Kernel<T>'s right-hand side: the controlled
 // steppers a user would pick, runge_kutta_dopri5 (Dormand-Prince 5(4), FSAL)
-// and runge_kutta_fehlberg78 (Fehlberg 7(8)), driven by integrate_adaptive
-// (propagate_until) and integrate_times (propagate_grid: the controlled
-// stepper steps exactly onto every grid time). No G-stop: the right-hand
-// side is KernelRhs::eval_selected, i.e. every stage evaluates the model
-// with the branch/segment its own state selects -- the same function
-// RkfIntegrator integrates without G-stop. Model events are not handled.
+// and runge_kutta_fehlberg78 (Fehlberg 7(8)), with the model's events
+// handled as a user of odeint would handle them -- by looking at the event
+// functions after every step. No G-stop.
+//
+//     rk::OdeintOptions<double> o;
+//     o.tol_abs = o.tol_rel = 1e-10;
+//     rk::OdeintIntegrator<double> ode(kernel, rk::OdeintMethod::dopri5, o);
+//     auto r = ode.propagate_until(1e4);    // Success at 1e4, or Stopped
+//     // ode.outcome(r), ode.event_log(), r.n_steps, r.n_rejected, r.n_rhs
+//
+// The right-hand side is KernelRhs::eval_selected: every stage evaluates the
+// model with the branch/segment its own state selects and with the modes
+// as they are at the step start (the function RkfIntegrator integrates
+// without G-stop and stage_modes = false). Breakpoints, knots and mode
+// changes are stepped over; the error there is limited by the jumps.
+//
+// Stepping (step, propagate_until, and propagate_grid for models with
+// events): one accepted step is odeint's controlled try_step loop,
+// controlled_runge_kutta<stepper, Eq22ErrorChecker, default_step_adjuster>
+// ::try_step(system, x, dxdt, t, x_new[, dxdt_new], dt) repeated until it
+// succeeds, exactly as integrate_times drives it: a step clipped to
+// |max_h| (or to the target time, or options.max_step, applied here as a
+// bound on |h| in either direction) keeps the controller's step for the
+// next one (dt = max_abs(dt, dt_proposed)), a rejection continues from the
+// reduced step; 500 rejections in a row (odeint's failed_step_checker), or
+// a step that no longer changes t, end it with StepTooSmall (NonFinite if
+// a non-finite error estimate forced them). dxdt at the step start is the
+// integrator's: for dopri5 the FSAL derivative the stepper returns, for
+// rkf78 one evaluation at the new point (which also gives the event
+// functions there), so a rejected rkf78 attempt costs 12 evaluations, not
+// 13. propagate_until lands exactly on t_end. After a step rhs()'s tape
+// holds the kernel's values at the new point (before any action).
+//
+// Model events (KernelInfo::events) at the step ends: after every accepted
+// step each event function (its tape row, read from the evaluation at the
+// new point) is compared with its sign at the step start; a sign change in
+// the event's direction (up/down as t increases) means it fired in the
+// step (an exact zero at the end counts as crossed; a function that
+// crosses and crosses back within a step is not seen; a function that
+// starts exactly on zero takes the sign of its motion, from an order-1
+// evaluation, and does not fire there).
+//   - Terminal events (an action `stop`), with options.locate_stop_events
+//     (default): located on the step. The root of
+//         g(s) = the event function at the solution of one fixed step of
+//                size s from the step start (the underlying stepper's
+//                do_step; dopri5: 6 evaluations, rkf78: 13 per sample)
+//     is found by the Illinois variant of false position on the sign-change
+//     bracket [0, h], to rounding (|g| within 4 eps of the larger of its
+//     values at the step's ends, or the bracket within the time
+//     resolution, 8 eps (|t| + |s|): the cut is then the sample on the
+//     crossed side). With several terminal events crossing,
+//     the earliest root wins; the integration ends there: the state is the
+//     one of that fixed step, status Stopped, stop_event set. The other
+//     events whose functions have crossed by the cut fire with it.
+//   - Every other event (and terminal ones without locate_stop_events)
+//     fires at the end of the step that crossed: every assignment value
+//     from one Kernel::action_values call at the post-step state, then the
+//     actions in the listed order (STATE = v, MODE = v, record, stop), as
+//     RkfIntegrator without G-stop and stage_modes = false. The next step
+//     starts with the new state and modes (f evaluated afresh). So a mode
+//     change (a bank reversal) takes effect up to a step late, and the
+//     error it causes is not controlled by the tolerance: on HORUS at 1e-10
+//     the reversals come 1.5-3.4 s (dopri5) and 8-27 s (rkf78) late.
+// The log (event_log) has one EventRecord per fired event in
+// TaylorIntegrator's form (kind user, its time the step end or the cut,
+// crossing +1/-1); there are no G-stops (gstop_count of piecewise and table
+// are 0).
+//
+// propagate_grid on a model without events keeps odeint's integrate_times
+// (the controlled stepper steps exactly onto every grid time, its own loop
+// and counts, n_rejected derived from the evaluations: dopri5 6 per attempt
+// after the first f, rkf78 13); with events it is propagate_until to each
+// grid time in turn (the step semantics above).
 //
 // Tolerances (OdeintNorm):
 //   - eq22 (default): a custom odeint ErrorChecker with exactly the Eq. 22
@@ -20,13 +87,17 @@
 // The step-size policy is odeint's own (default_step_adjuster: shrink
 // 0.9 E^(-1/(q-1)) >= 0.2, grow 0.9 E^(-1/p) <= 5 when E < 0.5), q the error
 // order, p the stepper order; the first step is the Hairer-Norsett-Wanner
-// estimate (starting_step.hpp, one extra evaluation), as RkfIntegrator's.
+// estimate (starting_step.hpp, one extra evaluation), as RkfIntegrator's,
+// unless options.initial_step; set_time/set_state and a change of direction
+// start it afresh.
 //
-// Counts: n_rhs is exact (KernelRhs::calls); n_steps is odeint's accepted
-// step count; n_rejected is derived from the evaluations per attempt
-// (dopri5: 6 after the first f; rkf78: 13, odeint re-evaluates f(x) on a
-// retry). The header is self-contained (Boost headers, runtime); link
-// Boost::headers.
+// Counts: n_rhs and rhs_evaluations() are exact (KernelRhs::calls), n_steps
+// the accepted steps, n_rejected the rejected try_step attempts,
+// n_locate_rhs the evaluations spent locating terminal events. No
+// allocation per step (buffers and odeint's temporaries are sized at
+// construction; the event log grows per event). The header is
+// self-contained (Boost headers, runtime); link Boost::headers. The kernel
+// must outlive the integrator; one integrator per thread.
 #pragma once
 
 #include <cstdint>
@@ -36,12 +107,12 @@
 #include <string>
 #include <vector>
 
-#include <boost/numeric/odeint/integrate/integrate_adaptive.hpp>
 #include <boost/numeric/odeint/integrate/integrate_times.hpp>
 #include <boost/numeric/odeint/stepper/controlled_runge_kutta.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
 
+#include "runtime/rk/event_actions.hpp"
 #include "runtime/rk/kernel_rhs.hpp"
 #include "runtime/rk/rk_options.hpp"
 #include "runtime/rk/starting_step.hpp"
@@ -60,9 +131,18 @@ struct OdeintOptions {
   Vector<T> abs_tol;  // eq22 only: per-component, override the scalars
   Vector<T> rel_tol;
   OdeintNorm norm = OdeintNorm::eq22;
-  T initial_step = T(0);  // 0: automatic
-  T max_step = T(0);      // 0: none (default_step_adjuster's max_dt)
+  T initial_step = T(0);                // 0: automatic
+  T max_step = T(0);                    // 0: none
   std::int64_t max_steps = 10'000'000;  // accepted steps per call, 0 = unlimited
+  // Terminal events (`stop`) are located on the step that crossed (false:
+  // they fire at its end, like the others).
+  bool locate_stop_events = true;
+  // Illinois iterations per located root.
+  int max_iterations = 100;
+  // Events per propagate call, 0 = unlimited (then TooManyEvents).
+  std::int64_t max_events = 0;
+  // Keep the event log.
+  bool log = true;
 };
 
 namespace odeint_detail {
@@ -92,8 +172,7 @@ class Eq22ErrorChecker {
   }
 
   template <class State, class Deriv, class Err, class Time>
-  value_type error(algebra_type& /*algebra*/, const State& x_old, const Deriv& dxdt_old, Err& x_err,
-                   Time dt) const {
+  value_type error(algebra_type& /*algebra*/, const State& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
     const NormData<Value>& d = *data_;
     value_type e = value_type(0);
     bool finite = true;
@@ -119,7 +198,6 @@ class Eq22ErrorChecker {
   std::shared_ptr<NormData<Value>> data_;
 };
 
-struct MaxStepsReached {};
 struct NonFiniteState {};
 
 }  // namespace odeint_detail
@@ -129,65 +207,149 @@ class OdeintIntegrator {
  public:
   using state_type = std::vector<T>;
 
+  // Time 0, parameters and modes at the kernel's defaults, the state at the
+  // kernel's initial state for them. Throws std::invalid_argument for
+  // invalid tolerances or an inconsistent KernelInfo.
   OdeintIntegrator(const Kernel<T>& kernel, OdeintMethod method, OdeintOptions<T> options = {})
-      : rhs_(kernel), method_(method), options_(std::move(options)) {
-    n_ = rhs_.n_states();
-    norm_ = std::make_shared<odeint_detail::NormData<T>>();
-    norm_->norm = options_.norm;
-    if (options_.norm == OdeintNorm::native) {
-      check(options_.abs_tol.size() == 0 && options_.rel_tol.size() == 0, "native norm takes scalar tolerances");
-      norm_->abs = Vector<T>::Constant(1, options_.tol_abs);
-      norm_->rel = Vector<T>::Constant(1, options_.tol_rel);
-    } else {
-      norm_->abs = options_.abs_tol.size() ? options_.abs_tol : Vector<T>::Constant(n_, options_.tol_abs);
-      norm_->rel = options_.rel_tol.size() ? options_.rel_tol : Vector<T>::Constant(n_, options_.tol_rel);
-      check(norm_->abs.size() == n_ && norm_->rel.size() == n_, "tolerance vectors need one entry per state");
+      : rhs_(kernel),
+        method_(method),
+        options_(std::move(options)),
+        n_(rhs_.n_states()),
+        n_ev_(static_cast<int>(kernel.info().events.size())),
+        norm_(make_norm(options_, n_)),
+        dopri5_(typename Controlled<Dopri5>::error_checker_type(norm_)),
+        rkf78_(typename Controlled<Rkf78>::error_checker_type(norm_)) {
+    check(options_.max_steps >= 0 && options_.max_events >= 0 && options_.max_iterations >= 1,
+          "counts must be >= 0 (max_iterations >= 1)");
+    check(math::isfinite(options_.initial_step) && options_.initial_step >= T(0) && math::isfinite(options_.max_step) &&
+              options_.max_step >= T(0),
+          "step bounds must be finite and >= 0");
+    const KernelInfo& info = kernel.info();
+    check_event_actions(info, "OdeintIntegrator");
+    for (const EventInfo& e : info.events) {
+      ev_stops_.push_back(event_stops(e) ? 1 : 0);
+      ev_assigns_.push_back(event_assigns(e) ? 1 : 0);
     }
-    for (Eigen::Index i = 0; i < norm_->abs.size(); ++i)
-      check(norm_->abs[i] > T(0) && norm_->rel[i] >= T(0), "tolerances: abs > 0, rel >= 0");
-    x_.assign(static_cast<std::size_t>(n_), T(0));
-    f_.assign(static_cast<std::size_t>(n_), T(0));
-    y_.assign(static_cast<std::size_t>(n_), T(0));
-    f1_.assign(static_cast<std::size_t>(n_), T(0));
-    scale_.assign(static_cast<std::size_t>(n_), T(0));
+    const std::size_t n = static_cast<std::size_t>(n_), ne = static_cast<std::size_t>(n_ev_);
+    for (state_type* v : {&x_, &f_, &y_, &f1_, &scale_}) v->assign(n, T(0));
+    for (Slot& s : slots_) {
+      s.x.assign(n, T(0));
+      s.f.assign(n, T(0));
+      s.g.assign(ne, T(0));
+    }
+    g0_.assign(ne, T(0));
+    sig_.assign(ne, 0);
+    fires_.assign(ne, 0);
+    values_.assign(static_cast<std::size_t>(info.n_action_values), T(0));
+    state_ = Vector<T>::Zero(n_);
+    // odeint's temporaries, sized once.
+    if (method_ == OdeintMethod::dopri5) {
+      dopri5_.adjust_size(x_);
+      dopri5_.stepper().adjust_size(x_);  // the FSAL controller's adjust_size leaves it out
+    } else {
+      rkf78_.adjust_size(x_);
+    }
     rhs_.kernel().initial_state(rhs_.params().size() ? rhs_.params().data() : nullptr, x_.data());
+    sync_state();
   }
 
-  void set_time(T t) { t_ = t; }
+  void set_time(T t) {
+    t_ = t;
+    invalidate();
+    dt_ = T(0);
+  }
   void set_state(const Vector<T>& x) {
     check(x.size() == n_, "state size differs from the kernel's n_states");
     for (int i = 0; i < n_; ++i) x_[static_cast<std::size_t>(i)] = x[i];
+    sync_state();
+    invalidate();
+    dt_ = T(0);
   }
-  void set_params(const Vector<T>& p) { rhs_.set_params(p.data(), p.size()); }
-  void set_modes(const Vector<T>& m) { rhs_.set_modes(m.data(), m.size()); }
-  void set_table(int i, std::shared_ptr<const tables::Table> table) { rhs_.set_table(i, std::move(table)); }
+  // Sizes must match the kernel's (std::invalid_argument otherwise); any
+  // contiguous vector: Vector<T>, std::vector<T>, an Eigen::Map.
+  template <class V>
+  void set_params(const V& p) {
+    rhs_.set_params(p.data(), static_cast<Eigen::Index>(p.size()));
+    invalidate();
+  }
+  template <class V>
+  void set_modes(const V& m) {
+    rhs_.set_modes(m.data(), static_cast<Eigen::Index>(m.size()));
+    invalidate();
+  }
+  // Table data by index or name (KernelInfo::tables); must be given before
+  // the first step (std::logic_error otherwise).
+  void set_table(int i, std::shared_ptr<const tables::Table> table) {
+    rhs_.set_table(i, std::move(table));
+    invalidate();
+  }
+  void set_table(int i, tables::Table table) { set_table(i, std::make_shared<const tables::Table>(std::move(table))); }
   void set_table(const std::string& name, std::shared_ptr<const tables::Table> table) {
     rhs_.set_table(name, std::move(table));
+    invalidate();
+  }
+  void set_table(const std::string& name, tables::Table table) {
+    set_table(name, std::make_shared<const tables::Table>(std::move(table)));
   }
 
   T time() const { return t_; }
-  Vector<T> state() const {
-    Vector<T> v(n_);
-    for (int i = 0; i < n_; ++i) v[i] = x_[static_cast<std::size_t>(i)];
-    return v;
-  }
+  const Vector<T>& state() const { return state_; }
   const state_type& raw_state() const { return x_; }
+  const Vector<T>& params() const { return rhs_.params(); }
+  const Vector<T>& modes() const { return rhs_.modes(); }
+  const OdeintOptions<T>& options() const { return options_; }
+  const KernelInfo& info() const { return rhs_.info(); }
   OdeintMethod method() const { return method_; }
   const KernelRhs<T>& rhs() const { return rhs_; }
+  // Inputs of a kernel call at the current time and state (for outputs).
+  StepInputs<T> step_inputs() const { return rhs_.inputs(t_); }
+  // The magnitude of the controller's next step (0: none yet).
+  T next_step() const { return math::fabs(dt_); }
 
+  // One accepted step in the direction of max_h's sign, |h| <= |max_h| (the
+  // rejected attempts it needs included), then the events (see the file
+  // comment). max_h = 0 or NaN: InvalidInput.
+  StepResult<T> step(T max_h = math::infinity<T>()) {
+    if (!(max_h == max_h) || max_h == T(0)) return {IntegratorStatus::InvalidInput, T(0), t_};
+    require_tables();
+    bool lands = false;
+    return advance(max_h > T(0) ? 1 : -1, math::fabs(max_h), nullptr, lands);
+  }
+
+  // Steps until t_end (either direction); time() == t_end exactly on
+  // Success, else where it stopped (Stopped: on the terminal event).
   RkResult<T> propagate_until(T t_end) {
+    require_tables();
     RkResult<T> r;
     r.t = t_;
     if (!math::isfinite(t_end)) {
       r.status = IntegratorStatus::InvalidInput;
       return r;
     }
-    if (t_end == t_) return r;
-    std::vector<T> times{t_, t_end};
-    return run(times, nullptr, r);
+    const std::int64_t rhs0 = rhs_.calls(), rej0 = total_rejected_, loc0 = locate_calls_;
+    const int direction = t_end < t_ ? -1 : 1;
+    r.min_h = math::infinity<T>();
+    while (t_ != t_end) {
+      if (options_.max_steps != 0 && r.n_steps >= options_.max_steps) {
+        r.status = IntegratorStatus::MaxSteps;
+        break;
+      }
+      bool lands = false;
+      const StepResult<T> s = advance(direction, math::fabs(t_end - t_), &t_end, lands);
+      count_step(r, s);
+      if (!continues(r, s, options_.max_events)) break;
+    }
+    if (r.n_steps == 0) r.min_h = T(0);
+    r.t = t_;
+    r.n_rhs = rhs_.calls() - rhs0;
+    r.n_rejected = total_rejected_ - rej0;
+    r.n_locate_rhs = locate_calls_ - loc0;
+    return r;
   }
 
-  // Steps exactly onto every grid time (integrate_times).
+  // The state at every grid time (finite, monotone, from the current time
+  // on; else InvalidInput), stepping exactly onto each (see the file
+  // comment); only the points reached are filled.
   RkGridResult<T> propagate_grid(const std::vector<T>& grid) {
     RkGridResult<T> out;
     out.t = t_;
@@ -201,6 +363,17 @@ class OdeintIntegrator {
       return out;
     }
     out.states.resize(static_cast<Eigen::Index>(grid.size()), n_);
+    if (n_ev_ > 0) {
+      std::size_t filled = 0;
+      for (; filled < grid.size(); ++filled) {
+        const RkResult<T> r = propagate_until(grid[filled]);
+        accumulate<T>(out, r);
+        if (r.status != IntegratorStatus::Success) break;
+        out.states.row(static_cast<Eigen::Index>(filled)) = state_.transpose();
+      }
+      out.states.conservativeResize(static_cast<Eigen::Index>(filled), n_);
+      return out;
+    }
     std::vector<T> times;
     times.reserve(grid.size() + 1);
     times.push_back(t_);
@@ -223,99 +396,413 @@ class OdeintIntegrator {
     return out;
   }
 
+  // Since construction: kernel calls, accepted steps, rejected attempts.
+  std::int64_t rhs_evaluations() const { return rhs_.calls(); }
+  std::int64_t accepted_steps() const { return total_steps_; }
+  std::int64_t rejected_steps() const { return total_rejected_; }
+
+  // Every fired event since construction or clear_event_log(), in time
+  // order, in TaylorIntegrator's form.
+  const std::vector<EventRecord<T>>& event_log() const { return log_; }
+  void clear_event_log() { log_.clear(); }
+  // Fired events (kind user); 0 for piecewise and table: no G-stops.
+  std::int64_t gstop_count(EventKind kind) const { return kind == EventKind::user ? n_fired_ : 0; }
+  std::string event_name(const EventRecord<T>& r) const { return event_record_name(info(), r); }
+  std::string outcome(IntegratorStatus status, int stop_event) const {
+    return event_outcome(info(), status, stop_event);
+  }
+  template <class Result>
+  std::string outcome(const Result& r) const {
+    return outcome(r.status, r.stop_event);
+  }
+
  private:
+  using Dopri5 = boost::numeric::odeint::runge_kutta_dopri5<state_type, T, state_type, T>;
+  using Rkf78 = boost::numeric::odeint::runge_kutta_fehlberg78<state_type, T, state_type, T>;
+  template <class Stepper>
+  using Controlled = boost::numeric::odeint::controlled_runge_kutta<
+      Stepper, odeint_detail::Eq22ErrorChecker<T, typename Stepper::algebra_type, typename Stepper::operations_type>,
+      boost::numeric::odeint::default_step_adjuster<T, T>>;
+  // odeint's failed_step_checker: rejections in a row before giving up.
+  static constexpr int kMaxRejections = 500;
+
+  // The odeint system: x' = f(t, x), KernelRhs::eval_selected.
+  struct System {
+    KernelRhs<T>* rhs;
+    void operator()(const state_type& x, state_type& dxdt, T t) const { rhs->eval_selected(t, x.data(), dxdt.data()); }
+  };
+  // The end of a step of size s from the current point: state, f and the
+  // event functions there.
+  struct Slot {
+    T s = T(0);
+    state_type x, f;
+    std::vector<T> g;
+  };
+
   static void check(bool ok, const char* what) {
     if (!ok) throw std::invalid_argument(std::string("OdeintIntegrator: ") + what);
   }
 
-  template <class Stepper>
-  using controlled = boost::numeric::odeint::controlled_runge_kutta<
-      Stepper,
-      odeint_detail::Eq22ErrorChecker<T, typename Stepper::algebra_type, typename Stepper::operations_type>,
-      boost::numeric::odeint::default_step_adjuster<T, T>>;
+  static std::shared_ptr<odeint_detail::NormData<T>> make_norm(const OdeintOptions<T>& o, int n) {
+    auto norm = std::make_shared<odeint_detail::NormData<T>>();
+    norm->norm = o.norm;
+    if (o.norm == OdeintNorm::native) {
+      check(o.abs_tol.size() == 0 && o.rel_tol.size() == 0, "native norm takes scalar tolerances");
+      norm->abs = Vector<T>::Constant(1, o.tol_abs);
+      norm->rel = Vector<T>::Constant(1, o.tol_rel);
+    } else {
+      norm->abs = o.abs_tol.size() ? o.abs_tol : Vector<T>::Constant(n, o.tol_abs);
+      norm->rel = o.rel_tol.size() ? o.rel_tol : Vector<T>::Constant(n, o.tol_rel);
+      check(norm->abs.size() == n && norm->rel.size() == n, "tolerance vectors need one entry per state");
+    }
+    for (Eigen::Index i = 0; i < norm->abs.size(); ++i)
+      check(norm->abs[i] > T(0) && norm->rel[i] >= T(0), "tolerances: abs > 0, rel >= 0");
+    return norm;
+  }
 
-  // times[0] is the start; with `observe` every time is observed, else the
-  // run is one integrate_adaptive to times.back().
-  RkResult<T> run(const std::vector<T>& times, std::function<void(const state_type&, T)> observe, RkResult<T>& r) {
+  void require_tables() const {
+    const int i = rhs_.missing_table();
+    if (i >= 0)
+      throw std::logic_error("OdeintIntegrator: table '" + info().tables[static_cast<std::size_t>(i)].name +
+                             "' has no data (set_table)");
+  }
+
+  void invalidate() { have_f_ = false; }
+  void sync_state() {
+    for (int i = 0; i < n_; ++i) state_[i] = x_[static_cast<std::size_t>(i)];
+  }
+  static int sign_of(T v) { return v > T(0) ? 1 : (v < T(0) ? -1 : 0); }
+  static bool strictly_between(T x, T a, T b) { return (x - a) * (x - b) < T(0); }
+
+  void read_events(std::vector<T>& g) const {
+    for (int j = 0; j < n_ev_; ++j)
+      g[static_cast<std::size_t>(j)] = rhs_.value(info().events[static_cast<std::size_t>(j)].var);
+  }
+
+  // Event j's crossing (+1 up, -1 down in time) from its sign at the step
+  // start to value v, 0 if none in its direction.
+  int crossing(int j, T v) const {
+    const int s0 = sig_[static_cast<std::size_t>(j)];
+    if (s0 == 0 || !(v == v) || sign_of(v) == s0) return 0;
+    const bool up = (s0 < 0) == (direction_ > 0);
+    const events::Direction d = up ? events::Direction::up : events::Direction::down;
+    return events::accepts(info().events[static_cast<std::size_t>(j)].direction, d) ? (up ? 1 : -1) : 0;
+  }
+
+  // f, the event functions and their signs at the current point (an order-1
+  // call when there are events: a function on zero takes its motion's sign).
+  IntegratorStatus start_point() {
+    rhs_.eval_selected(t_, x_.data(), f_.data(), n_ev_ > 0 ? 1 : 0);
+    for (std::size_t i = 0; i < x_.size(); ++i)
+      if (!math::isfinite(x_[i]) || !math::isfinite(f_[i])) return IntegratorStatus::NonFinite;
+    read_events(g0_);
+    for (int j = 0; j < n_ev_; ++j) {
+      const std::size_t k = static_cast<std::size_t>(j);
+      const T motion = rhs_.derivative(info().events[k].var) * T(direction_);
+      sig_[k] = g0_[k] != T(0) ? sign_of(g0_[k]) : sign_of(motion);
+    }
+    have_f_ = true;
+    return IntegratorStatus::Success;
+  }
+
+  // The first step's magnitude (f_ at the current point), at most `bound`
+  // for the estimate's trial point.
+  T first_step(T bound) {
+    if (options_.initial_step > T(0)) return options_.initial_step;
+    for (int i = 0; i < n_; ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      const Eigen::Index e = options_.norm == OdeintNorm::eq22 ? i : 0;
+      const T rel = norm_->rel[e] * math::fabs(x_[k]);
+      scale_[k] = rel > norm_->abs[e] ? rel : norm_->abs[e];
+    }
+    const int order = method_ == OdeintMethod::dopri5 ? 5 : 7;
+    return starting_step(n_, x_.data(), f_.data(), scale_.data(), order, direction_, bound, t_, y_.data(), f1_.data(),
+                         [this](T t, const T* y, T* f) { rhs_.eval_selected(t, y, f); });
+  }
+
+  // One controlled try_step from the current point into `end` (dopri5: f
+  // there too); dt is odeint's next proposal afterwards.
+  bool try_step(T& dt, Slot& end) {
+    namespace ode = boost::numeric::odeint;
+    T t = t_;
+    const ode::controlled_step_result res = method_ == OdeintMethod::dopri5
+                                                ? dopri5_.try_step(System{&rhs_}, x_, f_, t, end.x, end.f, dt)
+                                                : rkf78_.try_step(System{&rhs_}, x_, f_, t, end.x, dt);
+    return res == ode::success;
+  }
+
+  // One fixed step of size s from the current point (the underlying
+  // stepper's do_step), f and the event functions at its end.
+  void sample(T s, Slot& slot) {
+    if (method_ == OdeintMethod::dopri5) {
+      dopri5_.stepper().do_step(System{&rhs_}, x_, f_, t_, slot.x, slot.f, s);
+    } else {
+      rkf78_.stepper().do_step(System{&rhs_}, x_, f_, t_, slot.x, s);
+      rhs_.eval_selected(t_ + s, slot.x.data(), slot.f.data());
+    }
+    slot.s = s;
+    read_events(slot.g);
+    last_evaluated_ = &slot;
+  }
+
+  // Event j's root on the step to `bound` (crossed there): Illinois on the
+  // sign-change bracket, to rounding. The slot of the cut.
+  Slot* locate(int j, Slot* bound) {
+    const std::int64_t calls0 = rhs_.calls();
+    const std::size_t k = static_cast<std::size_t>(j);
+    const int inside = sig_[k];
+    T a = T(0), fa = g0_[k], b = bound->s, fb = bound->g[k];
+    const T tol = T(4) * math::epsilon<T>() * (math::fabs(fa) > math::fabs(fb) ? math::fabs(fa) : math::fabs(fb));
+    Slot* out = bound;  // the newest sample on the crossed side
+    Slot* result = fb == T(0) || math::fabs(fb) <= tol ? bound : nullptr;
+    int side = 0;  // the end the last sample replaced: -1 a, +1 b
+    T no_value = math::quiet_nan<T>();
+    for (int it = 0; !result && it < options_.max_iterations; ++it) {
+      if (math::fabs(b - a) <= T(8) * math::epsilon<T>() * (math::fabs(t_) + math::fabs(b))) break;
+      // False position (after a sample without a value: halfway to it).
+      T c = no_value == no_value ? a + (no_value - a) / T(2) : b - fb * (b - a) / (fb - fa);
+      if (!strictly_between(c, a, b)) c = a + (b - a) / T(2);
+      no_value = math::quiet_nan<T>();
+      Slot* cur = out == &slots_[1] ? &slots_[2] : &slots_[1];
+      sample(c, *cur);
+      const T fc = cur->g[k];
+      if (!(fc == fc)) {
+        no_value = c;
+        continue;
+      }
+      if (fc == T(0) || math::fabs(fc) <= tol) {
+        result = cur;
+      } else if (sign_of(fc) == inside) {
+        a = c;
+        fa = fc;
+        if (side < 0) fb /= T(2);  // Illinois: the other end stayed twice
+        side = -1;
+      } else {
+        b = c;
+        fb = fc;
+        out = cur;
+        if (side > 0) fa /= T(2);
+        side = 1;
+      }
+    }
+    locate_calls_ += rhs_.calls() - calls0;
+    return result ? result : out;
+  }
+
+  // Applies the events marked in fires_ at the current point. Returns the
+  // first stopping event or -1.
+  int fire() {
+    bool assigns = false;
+    for (int j = 0; j < n_ev_; ++j)
+      assigns = assigns || (fires_[static_cast<std::size_t>(j)] && ev_assigns_[static_cast<std::size_t>(j)]);
+    if (assigns) rhs_.kernel().action_values(x_.data(), rhs_.inputs(t_), values_.data());
+    int stop = -1;
+    for (int j = 0; j < n_ev_; ++j) {
+      const int c = fires_[static_cast<std::size_t>(j)];
+      if (c == 0) continue;
+      if (apply_event_actions(info().events[static_cast<std::size_t>(j)], values_.data(), x_.data(),
+                              static_cast<T*>(nullptr), rhs_.modes_data()) &&
+          stop < 0)
+        stop = j;
+      ++n_fired_;
+      if (options_.log) log_.push_back(EventRecord<T>{t_, EventKind::user, j, c, -1, -1});
+    }
+    if (assigns) {
+      sync_state();
+      have_f_ = false;  // new state or modes: f and the signs afresh
+    }
+    return stop;
+  }
+
+  // One accepted step, |h| <= bound, then the events. `lands`: the step was
+  // clipped to exactly bound (and ends at *target, if given).
+  StepResult<T> advance(int direction, T bound, const T* target, bool& lands) {
+    lands = false;
+    StepResult<T> out;
+    out.t = t_;
+    auto fail = [&](IntegratorStatus s) {
+      out.status = s;
+      out.h = T(0);
+      out.t = t_;
+      return out;
+    };
+    if (direction != direction_) {
+      direction_ = direction;
+      have_f_ = false;
+      dt_ = T(0);
+    }
+    if (!have_f_) {
+      const IntegratorStatus st = start_point();
+      if (st != IntegratorStatus::Success) return fail(st);
+    }
+    const T dir = T(direction);
+    if (dt_ == T(0)) dt_ = dir * first_step(bound);
+    T h = dt_;
+    if (options_.max_step > T(0) && math::fabs(h) > options_.max_step) h = dir * options_.max_step;
+    bool clipped = false;
+    if (math::fabs(h) >= bound) {
+      h = dir * bound;
+      clipped = true;
+    }
+    Slot& end = slots_[0];
+    for (int fails = 0;; ++fails) {
+      const IntegratorStatus too_small =
+          norm_->last_nonfinite ? IntegratorStatus::NonFinite : IntegratorStatus::StepTooSmall;
+      if (!math::isfinite(t_ + h)) return fail(IntegratorStatus::NonFinite);
+      if (fails >= kMaxRejections || !(math::fabs(h) > T(0)) || t_ + h == t_) return fail(too_small);
+      T next = h;
+      if (try_step(next, end)) {
+        // integrate_times: a step clipped short keeps the controller's.
+        if (math::fabs(next) > math::fabs(dt_)) dt_ = next;
+        break;
+      }
+      ++total_rejected_;
+      dt_ = h = next;  // odeint's reduced step
+      clipped = false;
+    }
+    lands = clipped;
+    const T t_new = clipped && target ? *target : t_ + h;
+    if (method_ == OdeintMethod::fehlberg78) rhs_.eval_selected(t_new, end.x.data(), end.f.data());
+    for (std::size_t i = 0; i < end.x.size(); ++i)
+      if (!math::isfinite(end.x[i]) || !math::isfinite(end.f[i])) return fail(IntegratorStatus::NonFinite);
+    end.s = h;
+    read_events(end.g);
+    last_evaluated_ = &end;
+    ++total_steps_;
+
+    // Terminal events located on the step: the earliest root wins.
+    Slot* cut = &end;
+    int located = -1;
+    for (int j = 0; options_.locate_stop_events && j < n_ev_; ++j) {
+      if (!ev_stops_[static_cast<std::size_t>(j)] || crossing(j, cut->g[static_cast<std::size_t>(j)]) == 0) continue;
+      located = j;
+      cut = locate(j, cut);
+    }
+    // What fires at the cut: what has crossed there, and the located event
+    // (its cut may be within rounding of the root on the near side).
+    n_firing_ = 0;
+    for (int j = 0; j < n_ev_; ++j) {
+      const std::size_t k = static_cast<std::size_t>(j);
+      int c = crossing(j, cut->g[k]);
+      if (j == located && c == 0) c = (sig_[k] < 0) == (direction_ > 0) ? 1 : -1;
+      fires_[k] = c;
+      if (c != 0) ++n_firing_;
+    }
+    // Move to the cut; the signs from the values there (an exact zero after
+    // a crossing takes the sign after it).
+    const bool at_end = cut == &end;
+    const bool tape_at_cut = last_evaluated_ == cut;
+    if (!at_end) lands = false;
+    t_ = at_end ? t_new : t_ + cut->s;
+    x_.swap(cut->x);
+    f_.swap(cut->f);
+    g0_.swap(cut->g);
+    for (int j = 0; j < n_ev_; ++j) {
+      const std::size_t k = static_cast<std::size_t>(j);
+      if (g0_[k] != T(0)) sig_[k] = sign_of(g0_[k]);
+      else sig_[k] = -sig_[k];
+    }
+    sync_state();
+    out.h = cut->s;
+    out.t = t_;
+    if (n_firing_ == 0) return out;
+    if (!tape_at_cut) {
+      // The branches/segments and tape of the cut for the actions' values.
+      const std::int64_t calls0 = rhs_.calls();
+      rhs_.eval_selected(t_, x_.data(), f_.data());
+      locate_calls_ += rhs_.calls() - calls0;
+    }
+    const int stop = fire();
+    out.n_events = n_firing_;
+    if (stop >= 0) {
+      out.status = IntegratorStatus::Stopped;
+      out.stop_event = stop;
+    }
+    return out;
+  }
+
+  // integrate_times over `times` (times[0] the start), every time observed.
+  template <class Stepper>
+  std::size_t integrate_times(const std::vector<T>& times, T dt,
+                              const std::function<void(const state_type&, T)>& observer, state_type& x) {
+    namespace ode = boost::numeric::odeint;
+    Controlled<Stepper> stepper{typename Controlled<Stepper>::error_checker_type(norm_),
+                                ode::default_step_adjuster<T, T>(options_.max_step)};
+    return ode::integrate_times(boost::ref(stepper), System{&rhs_}, x, times.begin(), times.end(), dt, observer);
+  }
+
+  // propagate_grid without events: integrate_times from times[0].
+  void run(const std::vector<T>& times, const std::function<void(const state_type&, T)>& observe, RkResult<T>& r) {
     const std::int64_t calls0 = rhs_.calls();
     const T t0 = times.front(), t1 = times.back();
-    const int direction = t1 < t0 ? -1 : 1;
-    auto system = [this](const state_type& x, state_type& dxdt, T t) {
-      rhs_.eval_selected(t, x.data(), dxdt.data());
-    };
-    // First step.
-    T dt = options_.initial_step;
-    if (!(dt > T(0))) {
-      rhs_.eval_selected(t0, x_.data(), f_.data());
-      for (int i = 0; i < n_; ++i) {
-        const std::size_t k = static_cast<std::size_t>(i);
-        const Eigen::Index e = options_.norm == OdeintNorm::eq22 ? i : 0;
-        const T rel = norm_->rel[e] * math::fabs(x_[k]);
-        scale_[k] = rel > norm_->abs[e] ? rel : norm_->abs[e];
-      }
-      const int order = method_ == OdeintMethod::dopri5 ? 5 : 7;
-      dt = starting_step(n_, x_.data(), f_.data(), scale_.data(), order, direction, math::fabs(t1 - t0), t0,
-                         y_.data(), f1_.data(), [this](T t, const T* y, T* f) { rhs_.eval_selected(t, y, f); });
-    }
+    direction_ = t1 < t0 ? -1 : 1;
+    if (!(options_.initial_step > T(0))) rhs_.eval_selected(t0, x_.data(), f_.data());
+    T dt = first_step(math::fabs(t1 - t0));
     if (options_.max_step > T(0) && dt > options_.max_step) dt = options_.max_step;
-    dt = direction > 0 ? dt : -dt;
+    dt = direction_ > 0 ? dt : -dt;
     const std::int64_t calls_start = rhs_.calls();
-
-    std::int64_t steps = 0;
     auto observer = [&](const state_type& x, T t) {
       for (int i = 0; i < n_; ++i)
         if (!math::isfinite(x[static_cast<std::size_t>(i)])) throw odeint_detail::NonFiniteState{};
-      if (observe) observe(x, t);
-      else if (options_.max_steps != 0 && steps++ > options_.max_steps) throw odeint_detail::MaxStepsReached{};
+      observe(x, t);
     };
     namespace ode = boost::numeric::odeint;
-    const T max_dt = options_.max_step;
     std::size_t n_steps = 0;
     state_type x = x_;
     try {
-      if (method_ == OdeintMethod::dopri5) {
-        using S = ode::runge_kutta_dopri5<state_type, T, state_type, T>;
-        controlled<S> stepper{typename controlled<S>::error_checker_type(norm_),
-                              ode::default_step_adjuster<T, T>(max_dt)};
-        n_steps = observe ? ode::integrate_times(boost::ref(stepper), system, x, times.begin(), times.end(), dt,
-                                                 observer)
-                          : ode::integrate_adaptive(boost::ref(stepper), system, x, t0, t1, dt, observer);
-      } else {
-        using S = ode::runge_kutta_fehlberg78<state_type, T, state_type, T>;
-        controlled<S> stepper{typename controlled<S>::error_checker_type(norm_),
-                              ode::default_step_adjuster<T, T>(max_dt)};
-        n_steps = observe ? ode::integrate_times(boost::ref(stepper), system, x, times.begin(), times.end(), dt,
-                                                 observer)
-                          : ode::integrate_adaptive(boost::ref(stepper), system, x, t0, t1, dt, observer);
-      }
+      n_steps = method_ == OdeintMethod::dopri5 ? integrate_times<Dopri5>(times, dt, observer, x)
+                                                : integrate_times<Rkf78>(times, dt, observer, x);
       r.status = IntegratorStatus::Success;
       x_ = x;
       t_ = t1;
     } catch (const odeint_detail::NonFiniteState&) {
       r.status = IntegratorStatus::NonFinite;
-    } catch (const odeint_detail::MaxStepsReached&) {
-      r.status = IntegratorStatus::MaxSteps;
     } catch (const ode::step_adjustment_error&) {
       r.status = norm_->last_nonfinite ? IntegratorStatus::NonFinite : IntegratorStatus::StepTooSmall;
     } catch (const ode::no_progress_error&) {
       r.status = IntegratorStatus::MaxSteps;
     }
+    sync_state();
+    have_f_ = false;
+    dt_ = T(0);
     r.t = t_;
     r.n_steps = static_cast<std::int64_t>(n_steps);
     r.n_rhs = rhs_.calls() - calls0;
     const std::int64_t stepping = rhs_.calls() - calls_start;
     const std::int64_t attempts = method_ == OdeintMethod::dopri5 ? (stepping - 1) / 6 : stepping / 13;
     r.n_rejected = r.status == IntegratorStatus::Success && attempts > r.n_steps ? attempts - r.n_steps : 0;
-    return r;
+    total_steps_ += r.n_steps;
+    total_rejected_ += r.n_rejected;
   }
 
   KernelRhs<T> rhs_;
   OdeintMethod method_;
   OdeintOptions<T> options_;
   int n_ = 0;
+  int n_ev_ = 0;
   std::shared_ptr<odeint_detail::NormData<T>> norm_;
+  Controlled<Dopri5> dopri5_;
+  Controlled<Rkf78> rkf78_;
+
   T t_ = T(0);
-  state_type x_, f_, y_, f1_, scale_;
+  state_type x_, f_;           // the current point and f there (valid: have_f_)
+  state_type y_, f1_, scale_;  // starting-step scratch
+  Vector<T> state_;            // x_ as state() returns it
+  Slot slots_[3];              // 0: the accepted step's end; 1, 2: samples
+  const Slot* last_evaluated_ = nullptr;
+  bool have_f_ = false;
+  int direction_ = 0;
+  T dt_ = T(0);  // odeint's step (signed); 0: estimate one
+
+  std::vector<char> ev_stops_, ev_assigns_;
+  std::vector<T> g0_;       // event functions at the current point
+  std::vector<int> sig_;    // their signs there (0: unknown)
+  std::vector<int> fires_;  // per event, at the cut: its crossing, 0 if it does not fire
+  int n_firing_ = 0;
+  std::vector<T> values_;  // Kernel::action_values' output
+
+  std::int64_t total_steps_ = 0, total_rejected_ = 0, locate_calls_ = 0, n_fired_ = 0;
+  std::vector<EventRecord<T>> log_;
 };
 
 }  // namespace taylorc::rk

@@ -4,6 +4,7 @@
 #include <string>
 #include <utility>
 
+#include "runtime/rk/event_actions.hpp"
 #include "runtime/rk/rkf56_tableau.hpp"
 #include "runtime/rk/starting_step.hpp"
 
@@ -162,23 +163,12 @@ RkfIntegrator<T>::RkfIntegrator(const Kernel<T>& kernel, RkOptions<T> options)
   candidate_.assign(static_cast<std::size_t>(n_fn()), 0);
   cand_side_.assign(static_cast<std::size_t>(n_fn()), 0);
   firing_.assign(static_cast<std::size_t>(n_fn()), Firing{});
+  check_event_actions(info, "RkfIntegrator");
   for (const EventInfo& e : info.events) {
-    require(e.var >= 0 && e.var < info.n_vars, "event row out of range");
-    bool stops = false, assigns = false;
-    for (const ActionInfo& a : e.actions) {
-      if (a.kind == ActionInfo::Kind::Stop) stops = true;
-      if (a.kind == ActionInfo::Kind::AssignState || a.kind == ActionInfo::Kind::AssignMode) {
-        assigns = true;
-        require(a.value >= 0 && a.value < info.n_action_values, "action value index out of range");
-        require(a.target >= 0 &&
-                    a.target < (a.kind == ActionInfo::Kind::AssignState ? n_
-                                                                        : static_cast<int>(info.mode_names.size())),
-                "assignment target out of range");
-      }
-    }
+    const bool stops = event_stops(e);
     ev_dir_.push_back(e.direction);
     ev_stops_.push_back(stops ? 1 : 0);
-    ev_assigns_.push_back(assigns ? 1 : 0);
+    ev_assigns_.push_back(event_assigns(e) ? 1 : 0);
     // Without G-stop, an event that only assigns modes (and records) sets
     // them at every stage whose state has crossed (stage_modes).
     bool modes_only = !stops;
@@ -286,20 +276,12 @@ void RkfIntegrator<T>::require_tables() const {
 
 template <class T>
 std::string RkfIntegrator<T>::event_name(const EventRecord<T>& r) const {
-  switch (r.kind) {
-    case EventKind::user: return info().events.at(static_cast<std::size_t>(r.index)).name;
-    case EventKind::table: return info().tables.at(static_cast<std::size_t>(r.index)).name;
-    case EventKind::piecewise: return "piecewise " + std::to_string(r.index);
-  }
-  return "?";
+  return event_record_name(info(), r);
 }
 
 template <class T>
 std::string RkfIntegrator<T>::outcome(IntegratorStatus status, int stop_event) const {
-  if (status == IntegratorStatus::Success) return "t_end";
-  if (status == IntegratorStatus::Stopped && stop_event >= 0)
-    return info().events.at(static_cast<std::size_t>(stop_event)).name;
-  return to_string(status);
+  return event_outcome(info(), status, stop_event);
 }
 
 // ---------------------------------------------------------------- evaluation
@@ -835,21 +817,10 @@ int RkfIntegrator<T>::fire(int direction) {
     const int j = f.fn - n_sw_;
     // Sign after the crossing, in the direction of integration.
     sig_[static_cast<std::size_t>(j)] = f.crossing * direction;
-    for (const ActionInfo& a : info().events[static_cast<std::size_t>(j)].actions) {
-      switch (a.kind) {
-        case ActionInfo::Kind::Stop:
-          if (stop < 0) stop = j;
-          break;
-        case ActionInfo::Kind::Record: break;
-        case ActionInfo::Kind::AssignState:
-          state_[a.target] = values_[static_cast<std::size_t>(a.value)];
-          state_lo_[a.target] = T(0);
-          break;
-        case ActionInfo::Kind::AssignMode:
-          rhs_.modes_data()[a.target] = values_[static_cast<std::size_t>(a.value)];
-          break;
-      }
-    }
+    if (apply_event_actions(info().events[static_cast<std::size_t>(j)], values_.data(), state_.data(), state_lo_.data(),
+                            rhs_.modes_data()) &&
+        stop < 0)
+      stop = j;
     ++counts_[static_cast<std::size_t>(EventKind::user)];
     if (options_.log) log_.push_back(EventRecord<T>{t, EventKind::user, j, f.crossing, -1, -1});
   }
@@ -1177,24 +1148,10 @@ RkResult<T> RkfIntegrator<T>::propagate(T t_end, AfterStep&& after_step) {
     const bool taken = s.h != T(0) || s.n_events > 0;
     if (taken) {
       if (lands) time_ = ExtendedTime<T>(t_end);
-      if (s.h != T(0)) {
-        ++r.n_steps;
-        const T h_abs = abs_value(s.h);
-        if (h_abs < r.min_h) r.min_h = h_abs;
-        if (h_abs > r.max_h) r.max_h = h_abs;
-      }
-      r.n_events += s.n_events;
+      count_step(r, s);
       after_step();
     }
-    if (s.status != IntegratorStatus::Success) {
-      r.status = s.status;
-      r.stop_event = s.stop_event;
-      break;
-    }
-    if (options_.max_events != 0 && r.n_events >= options_.max_events) {
-      r.status = IntegratorStatus::TooManyEvents;
-      break;
-    }
+    if (!continues(r, s, options_.max_events)) break;
     if (lands) break;
   }
   if (r.n_steps == 0) r.min_h = T(0);
@@ -1246,27 +1203,13 @@ RkGridResult<T> RkfIntegrator<T>::propagate_grid(const std::vector<T>& grid) {
     }
   };
   fill_reached();
-  auto merge = [&](const RkResult<T>& r) {
-    out.status = r.status;
-    out.t = r.t;
-    if (r.n_steps > 0) {
-      out.min_h = out.n_steps == 0 ? r.min_h : min_of(out.min_h, r.min_h);
-      out.max_h = max_of(out.max_h, r.max_h);
-    }
-    out.n_steps += r.n_steps;
-    out.n_events += r.n_events;
-    out.stop_event = r.stop_event;
-    out.n_rejected += r.n_rejected;
-    out.n_rhs += r.n_rhs;
-    out.n_locate_rhs += r.n_locate_rhs;
-  };
   if (options_.grid == GridMode::hermite) {
-    merge(propagate(grid.back(), fill_reached));
+    accumulate<T>(out, propagate(grid.back(), fill_reached));
   } else {
     have_hermite_ = false;
     while (next < n_points) {
       const RkResult<T> r = propagate(grid[next], [] {});
-      merge(r);
+      accumulate<T>(out, r);
       if (r.status != IntegratorStatus::Success) break;
       fill_reached();
     }

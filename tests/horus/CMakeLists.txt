@@ -1,6 +1,7 @@
-# The HORUS models (models/horus.ode, models/horus_wind.ode and the shared
-# parts in models/horus/) evaluated through the interpreter against
-# independent evaluations of horus-model.md.
+# The HORUS models (models/horus.ode, models/horus_wind.ode,
+# models/horus_cartesian.ode and the shared parts in models/horus/) evaluated
+# through the interpreter against independent evaluations of horus-model.md;
+# the Cartesian model's generated C++ kernel flown against horus.ode.
 add_executable(horus_tests
   test_atmosphere.cpp
   test_aerodynamics.cpp
@@ -9,8 +10,9 @@ add_executable(horus_tests
   test_wind.cpp
   test_structure.cpp
   test_trajectory.cpp
+  test_cartesian.cpp
 )
-target_link_libraries(horus_tests PRIVATE compiler runtime GTest::gtest_main)
+target_link_libraries(horus_tests PRIVATE compiler runtime model_horus_cartesian GTest::gtest_main)
 target_compile_definitions(horus_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 taylorc_warnings(horus_tests)
 gtest_discover_tests(horus_tests DISCOVERY_TIMEOUT 60)

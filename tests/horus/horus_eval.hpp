@@ -119,11 +119,21 @@ class Evaluator {
   // Fills the tape to `order` at state x; returns it. Branches and segments
   // are resolved from the order-0 values.
   const std::vector<double>& evaluate(const State& x, int order = 0) {
-    const KernelInfo& in = info();
     const double xs[7] = {x.r, x.tau, x.delta, x.V, x.gamma, x.chi, x.Q};
     const char* names[7] = {"r", "tau", "delta", "V", "gamma", "chi", "Q"};
     for (int i = 0; i < 7; ++i) state_[static_cast<std::size_t>(state_index_.at(names[i]))] = xs[i];
+    return resolve_and_run(order);
+  }
+  // The same for a state in the model's own order (any 7-state model, e.g.
+  // horus_cartesian.ode: x, y, z, vx, vy, vz, Q).
+  const std::vector<double>& evaluate_state(const std::array<double, 7>& x, int order = 0) {
+    state_ = x;
+    return resolve_and_run(order);
+  }
 
+ private:
+  const std::vector<double>& resolve_and_run(int order) {
+    const KernelInfo& in = info();
     branches_.assign(static_cast<std::size_t>(in.n_piecewise), 0);
     for (auto [i, b] : forced_) branches_.at(static_cast<std::size_t>(i)) = b;
     segments_.assign(static_cast<std::size_t>(in.table_names.size() * kTableSegmentStride), 0.0);
@@ -160,6 +170,7 @@ class Evaluator {
     throw std::runtime_error("branches did not settle");
   }
 
+ public:
   // Values after evaluate().
   double output(const std::string& name, int k = 0) const {
     auto it = output_row_.find(name);

@@ -76,7 +76,7 @@ TEST(Reference, EndsAtTaemWithinTheConstraints) {
   EXPECT_LE(r.q_c.value, kHeatFluxLimit * 0.98 * (1 + 1e-5));  // rounded nodes: on the margin
   EXPECT_LE(r.n_g.value, kLoadLimit * 0.98 * (1 + 1e-5));
   EXPECT_LE(r.q_bar.value, kDynPressureLimit * 0.98);
-  EXPECT_TRUE(r.max_from_polynomials);
+  EXPECT_EQ(r.max_method, MaxMethod::step_polynomials);
   EXPECT_GT(r.q_c.t, 0);
   EXPECT_LT(r.q_c.t, r.t);
   // The G-stops of a flight: 9 atmosphere boundaries x 3 definitions, Mach 20 twice,

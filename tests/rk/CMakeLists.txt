@@ -1,5 +1,6 @@
 # RK tests: the RKF5(6) tableau, orders, adaptive Kepler runs, the G-stop
-# and non-G-stop variants on discontinuous models, the odeint baselines.
+# and non-G-stop variants on discontinuous models, the odeint baselines
+# (with model events: test_odeint_events).
 add_executable(rk_tests
   test_tableau.cpp
   test_order.cpp
@@ -9,6 +10,7 @@ add_executable(rk_tests
   test_events.cpp
   test_no_allocation.cpp
   test_horus.cpp
+  test_odeint_events.cpp
 )
 target_link_libraries(rk_tests PRIVATE compiler runtime models Boost::boost GTest::gtest_main)
 target_compile_definitions(rk_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

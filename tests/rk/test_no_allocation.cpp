@@ -1,16 +1,17 @@
-// The RKF step loop allocates nothing: malloc (which operator new and
-// Eigen's allocator both end in) is counted around propagate_until, with and
-// without G-stop (event log off: it is the one thing that grows per event).
+// The RKF and odeint step loops allocate nothing: malloc (which operator new
+// and Eigen's allocator both end in) is counted around propagate_until, with
+// and without G-stop (event log off: it is the one thing that grows per
+// event).
 // glibc only.
 #include <gtest/gtest.h>
 
 #include <cstddef>
 
+#include "runtime/rk/odeint_adapter.hpp"
 #include "runtime/rk/rkf_integrator.hpp"
 #include "runtime/tables/table_builders.hpp"
 #include "tests/rk/rk_support.hpp"
 #include "tests/support/kepler_kernel.hpp"
-
 #include "tests/support/malloc_counter.hpp"
 
 namespace taylorc::rk {
@@ -37,9 +38,12 @@ TEST(RkfNoAllocation, KeplerSteps) {
 // orbit is the same whatever their branches), so every kind of G-stop runs.
 // (The interpreter's action_values allocates its own tape, so assignments
 // are left out: that is the kernel's allocation, not the integrator's.)
+// With `modes`, also a mode m (which the orbit does not read) and an event
+// `y_down: y down -> m = -m` whose value action_values computes without
+// allocating; with `stop`, `x_down: x down -> stop`.
 class KeplerEvents final : public Kernel<double> {
  public:
-  KeplerEvents() : info_(kepler_.info()) {
+  explicit KeplerEvents(bool modes = false, bool stop = false) : info_(kepler_.info()) {
     for (int i = 0; i < 4; ++i)
       info_.events.push_back({"far" + std::to_string(i), 7, events::Direction::any, false,
                               events::FinderKind::polynomial, {{ActionInfo::Kind::Record, -1, -1}}});
@@ -48,10 +52,31 @@ class KeplerEvents final : public Kernel<double> {
     for (int i = 0; i < 3; ++i) info_.piecewise.push_back({7, {0.1, 1.0 + 0.05 * i, 10.0}});
     info_.n_piecewise = 3;
     info_.tables.push_back({"w", 7});
+    if (modes) {
+      info_.mode_names = {"m"};
+      info_.default_modes = {1.0};
+      info_.n_action_values = 1;
+      info_.events.push_back({"y_down",
+                              1,
+                              events::Direction::down,
+                              false,
+                              events::FinderKind::polynomial,
+                              {{ActionInfo::Kind::AssignMode, 0, 0}, {ActionInfo::Kind::Record, -1, -1}}});
+    }
+    if (stop)
+      info_.events.push_back({"x_down",
+                              0,
+                              events::Direction::down,
+                              false,
+                              events::FinderKind::polynomial,
+                              {{ActionInfo::Kind::Stop, -1, -1}}});
   }
   const KernelInfo& info() const override { return info_; }
   void jet(double* tape, int order, const StepInputs<double>& in) const override { kepler_.jet(tape, order, in); }
   void initial_state(const double* p, double* x) const override { kepler_.initial_state(p, x); }
+  void action_values(const double* /*x*/, const StepInputs<double>& in, double* out) const override {
+    if (info_.n_action_values > 0) out[0] = -in.modes[0];
+  }
 
  private:
   testing::KeplerKernel<double> kepler_;
@@ -82,6 +107,42 @@ TEST(RkfNoAllocation, GstopsEventsAndTables) {
       EXPECT_EQ(r.n_events, 6 * (1 + 2 * 3 + 2 * 3));
     }
     EXPECT_EQ(after - before, 0) << "gstop " << gstop;
+  }
+#endif
+}
+
+TEST(OdeintNoAllocation, StepsEventsModesAndALocatedStop) {
+#ifndef TAYLORC_COUNT_MALLOC
+  GTEST_SKIP() << "needs glibc malloc interposition";
+#else
+  Eigen::VectorXd x(3), y(3);
+  x << 0.8, 1.1, 1.3;
+  y << 0, 1, 0;
+  for (OdeintMethod m : {OdeintMethod::dopri5, OdeintMethod::fehlberg78}) {
+    for (bool stop : {false, true}) {
+      KeplerEvents k(true, stop);
+      OdeintOptions<double> o;
+      o.tol_abs = o.tol_rel = 1e-12;
+      o.log = false;
+      OdeintIntegrator<double> ode(k, m, o);
+      ode.set_table("w", tables::linear_table(x, y));
+      ode.set_state(rk_test::to_vector(testing::kepler_initial_state<double>(0.5)));
+      const long before = g_allocations.load();
+      const auto r = ode.propagate_until(6 * 2 * M_PI + 1);
+      const StepResult<double> s = ode.step();
+      const long after = g_allocations.load();
+      if (stop) {
+        // x crosses 0 going down in the first orbit: located, the end.
+        ASSERT_EQ(r.status, IntegratorStatus::Stopped);
+        EXPECT_EQ(ode.outcome(r), "x_down");
+      } else {
+        ASSERT_EQ(r.status, IntegratorStatus::Success);
+        EXPECT_EQ(r.n_events, 6 * 2);    // y_up (not at the start) and y_down once per orbit
+        EXPECT_EQ(ode.modes()[0], 1.0);  // flipped 6 times
+        EXPECT_EQ(s.status, IntegratorStatus::Success);
+      }
+      EXPECT_EQ(after - before, 0) << to_string(m) << " stop " << stop;
+    }
   }
 #endif
 }

@@ -1,0 +1,104 @@
+// The flight with a Runge-Kutta integrator: RKF5(6) without or with G-stop
+// (runtime/rk/rkf_integrator.hpp) or boost::odeint's dopri5 / rkf78
+// (runtime/rk/odeint_adapter.hpp, no G-stop). One step loop for all: maxima
+// at the step ends, samples by stepping onto the grid times.
+#include <algorithm>
+#include <cmath>
+
+#include "apps/reentry/flight_recorder.hpp"
+#include "runtime/rk/odeint_adapter.hpp"
+#include "runtime/rk/rkf_integrator.hpp"
+
+namespace taylorc::reentry::detail {
+
+namespace {
+
+template <class Integrator>
+void set_up(Integrator& integ, const FlightStart& st) {
+  integ.set_params(Eigen::Map<const Vector<double>>(st.params.data(), static_cast<Eigen::Index>(st.params.size())));
+  integ.set_modes(Eigen::Map<const Vector<double>>(st.modes.data(), static_cast<Eigen::Index>(st.modes.size())));
+  for (std::size_t i = 0; i < st.tables.size(); ++i) integ.set_table(static_cast<int>(i), st.tables[i]);
+  integ.set_state(Eigen::Map<const Vector<double>>(st.x0.data(), 7));
+}
+
+template <class Integrator>
+void step_loop(Integrator& integ, const Simulator& sim, const FlightSpec& spec, const FlightStart& st,
+               FlightResult& out) {
+  FlightRecorder rec(sim, spec, st, out);
+  rec.begin();
+  out.max_method = MaxMethod::step_ends;
+  std::vector<double> x(7), modes_before;
+  IntegratorStatus status = IntegratorStatus::Success;
+  int stop_event = -1;
+  for (;;) {
+    const double t0 = integ.time();
+    if (t0 >= spec.t_max) {
+      out.outcome = "t_max";
+      break;
+    }
+    if (out.steps >= spec.max_steps) {
+      status = IntegratorStatus::MaxSteps;
+      break;
+    }
+    modes_before.assign(integ.modes().data(), integ.modes().data() + integ.modes().size());
+    // Land on the next grid time (samples at the integrator's own points).
+    double max_h = spec.t_max - t0;
+    if (rec.sampling()) max_h = std::min(max_h, rec.next_sample() - t0);
+    const StepResult<double> r = integ.step(max_h);
+    status = r.status;
+    const auto& xs = integ.state();
+    for (int i = 0; i < 7; ++i) x[static_cast<std::size_t>(i)] = xs[i];
+    if (r.h != 0.0 && (r.status == IntegratorStatus::Success || r.status == IntegratorStatus::Stopped ||
+                       r.status == IntegratorStatus::Zeno)) {
+      ++out.steps;
+      const double t1 = integ.time();
+      rec.update_maxima(t1, x.data(), modes_before.data());
+      if (rec.sampling() && t1 >= rec.next_sample()) rec.sample(t1, x.data(), modes_before.data());
+    }
+    for (Eigen::Index i = 0; i < integ.modes().size(); ++i)
+      if (integ.modes()[i] != modes_before[static_cast<std::size_t>(i)]) {
+        out.reversals.push_back(integ.time());
+        break;
+      }
+    if (r.status == IntegratorStatus::Stopped) {
+      stop_event = r.stop_event;
+      break;
+    }
+    if (r.status != IntegratorStatus::Success) break;
+  }
+  if (out.outcome.empty()) out.outcome = integ.outcome(status, stop_event);
+  out.status = to_string(status);
+  out.terminal = status == IntegratorStatus::Stopped;
+  rec.finish(integ, integ.time(), x.data(), integ.modes().data());
+}
+
+}  // namespace
+
+void fly_runge_kutta(const Simulator& sim, const FlightSpec& spec, const FlightStart& st, FlightResult& out) {
+  if (spec.integrator == Integrator::rkf56 || spec.integrator == Integrator::rkf56_gstop) {
+    rk::RkOptions<double> o;
+    o.tol_abs = o.tol_rel = spec.tol;
+    o.gstop = spec.integrator == Integrator::rkf56_gstop;
+    o.max_steps = 0;
+    rk::RkfIntegrator<double> rkf(sim.kernel(), o);
+    set_up(rkf, st);
+    out.order = 5;
+    step_loop(rkf, sim, spec, st, out);
+    out.rejected_steps = rkf.rejected_steps();
+    out.rhs_calls = rkf.rhs_evaluations();
+    return;
+  }
+  rk::OdeintOptions<double> o;
+  o.tol_abs = o.tol_rel = spec.tol;
+  o.max_steps = 0;
+  const rk::OdeintMethod method =
+      spec.integrator == Integrator::dopri5 ? rk::OdeintMethod::dopri5 : rk::OdeintMethod::fehlberg78;
+  rk::OdeintIntegrator<double> integ(sim.kernel(), method, o);
+  set_up(integ, st);
+  out.order = method == rk::OdeintMethod::dopri5 ? 5 : 7;
+  step_loop(integ, sim, spec, st, out);
+  out.rejected_steps = integ.rejected_steps();
+  out.rhs_calls = integ.rhs_evaluations();
+}
+
+}  // namespace taylorc::reentry::detail

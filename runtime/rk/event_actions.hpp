@@ -1,0 +1,91 @@
+// Model events as the Runge-Kutta integrators fire them themselves
+// (RkfIntegrator, OdeintIntegrator): the checks of a KernelInfo's events,
+// the actions of one event, and the names of log entries and outcomes in
+// TaylorIntegrator's form.
+//
+// An event's actions run in their listed order; the values of its
+// assignments (and of every other event firing at the same point) all come
+// from one Kernel::action_values call at the event state, made before any
+// action is applied.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include "runtime/integrator/taylor_options.hpp"
+#include "runtime/kernel/kernel.hpp"
+
+namespace taylorc::rk {
+
+inline bool event_stops(const EventInfo& e) {
+  for (const ActionInfo& a : e.actions)
+    if (a.kind == ActionInfo::Kind::Stop) return true;
+  return false;
+}
+
+inline bool event_assigns(const EventInfo& e) {
+  for (const ActionInfo& a : e.actions)
+    if (a.kind == ActionInfo::Kind::AssignState || a.kind == ActionInfo::Kind::AssignMode) return true;
+  return false;
+}
+
+// Throws std::invalid_argument ("<who>: ...") unless every event's row,
+// assignment targets and value indices are in range.
+inline void check_event_actions(const KernelInfo& info, const char* who) {
+  const auto require = [who](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(std::string(who) + ": " + what);
+  };
+  for (const EventInfo& e : info.events) {
+    require(e.var >= 0 && e.var < info.n_vars, "event row out of range");
+    for (const ActionInfo& a : e.actions) {
+      if (a.kind != ActionInfo::Kind::AssignState && a.kind != ActionInfo::Kind::AssignMode) continue;
+      require(a.value >= 0 && a.value < info.n_action_values, "action value index out of range");
+      const int n_targets =
+          a.kind == ActionInfo::Kind::AssignState ? info.n_states : static_cast<int>(info.mode_names.size());
+      require(a.target >= 0 && a.target < n_targets, "assignment target out of range");
+    }
+  }
+}
+
+// Applies e's actions in order: STATE = v into x (and zeroes its low part
+// x_lo of a compensated state, if given), MODE = v into modes, with v from
+// `values` (Kernel::action_values' output); record and stop change nothing.
+// Returns whether e stops the integration.
+template <class T>
+bool apply_event_actions(const EventInfo& e, const T* values, T* x, T* x_lo, T* modes) {
+  bool stops = false;
+  for (const ActionInfo& a : e.actions) {
+    switch (a.kind) {
+      case ActionInfo::Kind::Stop: stops = true; break;
+      case ActionInfo::Kind::Record: break;
+      case ActionInfo::Kind::AssignState:
+        x[a.target] = values[a.value];
+        if (x_lo) x_lo[a.target] = T(0);
+        break;
+      case ActionInfo::Kind::AssignMode: modes[a.target] = values[a.value]; break;
+    }
+  }
+  return stops;
+}
+
+// A log entry's name: the event's or table's, "piecewise <i>".
+template <class T>
+std::string event_record_name(const KernelInfo& info, const EventRecord<T>& r) {
+  switch (r.kind) {
+    case EventKind::user: return info.events.at(static_cast<std::size_t>(r.index)).name;
+    case EventKind::table: return info.tables.at(static_cast<std::size_t>(r.index)).name;
+    case EventKind::piecewise: return "piecewise " + std::to_string(r.index);
+  }
+  return "?";
+}
+
+// "t_end" on Success, the stopping event's name when Stopped, else the
+// status.
+inline std::string event_outcome(const KernelInfo& info, IntegratorStatus status, int stop_event) {
+  if (status == IntegratorStatus::Success) return "t_end";
+  if (status == IntegratorStatus::Stopped && stop_event >= 0)
+    return info.events.at(static_cast<std::size_t>(stop_event)).name;
+  return to_string(status);
+}
+
+}  // namespace taylorc::rk
