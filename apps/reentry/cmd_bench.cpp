@@ -1,5 +1,8 @@
-// reentry bench: time per reference trajectory (no wind, wind) for the
-// cpp and jit backends over a range of tolerances.
+// reentry bench: time per reference trajectory (no wind, wind) per backend,
+// integrator and tolerance, and the Runge-Kutta/TSI time ratios next to the
+// paper's (experiments.md E2, E3). The Runge-Kutta integrators fly the
+// spherical model and, without wind, also the Cartesian one (the paper's
+// fastest for RKF there); the ratio takes the faster of the two.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -8,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/reentry/bench_paper.hpp"
 #include "apps/reentry/commands.hpp"
 #include "apps/reentry/csv.hpp"
 #include "runtime/integrator/step_control.hpp"
@@ -18,6 +22,8 @@ namespace {
 
 struct BenchOptions {
   std::string backends = "cpp,jit";
+  std::string integrators = "tsi,rkf56,rkf56-gstop";
+  bool cartesian = true;  // Runge-Kutta also on horus_cartesian.ode (no wind)
   std::string tols = "1e-5,1e-6,1e-7,1e-8,1e-10,1e-12,1e-14";
   std::string winds = "none,seed";
   WindChoice wind;
@@ -66,6 +72,67 @@ double time_flights(const Simulator& sim, const FlightSpec& spec, const BenchOpt
   return median(us);
 }
 
+struct Row {
+  Backend backend;
+  bool wind;
+  double tol;
+  Integrator integrator;
+  bool cartesian;
+  FlightResult full;
+  double us, us_bare, kernel_ms;
+  std::string kernel;
+};
+
+// One timed row: the kernel, a flight with tracking (the report's) and one
+// without (the integrator alone).
+Row time_row(const BenchOptions& o, Backend b, bool with_wind, double tol, Integrator integ, bool cartesian,
+             const std::optional<WindSamples>& wind) {
+  KernelRequest req;
+  req.backend = b;
+  req.wind = with_wind;
+  req.cartesian = cartesian;
+  req.order = integ == Integrator::tsi ? automatic_order(tol) : 0;
+  req.models_dir = o.models_dir;
+  req.jit_shape = o.jit_shape;
+  const LoadedKernel k = load_horus_kernel(req);
+  const Simulator sim(k.kernel);
+  FlightSpec spec;
+  spec.profile = choose_profile(sim, o.profile, o.alpha, o.sigma);
+  spec.tol = tol;
+  spec.integrator = integ;
+  if (with_wind) spec.wind = wind;
+  Row row{b, with_wind, tol, integ, cartesian, {}, 0, 0, k.load_ms, k.detail};
+  FlightResult bare;
+  row.us = time_flights(sim, spec, o, row.full);
+  spec.track = false;
+  row.us_bare = time_flights(sim, spec, o, bare);
+  return row;
+}
+
+void print_ratios(const std::vector<Row>& rows) {
+  // Per backend and wind case: RK bare time / TSI bare time per tolerance,
+  // the faster of spherical and Cartesian for each Runge-Kutta integrator.
+  std::printf("\nRunge-Kutta / TSI time per trajectory (integrator alone; paper's Tables 5-6 in brackets)\n");
+  for (const Row& t : rows) {
+    if (t.integrator != Integrator::tsi) continue;
+    std::printf("%-4s %-5s %-7.0e TSI %9.1f us:", to_string(t.backend), t.wind ? "seed" : "none", t.tol, t.us_bare);
+    for (Integrator integ : {Integrator::rkf56, Integrator::rkf56_gstop, Integrator::dopri5, Integrator::rkf78}) {
+      const Row* best = nullptr;
+      for (const Row& r : rows)
+        if (r.integrator == integ && r.backend == t.backend && r.wind == t.wind && r.tol == t.tol &&
+            (!best || r.us_bare < best->us_bare))
+          best = &r;
+      if (!best) continue;
+      std::printf("  %s%s %.2f", to_string(integ), best->cartesian ? "(cart)" : "", best->us_bare / t.us_bare);
+      if (integ == Integrator::rkf56 || integ == Integrator::rkf56_gstop) {
+        const auto p = paper_ratio(t.tol, integ == Integrator::rkf56_gstop, t.wind);
+        if (p) std::printf(" [%.2f]", *p);
+      }
+    }
+    std::printf("\n");
+  }
+}
+
 void run_bench(const BenchOptions& o) {
   std::vector<double> tols;
   for (const auto& t : split(o.tols)) {
@@ -75,6 +142,8 @@ void run_bench(const BenchOptions& o) {
   }
   std::vector<Backend> backends;
   for (const auto& b : split(o.backends)) backends.push_back(parse_backend(b));
+  std::vector<Integrator> integrators;
+  for (const auto& i : split(o.integrators)) integrators.push_back(parse_integrator(i));
   std::vector<bool> wind_cases;
   for (const auto& w : split(o.winds)) {
     if (w == "none") wind_cases.push_back(false);
@@ -85,60 +154,64 @@ void run_bench(const BenchOptions& o) {
   if (!wc.any()) wc.seed = 1;
   const std::optional<WindSamples> wind = load_wind(wc, o.models_dir);
 
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  std::printf("%-7s %-5s %-7s %5s %6s %12s %12s %10s %9s %8s %8s\n", "backend", "wind", "tol", "order", "steps",
-              "us/traj", "us/traj-bare", "kernel_ms", "outcome", "H_km", "Mach");
+  std::vector<Row> rows;
+  std::printf("%-7s %-5s %-7s %-16s %5s %6s %12s %12s %10s %9s %8s %8s\n", "backend", "wind", "tol", "integrator",
+              "order", "steps", "us/traj", "us/traj-bare", "kernel_ms", "outcome", "H_km", "Mach");
   for (const Backend b : backends)
     for (const bool with_wind : wind_cases)
-      for (const double tol : tols) {
-        KernelRequest req;
-        req.backend = b;
-        req.wind = with_wind;
-        req.order = automatic_order(tol);
-        req.models_dir = o.models_dir;
-        req.jit_shape = o.jit_shape;
-        const LoadedKernel k = load_horus_kernel(req);
-        const Simulator sim(k.kernel);
-        FlightSpec spec;
-        spec.profile = choose_profile(sim, o.profile, o.alpha, o.sigma);
-        spec.tol = tol;
-        if (with_wind) spec.wind = wind;
-        FlightResult full, bare;
-        const double us = time_flights(sim, spec, o, full);
-        spec.track = false;
-        const double us_bare = time_flights(sim, spec, o, bare);
-        std::printf("%-7s %-5s %-7.0e %5d %6lld %12.1f %12.1f %10.1f %9s %8.3f %8.4f\n", to_string(b),
-                    with_wind ? "seed" : "none", tol, full.order, static_cast<long long>(full.steps), us, us_bare,
-                    k.load_ms, full.outcome.c_str(), full.H / 1000.0, full.mach);
-        std::fflush(stdout);
-        rows.push_back({{"backend", to_string(b)},
-                        {"wind", with_wind},
-                        {"tol", tol},
-                        {"order", full.order},
-                        {"steps", full.steps},
-                        {"us_per_trajectory", us},
-                        {"us_per_trajectory_bare", us_bare},
-                        {"kernel_ms", k.load_ms},
-                        {"kernel", k.detail},
-                        {"outcome", full.outcome},
-                        {"t", full.t},
-                        {"H", full.H},
-                        {"mach", full.mach},
-                        {"Q", full.state[6]}});
-      }
+      for (const double tol : tols)
+        for (const Integrator integ : integrators)
+          for (const bool cart : {false, true}) {
+            if (cart && (integ == Integrator::tsi || with_wind || !o.cartesian)) continue;
+            rows.push_back(time_row(o, b, with_wind, tol, integ, cart, wind));
+            const Row& r = rows.back();
+            const std::string name = std::string(to_string(integ)) + (cart ? "(cart)" : "");
+            std::printf("%-7s %-5s %-7.0e %-16s %5d %6lld %12.1f %12.1f %10.1f %9s %8.3f %8.4f\n", to_string(b),
+                        with_wind ? "seed" : "none", tol, name.c_str(), r.full.order,
+                        static_cast<long long>(r.full.steps), r.us, r.us_bare, r.kernel_ms, r.full.outcome.c_str(),
+                        r.full.H / 1000.0, r.full.mach);
+            std::fflush(stdout);
+          }
+  print_ratios(rows);
+
   if (!o.json.empty()) {
-    std::ofstream out(o.json);
-    if (!out) throw std::runtime_error("cannot write '" + o.json + "'");
-    out << rows.dump(2) << '\n';
+    nlohmann::ordered_json out = nlohmann::ordered_json::array();
+    for (const Row& r : rows)
+      out.push_back({{"backend", to_string(r.backend)},
+                     {"wind", r.wind},
+                     {"tol", r.tol},
+                     {"integrator", to_string(r.integrator)},
+                     {"model", r.wind ? "horus_wind" : r.cartesian ? "horus_cartesian" : "horus"},
+                     {"order", r.full.order},
+                     {"steps", r.full.steps},
+                     {"rejected_steps", r.full.rejected_steps},
+                     {"rhs_calls", r.full.rhs_calls},
+                     {"us_per_trajectory", r.us},
+                     {"us_per_trajectory_bare", r.us_bare},
+                     {"kernel_ms", r.kernel_ms},
+                     {"kernel", r.kernel},
+                     {"outcome", r.full.outcome},
+                     {"t", r.full.t},
+                     {"H", r.full.H},
+                     {"mach", r.full.mach},
+                     {"Q", r.full.state[6]}});
+    std::ofstream f(o.json);
+    if (!f) throw std::runtime_error("cannot write '" + o.json + "'");
+    f << out.dump(2) << '\n';
   }
 }
 
 }  // namespace
 
 void add_bench_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("bench", "time the reference trajectory per backend, wind case and tolerance");
+  auto* cmd = app.add_subcommand(
+      "bench", "time the reference trajectory per backend, integrator, wind case and tolerance (RK/TSI ratios)");
   auto o = std::make_shared<BenchOptions>();
   cmd->add_option("--backends", o->backends, "comma-separated: cpp, jit, interp")->capture_default_str();
+  cmd->add_option("--integrators", o->integrators, "comma-separated: tsi, rkf56, rkf56-gstop, dopri5, rkf78")
+      ->capture_default_str();
+  cmd->add_flag("--cartesian,!--no-cartesian", o->cartesian,
+                "also fly the Runge-Kutta integrators on horus_cartesian.ode without wind (default: yes)");
   cmd->add_option("--tols", o->tols, "comma-separated tolerances")->capture_default_str();
   cmd->add_option("--winds", o->winds, "comma-separated: none, seed (the wind profile below)")->capture_default_str();
   add_wind_options(*cmd, o->wind);

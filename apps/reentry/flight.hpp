@@ -99,7 +99,8 @@ struct FlightSpec {
   std::int64_t max_steps = 1'000'000;
   double csv_dt = 0.0;  // > 0: samples every csv_dt seconds (and at the end)
   // false: only the end (outcome, state, steps, G-stops) -- the flight as a
-  // plain propagate_until, for timing the integrator alone.
+  // plain propagate_until (Taylor) or step loop without the per-step
+  // maxima (Runge-Kutta), for timing the integrator alone.
   bool track = true;
 };
 

@@ -52,7 +52,7 @@ void step_loop(Integrator& integ, const Simulator& sim, const FlightSpec& spec, 
                        r.status == IntegratorStatus::Zeno)) {
       ++out.steps;
       const double t1 = integ.time();
-      rec.update_maxima(t1, x.data(), modes_before.data());
+      if (spec.track) rec.update_maxima(t1, x.data(), modes_before.data());
       if (rec.sampling() && t1 >= rec.next_sample()) rec.sample(t1, x.data(), modes_before.data());
     }
     for (Eigen::Index i = 0; i < integ.modes().size(); ++i)
