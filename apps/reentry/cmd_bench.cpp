@@ -181,7 +181,9 @@ void run_bench(const BenchOptions& o) {
                      {"wind", r.wind},
                      {"tol", r.tol},
                      {"integrator", to_string(r.integrator)},
-                     {"model", r.wind ? "horus_wind" : r.cartesian ? "horus_cartesian" : "horus"},
+                     {"model", r.wind        ? "horus_wind"
+                               : r.cartesian ? "horus_cartesian"
+                                             : "horus"},
                      {"order", r.full.order},
                      {"steps", r.full.steps},
                      {"rejected_steps", r.full.rejected_steps},

@@ -28,7 +28,8 @@ struct CompareOptions {
 std::string marks_path(const std::string& csv) {
   const std::size_t dot = csv.rfind('.');
   const std::size_t slash = csv.rfind('/');
-  const std::string stem = dot != std::string::npos && (slash == std::string::npos || dot > slash) ? csv.substr(0, dot) : csv;
+  const std::string stem =
+      dot != std::string::npos && (slash == std::string::npos || dot > slash) ? csv.substr(0, dot) : csv;
   return stem + "_marks.csv";
 }
 
@@ -40,6 +41,7 @@ void run(const CompareOptions& o) {
   spec.figure_dt = o.figure_dt;
   spec.figure = !o.no_figure;
   if (o.figure_dt <= 0.0) throw std::invalid_argument("--figure-dt must be positive");
+  if (o.no_figure && !o.csv.empty()) throw std::invalid_argument("--csv writes the Fig. 4 rows: not with --no-figure");
   if (o.reference == "none") spec.reference = std::nullopt;
   else spec.reference = parse_precision(o.reference);
   spec.reference_tol = o.reference_tol;
@@ -75,8 +77,9 @@ void run(const CompareOptions& o) {
     wind = std::make_unique<Simulator>(load_horus_kernel(req).kernel);
   }
   spec.profile = choose_profile(plain, o.profile, o.alpha, o.sigma);
-  std::cerr << "reentry compare: " << spec.winds.size() + 1 << " trajectories x (TSI, RKF5(6), RKF5(6) G-stop"
-            << (spec.reference ? ", reference" : "") << ") at eps " << spec.tol
+  const std::size_t n = spec.winds.size() + 1;
+  std::cerr << "reentry compare: " << n << (n == 1 ? " trajectory" : " trajectories")
+            << " x (TSI, RKF5(6), RKF5(6) G-stop" << (spec.reference ? ", reference" : "") << ") at eps " << spec.tol
             << (spec.figure ? ", then the Fig. 4 flights" : "") << " ...\n";
   const CompareResult r = run_compare(plain, wind.get(), spec);
   if (r.figure && !o.csv.empty()) write_figure_csv(*r.figure, o.csv, marks_path(o.csv));
@@ -93,14 +96,18 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--backend", o->backend, "kernel of the double-precision flights: cpp, jit or interp")
       ->check(CLI::IsMember({"cpp", "jit", "interp"}))
       ->capture_default_str();
-  cmd->add_option("--seeds", o->seeds, "wind profiles (comma-separated seeds) of the Table 3/4 trajectories; '' for none")
+  cmd->add_option("--seeds", o->seeds,
+                  "wind profiles (comma-separated seeds) of the Table 3/4 trajectories; '' for none")
       ->capture_default_str();
-  cmd->add_option("--wind-stats", o->wind.stats_file, "wind statistics (default: <models>/data/wind_statistics_summary.csv)");
+  cmd->add_option("--wind-stats", o->wind.stats_file,
+                  "wind statistics (default: <models>/data/wind_statistics_summary.csv)");
   cmd->add_option("--wind-corr-km", o->wind.correlation_km, "vertical correlation length of the perturbations [km]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   add_profile_options(*cmd, o->profile, o->alpha, o->sigma, "control profile");
-  cmd->add_option("--tol", o->tol, "tolerance of the final-condition tables")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--tol", o->tol, "tolerance of the final-condition tables")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--figure-tol", o->figure_tol, "tolerance of the Fig. 4 flights")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

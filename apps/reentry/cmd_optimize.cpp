@@ -55,8 +55,9 @@ void run_optimize(OptimizeCli& c) {
   if (c.verbose)
     c.opt.progress = [](int n, const Profile&, const FlightResult& r, bool feasible) {
       if (n % 50 == 0)
-        std::fprintf(stderr, "  eval %d: %s Q = %.6e, q_c %.1f kW/m^2, n_g %.3f, q_bar %.1f Pa%s\n", n, r.outcome.c_str(),
-                     r.state[6], r.q_c.value / 1e3, r.n_g.value, r.q_bar.value, feasible ? " (feasible)" : "");
+        std::fprintf(stderr, "  eval %d: %s Q = %.6e, q_c %.1f kW/m^2, n_g %.3f, q_bar %.1f Pa%s\n", n,
+                     r.outcome.c_str(), r.state[6], r.q_c.value / 1e3, r.n_g.value, r.q_bar.value,
+                     feasible ? " (feasible)" : "");
     };
   const OptimizeResult res = optimize_profile(sim, start, c.opt);
 
@@ -66,7 +67,8 @@ void run_optimize(OptimizeCli& c) {
   shipped.sigma_deg = rounded(res.best.sigma_deg);
   std::printf("optimize (%s, tol %g, margin %g): %d evaluations, %s; best %s\n", c.opt.algorithm.c_str(), c.opt.tol,
               c.opt.margin, res.evals, res.stop_reason.c_str(), res.feasible ? "feasible" : "NOT feasible");
-  std::printf("  --alpha %s --sigma %s\n", nodes_text(shipped.alpha_deg).c_str(), nodes_text(shipped.sigma_deg).c_str());
+  std::printf("  --alpha %s --sigma %s\n", nodes_text(shipped.alpha_deg).c_str(),
+              nodes_text(shipped.sigma_deg).c_str());
   nlohmann::ordered_json checks = nlohmann::ordered_json::array();
   for (double tol : {c.opt.tol, 1e-10, 1e-12, 1e-14}) {
     FlightSpec spec;
@@ -75,10 +77,11 @@ void run_optimize(OptimizeCli& c) {
     spec.wind = c.opt.wind;
     const FlightResult r = sim.fly(spec);
     const auto cv = constraint_values(r, 0.0, c.opt.h_end_min, c.opt.h_end_max, c.opt.mach_end_min);
-    std::printf("  tol %-6g %s t = %.3f s, H = %.3f km, Mach %.4f, Q = %.6e J/m^2; q_c %.2f kW/m^2, n_g %.4f, q_bar "
-                "%.2f Pa; %zu reversals, %zu violations\n",
-                tol, r.outcome.c_str(), r.t, r.H / 1e3, r.mach, r.state[6], r.q_c.value / 1e3, r.n_g.value,
-                r.q_bar.value, r.reversals.size(), r.violations.size());
+    std::printf(
+        "  tol %-6g %s t = %.3f s, H = %.3f km, Mach %.4f, Q = %.6e J/m^2; q_c %.2f kW/m^2, n_g %.4f, q_bar "
+        "%.2f Pa; %zu reversals, %zu violations\n",
+        tol, r.outcome.c_str(), r.t, r.H / 1e3, r.mach, r.state[6], r.q_c.value / 1e3, r.n_g.value, r.q_bar.value,
+        r.reversals.size(), r.violations.size());
     checks.push_back({{"tol", tol},
                       {"outcome", r.outcome},
                       {"t", r.t},
@@ -121,7 +124,8 @@ void run_optimize(OptimizeCli& c) {
 }  // namespace
 
 void add_optimize_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("optimize", "find the control profile of least heat load to TAEM within the constraints");
+  auto* cmd =
+      app.add_subcommand("optimize", "find the control profile of least heat load to TAEM within the constraints");
   auto c = std::make_shared<OptimizeCli>();
   cmd->add_option("--tol", c->opt.tol, "integration tolerance of the evaluations")->capture_default_str();
   cmd->add_option("--margin", c->opt.margin, "relative margin on q_c, n_g, q_bar (and Mach at taem)")
@@ -135,9 +139,12 @@ void add_optimize_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--max-evals", c->opt.max_evals, "evaluation limit")->capture_default_str();
   cmd->add_option("--xtol", c->opt.xtol_rel, "relative step tolerance (scaled variables)")->capture_default_str();
-  cmd->add_option("--step", c->opt.initial_step, "initial step (scaled variables, 1 = full range)")->capture_default_str();
+  cmd->add_option("--step", c->opt.initial_step, "initial step (scaled variables, 1 = full range)")
+      ->capture_default_str();
   add_profile_options(*cmd, c->profile, c->alpha, c->sigma, "start");
-  cmd->add_option("--backend", c->backend, "cpp, jit or interp")->check(CLI::IsMember({"cpp", "jit", "interp"}))->capture_default_str();
+  cmd->add_option("--backend", c->backend, "cpp, jit or interp")
+      ->check(CLI::IsMember({"cpp", "jit", "interp"}))
+      ->capture_default_str();
   add_wind_options(*cmd, c->wind);
   cmd->add_option("--models", c->models_dir, "folder with horus.ode, horus_wind.ode and data/");
   cmd->add_option("--json", c->json, "write the result as JSON to this file");

@@ -37,9 +37,9 @@ std::optional<WindSamples> load_wind(const WindChoice& w, const std::string& mod
   if (w.seed && !w.file.empty()) throw std::invalid_argument("--wind-seed and --wind-file exclude each other");
   if (!w.file.empty()) return read_wind_csv(w.file);
   if (!w.seed) return std::nullopt;
-  const std::string stats =
-      w.stats_file.empty() ? (models_dir.empty() ? default_models_dir() : models_dir) + "/data/wind_statistics_summary.csv"
-                           : w.stats_file;
+  const std::string stats = w.stats_file.empty() ? (models_dir.empty() ? default_models_dir() : models_dir) +
+                                                       "/data/wind_statistics_summary.csv"
+                                                 : w.stats_file;
   WindGeneratorOptions o;
   o.correlation_km = w.correlation_km;
   return generate_wind(read_wind_statistics(stats), *w.seed, o).smoothed;
@@ -63,7 +63,8 @@ void add_profile_options(CLI::App& cmd, std::string& profile, std::string& alpha
                  what + ": reference (the optimised profile, docs/reentry.md) or model (the model's default nodes)")
       ->check(CLI::IsMember({"reference", "model"}))
       ->capture_default_str();
-  cmd.add_option("--alpha", alpha, "angle-of-attack nodes a1,..,a6 [deg] at E_1..E_6, in [15, 40] (replace the profile's)");
+  cmd.add_option("--alpha", alpha,
+                 "angle-of-attack nodes a1,..,a6 [deg] at E_1..E_6, in [15, 40] (replace the profile's)");
   cmd.add_option("--sigma", sigma, "bank-angle magnitude nodes s1,..,s6 [deg], in [0, 90] (replace the profile's)");
 }
 
@@ -121,7 +122,8 @@ int simulate(const SimulateOptions& o) {
   req.wind = wind.has_value();
   req.cartesian = o.cartesian;
   if (req.wind && req.cartesian) throw std::invalid_argument("--cartesian flies the model without wind");
-  if (integrator != Integrator::tsi && o.order != 0) throw std::invalid_argument("--order is the Taylor order (tsi only)");
+  if (integrator != Integrator::tsi && o.order != 0)
+    throw std::invalid_argument("--order is the Taylor order (tsi only)");
   req.order = o.order > 0 ? o.order : automatic_order(o.tol);
   req.models_dir = o.models_dir;
   req.jit_shape = o.jit_shape;
@@ -187,7 +189,9 @@ void add_simulate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--cartesian", o->cartesian,
                 "fly horus_cartesian.ode: the same physics in Earth-fixed Cartesian states (no wind)");
-  cmd->add_option("--csv", o->csv, "write the trajectory on a time grid (dense output) to this file");
+  cmd->add_option("--csv", o->csv,
+                  "write the trajectory on a time grid to this file (tsi: dense output; the Runge-Kutta "
+                  "integrators step onto the grid times, which shortens their steps)");
   cmd->add_option("--csv-dt", o->csv_dt, "time step of the --csv grid [s]")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the final report as JSON");
   cmd->add_flag("--timing", o->timing, "add kernel and flight times to the report (no longer deterministic)");

@@ -32,9 +32,9 @@ void write_line(std::ofstream& out, std::initializer_list<double> values) {
 
 void run_wind(const WindOptions& o) {
   if (o.fine_dz <= 0.0) throw std::invalid_argument("--fine-dz must be positive");
-  const std::string stats = o.stats_file.empty()
-                                ? (o.models_dir.empty() ? default_models_dir() : o.models_dir) + "/data/wind_statistics_summary.csv"
-                                : o.stats_file;
+  const std::string stats = o.stats_file.empty() ? (o.models_dir.empty() ? default_models_dir() : o.models_dir) +
+                                                       "/data/wind_statistics_summary.csv"
+                                                 : o.stats_file;
   WindGeneratorOptions go;
   go.correlation_km = o.correlation_km;
   const GeneratedWind g = generate_wind(read_wind_statistics(stats), o.seed, go);
@@ -42,7 +42,8 @@ void run_wind(const WindOptions& o) {
   if (!o.csv.empty()) {
     std::ofstream out(o.csv);
     if (!out) throw std::runtime_error("cannot write '" + o.csv + "'");
-    out << "altitude_m,mean_north,mean_east,mean_down,raw_north,raw_east,raw_down,smooth_north,smooth_east,smooth_down\n";
+    out << "altitude_m,mean_north,mean_east,mean_down,raw_north,raw_east,raw_down,smooth_north,smooth_east,smooth_"
+           "down\n";
     for (std::size_t i = 0; i < g.raw.size(); ++i)
       write_line(out, {g.raw.alt_m[i], g.mean.v[0][i], g.mean.v[1][i], g.mean.v[2][i], g.raw.v[0][i], g.raw.v[1][i],
                        g.raw.v[2][i], g.smoothed.v[0][i], g.smoothed.v[1][i], g.smoothed.v[2][i]});
@@ -61,7 +62,8 @@ void run_wind(const WindOptions& o) {
   if (!o.export_file.empty()) write_wind_csv(g.smoothed, o.export_file);
   if (!o.coeffs.empty()) {
     const char* names[3] = {"north", "east", "down"};
-    for (int c = 0; c < 3; ++c) tables::write_coeffs_csv(tabs[static_cast<std::size_t>(c)], o.coeffs + "_" + names[c] + ".csv");
+    for (int c = 0; c < 3; ++c)
+      tables::write_coeffs_csv(tabs[static_cast<std::size_t>(c)], o.coeffs + "_" + names[c] + ".csv");
   }
   double vmax = 0.0;
   for (std::size_t i = 0; i < g.smoothed.size(); ++i)
@@ -77,7 +79,8 @@ void add_wind_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("wind", "generate a wind profile (samples, moving average, spline) and write it");
   auto o = std::make_shared<WindOptions>();
   cmd->add_option("--seed", o->seed, "random seed")->capture_default_str();
-  cmd->add_option("--wind-stats", o->stats_file, "wind statistics (default: <models>/data/wind_statistics_summary.csv)");
+  cmd->add_option("--wind-stats", o->stats_file,
+                  "wind statistics (default: <models>/data/wind_statistics_summary.csv)");
   cmd->add_option("--models", o->models_dir, "models folder (for the default statistics)");
   cmd->add_option("--wind-corr-km", o->correlation_km, "vertical correlation length [km]")
       ->check(CLI::PositiveNumber)

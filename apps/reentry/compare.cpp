@@ -225,22 +225,22 @@ nlohmann::ordered_json compare_json(const CompareResult& r, const CompareSpec& s
       max_rkf = std::max({max_rkf, std::fabs(row.dH_rkf), std::fabs(row.dV_rkf)});
       max_gstop = std::max({max_gstop, std::fabs(row.dH_rkf_gstop), std::fabs(row.dV_rkf_gstop)});
     }
-    j["figure"] = {{"tol", f.tol},
-                   {"dt", f.dt},
-                   {"rows", f.rows.size()},
-                   {"discontinuities", f.marks.size()},
-                   {"last_grid_time", f.rows.empty() ? 0.0 : f.rows.back().t},
-                   {"last_grid_rkf56_vs_tsi",
-                    f.rows.empty() ? nlohmann::ordered_json(nullptr)
-                                   : nlohmann::ordered_json{{"H", f.rows.back().dH_rkf}, {"V", f.rows.back().dV_rkf}}},
-                   {"last_grid_rkf56_gstop_vs_tsi",
-                    f.rows.empty() ? nlohmann::ordered_json(nullptr)
-                                   : nlohmann::ordered_json{{"H", f.rows.back().dH_rkf_gstop},
-                                                            {"V", f.rows.back().dV_rkf_gstop}}},
-                   {"final_rkf56_vs_tsi", diffs_json(f.rkf, f.tsi)},
-                   {"final_rkf56_gstop_vs_tsi", diffs_json(f.rkf_gstop, f.tsi)},
-                   {"max_abs_rkf56_vs_tsi", max_rkf},
-                   {"max_abs_rkf56_gstop_vs_tsi", max_gstop}};
+    j["figure"] = {
+        {"tol", f.tol},
+        {"dt", f.dt},
+        {"rows", f.rows.size()},
+        {"discontinuities", f.marks.size()},
+        {"last_grid_time", f.rows.empty() ? 0.0 : f.rows.back().t},
+        {"last_grid_rkf56_vs_tsi",
+         f.rows.empty() ? nlohmann::ordered_json(nullptr)
+                        : nlohmann::ordered_json{{"H", f.rows.back().dH_rkf}, {"V", f.rows.back().dV_rkf}}},
+        {"last_grid_rkf56_gstop_vs_tsi",
+         f.rows.empty() ? nlohmann::ordered_json(nullptr)
+                        : nlohmann::ordered_json{{"H", f.rows.back().dH_rkf_gstop}, {"V", f.rows.back().dV_rkf_gstop}}},
+        {"final_rkf56_vs_tsi", diffs_json(f.rkf, f.tsi)},
+        {"final_rkf56_gstop_vs_tsi", diffs_json(f.rkf_gstop, f.tsi)},
+        {"max_abs_rkf56_vs_tsi", max_rkf},
+        {"max_abs_rkf56_gstop_vs_tsi", max_gstop}};
   }
   return j;
 }

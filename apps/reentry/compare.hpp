@@ -39,15 +39,15 @@ FinalValues final_values(const ReferenceResult& r);
 std::array<double, kCompared> relative_difference(const FinalValues& a, const FinalValues& b);
 
 struct CompareCase {
-  std::string name;                  // "no wind", "wind seed 3"
+  std::string name;                   // "no wind", "wind seed 3"
   std::optional<std::uint64_t> seed;  // the wind profile's seed
   FinalValues tsi, rkf, rkf_gstop;
   std::optional<FinalValues> reference;
 };
 
 struct FigureRow {
-  double t, H, V;                  // TSI
-  double dH_rkf, dV_rkf;           // (RKF - TSI) / TSI without G-stop
+  double t, H, V;                     // TSI
+  double dH_rkf, dV_rkf;              // (RKF - TSI) / TSI without G-stop
   double dH_rkf_gstop, dV_rkf_gstop;  // with G-stop
 };
 struct FigureMark {

@@ -75,12 +75,13 @@ CsvTable parse_csv(const std::string& text, const std::string& source) {
       t.header = fields;
       t.header_line = line_no;
       for (const auto& h : fields)
-        if (h.empty()) throw std::runtime_error(source + ":" + std::to_string(line_no) + ": empty column name in the header");
+        if (h.empty())
+          throw std::runtime_error(source + ":" + std::to_string(line_no) + ": empty column name in the header");
       continue;
     }
     if (fields.size() != t.header.size())
-      throw std::runtime_error(source + ":" + std::to_string(line_no) + ": expected " + std::to_string(t.header.size()) +
-                               " fields, found " + std::to_string(fields.size()));
+      throw std::runtime_error(source + ":" + std::to_string(line_no) + ": expected " +
+                               std::to_string(t.header.size()) + " fields, found " + std::to_string(fields.size()));
     std::vector<double> row(fields.size());
     for (std::size_t c = 0; c < fields.size(); ++c)
       if (!parse_number(fields[c], row[c]))

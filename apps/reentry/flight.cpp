@@ -32,7 +32,8 @@ int table_index(const KernelInfo& info, const std::string& name) {
 }  // namespace
 
 Integrator parse_integrator(const std::string& name) {
-  for (Integrator i : {Integrator::tsi, Integrator::rkf56, Integrator::rkf56_gstop, Integrator::dopri5, Integrator::rkf78})
+  for (Integrator i :
+       {Integrator::tsi, Integrator::rkf56, Integrator::rkf56_gstop, Integrator::dopri5, Integrator::rkf78})
     if (name == to_string(i)) return i;
   throw std::invalid_argument("unknown integrator '" + name + "' (tsi, rkf56, rkf56-gstop, dopri5 or rkf78)");
 }
@@ -118,10 +119,10 @@ Profile Simulator::default_profile() const {
 
 std::array<double, 6> Simulator::energy_nodes() const {
   std::array<double, 6> e{};
-  for (int i = 0; i < 6; ++i) e[static_cast<std::size_t>(i)] = info().default_params[static_cast<std::size_t>(p_energy_ + i)];
+  for (int i = 0; i < 6; ++i)
+    e[static_cast<std::size_t>(i)] = info().default_params[static_cast<std::size_t>(p_energy_ + i)];
   return e;
 }
-
 
 FlightStart Simulator::start(const FlightSpec& spec) const {
   check_profile(spec.profile);
@@ -227,10 +228,9 @@ void FlightRecorder::begin() {
 void FlightRecorder::sample(double t, const double* x, const double* modes) {
   ev_.evaluate(t, x, params(), modes);
   const std::array<double, 7> s = sim_->spherical_state(x, ev_);
-  out_->samples.push_back({t, ev_.output(o_H_), s[1], s[2], s[3], s[4], s[5], ev_.output(o_mach_),
-                           ev_.output(o_alpha_), ev_.output(o_sigma_), ev_.output(sim_->limit_output(0)),
-                           ev_.output(sim_->limit_output(1)), ev_.output(sim_->limit_output(2)), ev_.output(o_d_),
-                           s[6]});
+  out_->samples.push_back({t, ev_.output(o_H_), s[1], s[2], s[3], s[4], s[5], ev_.output(o_mach_), ev_.output(o_alpha_),
+                           ev_.output(o_sigma_), ev_.output(sim_->limit_output(0)), ev_.output(sim_->limit_output(1)),
+                           ev_.output(sim_->limit_output(2)), ev_.output(o_d_), s[6]});
   next_sample_ = csv_dt_ * static_cast<double>(out_->samples.size());
 }
 
@@ -249,7 +249,8 @@ std::string FlightRecorder::describe_gstop(EventKind kind, int index, int from, 
       break;
     }
   std::ostringstream o;
-  if (lo >= 0 && lo < static_cast<int>(pw.breakpoints.size())) o << arg << " = " << pw.breakpoints[static_cast<std::size_t>(lo)];
+  if (lo >= 0 && lo < static_cast<int>(pw.breakpoints.size()))
+    o << arg << " = " << pw.breakpoints[static_cast<std::size_t>(lo)];
   else o << arg;
   o << " (piecewise " << index << ")";
   return o.str();

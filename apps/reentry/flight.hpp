@@ -136,8 +136,8 @@ struct Sample {
 };
 
 struct FlightResult {
-  std::string outcome;  // taem, miss, low_mach, skip_out, ground, or an integrator status
-  std::string status;   // the integrator's status of the last step
+  std::string outcome;    // taem, miss, low_mach, skip_out, ground, or an integrator status
+  std::string status;     // the integrator's status of the last step
   bool terminal = false;  // ended on a model's terminal event (a regular end)
   double t = 0.0;
   std::array<double, 7> state{};  // r, tau, delta, V, gamma, chi, Q
@@ -151,8 +151,8 @@ struct FlightResult {
   MaxMethod max_method = MaxMethod::step_ends;
   std::vector<Violation> violations;
   std::int64_t steps = 0;
-  int order = 0;  // the Taylor order; the method's order for the others
-  std::string integrator;          // to_string(FlightSpec::integrator)
+  int order = 0;                    // the Taylor order; the method's order for the others
+  std::string integrator;           // to_string(FlightSpec::integrator)
   std::int64_t rejected_steps = 0;  // Runge-Kutta integrators
   std::int64_t rhs_calls = 0;       // Runge-Kutta integrators: kernel calls
   std::int64_t gstops_piecewise = 0, gstops_table = 0;

@@ -41,7 +41,8 @@ class FlightRecorder {
     out_->gstops_piecewise = integ.gstop_count(EventKind::piecewise);
     out_->gstops_table = integ.gstop_count(EventKind::table);
     for (const auto& e : integ.event_log()) {
-      if (e.kind == EventKind::user) out_->events.push_back({integ.event_name(e), static_cast<double>(e.t), e.crossing});
+      if (e.kind == EventKind::user)
+        out_->events.push_back({integ.event_name(e), static_cast<double>(e.t), e.crossing});
       else out_->gstops.push_back({static_cast<double>(e.t), describe_gstop(e.kind, e.index, e.from, e.to)});
     }
     finish_at(t, x, modes);

@@ -25,16 +25,16 @@ std::string default_models_dir();
 struct KernelRequest {
   Backend backend = Backend::jit;
   bool wind = false;
-  bool cartesian = false;  // horus_cartesian.ode (no wind)
-  int order = 0;  // the order the kernel will run at (JIT shape choice); 0: unknown
-  std::string models_dir;  // empty: default_models_dir()
+  bool cartesian = false;          // horus_cartesian.ode (no wind)
+  int order = 0;                   // the order the kernel will run at (JIT shape choice); 0: unknown
+  std::string models_dir;          // empty: default_models_dir()
   std::string jit_shape = "auto";  // auto | unrolled | compact (JitShape)
 };
 
 struct LoadedKernel {
   std::shared_ptr<const Kernel<double>> kernel;
   double load_ms = 0.0;  // parse + decompose + compile (cpp: construction)
-  std::string detail;     // e.g. the JIT shape and cache use
+  std::string detail;    // e.g. the JIT shape and cache use
 };
 
 // "horus", "horus_wind" or "horus_cartesian".

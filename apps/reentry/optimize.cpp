@@ -63,8 +63,7 @@ struct Problem {
     const double q = last.state[6];
     // Any feasible point beats any infeasible one; among feasible ones the
     // least Q, among infeasible ones the least violation.
-    const bool better = !have_best || (feasible && !best_feasible) ||
-                        (feasible && best_feasible && q < best_q) ||
+    const bool better = !have_best || (feasible && !best_feasible) || (feasible && best_feasible && q < best_q) ||
                         (!feasible && !best_feasible && worst < best_violation);
     if (better) {
       have_best = true;
@@ -95,7 +94,8 @@ double penalised(unsigned, const double* u, double*, void* data) {
 
 void constraints(unsigned m, double* result, unsigned, const double* u, double*, void* data) {
   auto* p = static_cast<Problem*>(data);
-  const auto c = constraint_values(p->evaluate(u), p->opts->margin, p->opts->h_end_min, p->opts->h_end_max, p->opts->mach_end_min);
+  const auto c =
+      constraint_values(p->evaluate(u), p->opts->margin, p->opts->h_end_min, p->opts->h_end_max, p->opts->mach_end_min);
   for (unsigned i = 0; i < m && i < c.size(); ++i) result[i] = c[i];
 }
 

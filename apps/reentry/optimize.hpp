@@ -29,13 +29,13 @@
 namespace taylorc::reentry {
 
 struct OptimizeOptions {
-  double tol = 1e-8;     // integration tolerance of the evaluations
-  double margin = 0.02;  // relative margin on every constraint
+  double tol = 1e-8;                 // integration tolerance of the evaluations
+  double margin = 0.02;              // relative margin on every constraint
   std::string algorithm = "cobyla";  // cobyla | sbplx | neldermead
   int max_evals = 3000;
   double xtol_rel = 1e-7;
-  double initial_step = 0.05;  // in the scaled variables
-  double penalty = 1e3;        // sbplx / neldermead
+  double initial_step = 0.05;                       // in the scaled variables
+  double penalty = 1e3;                             // sbplx / neldermead
   double h_end_min = 22500.0, h_end_max = 27500.0;  // altitude window at the end [m]
   // Least Mach at taem (0: 2.5 (1 + margin)); 2.65 keeps 15 of 20 wind
   // profiles (seeds 1-20) reaching taem, against 10 with 2.55, for +0.2 % Q.

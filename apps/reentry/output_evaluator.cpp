@@ -12,7 +12,6 @@ int output_index_of(const KernelInfo& info, const std::string& name) {
   throw std::invalid_argument("the model has no output '" + name + "'");
 }
 
-
 template <class T>
 OutputEvaluatorT<T>::OutputEvaluatorT(const Kernel<T>& kernel) : kernel_(&kernel) {
   const KernelInfo& info = kernel.info();
@@ -26,7 +25,8 @@ template <class T>
 void OutputEvaluatorT<T>::set_tables(std::vector<std::shared_ptr<const tables::Table>> tables) {
   if (tables.size() != kernel_->info().tables.size()) throw std::invalid_argument("OutputEvaluator: table count");
   tables_ = std::move(tables);
-  for (std::size_t i = 0; i < tables_.size(); ++i) tables_[i]->write_segment(0, segments_.data() + i * kTableSegmentStride);
+  for (std::size_t i = 0; i < tables_.size(); ++i)
+    tables_[i]->write_segment(0, segments_.data() + i * kTableSegmentStride);
 }
 
 template <class T>
@@ -70,7 +70,9 @@ void OutputEvaluatorT<T>::evaluate(T t, const T* x, const T* params, const T* mo
 }
 
 template <class T>
-int OutputEvaluatorT<T>::output_index(const std::string& name) const { return output_index_of(kernel_->info(), name); }
+int OutputEvaluatorT<T>::output_index(const std::string& name) const {
+  return output_index_of(kernel_->info(), name);
+}
 
 template <class T>
 T OutputEvaluatorT<T>::output(int index) const {

@@ -74,7 +74,8 @@ ReferenceResult fly_reference(const Simulator& sim, const FlightSpec& spec, doub
   const Vector<T> x = ti.state();
   ev.evaluate(ti.time(), x.data(), params.data(), ti.modes().data());
   const std::array<T, 7> s = sim.spherical_state(x.data(), ev);
-  for (int i = 0; i < 7; ++i) out.state[static_cast<std::size_t>(i)] = static_cast<long double>(s[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < 7; ++i)
+    out.state[static_cast<std::size_t>(i)] = static_cast<long double>(s[static_cast<std::size_t>(i)]);
   out.H = static_cast<long double>(ev.output(ev.output_index("H")));
   out.mach = static_cast<long double>(ev.output(ev.output_index("Mach")));
   return out;

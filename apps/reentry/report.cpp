@@ -53,7 +53,8 @@ nlohmann::ordered_json json_report(const FlightResult& r, const RunContext& ctx)
   j["max_method"] = describe(r.max_method);
   j["limits"] = {{"q_c", kHeatFluxLimit}, {"n_g", kLoadLimit}, {"q_bar", kDynPressureLimit}};
   nlohmann::ordered_json viol = nlohmann::ordered_json::array();
-  for (const auto& v : r.violations) viol.push_back({{"constraint", v.constraint}, {"t_start", v.t_start}, {"t_end", v.t_end}});
+  for (const auto& v : r.violations)
+    viol.push_back({{"constraint", v.constraint}, {"t_start", v.t_start}, {"t_end", v.t_end}});
   j["violations"] = viol;
   j["steps"] = r.steps;
   if (ctx.integrator != "tsi") {
@@ -74,8 +75,8 @@ std::string text_summary(const FlightResult& r, const RunContext& ctx) {
   if (ctx.wind_seed) o << " (wind seed " << *ctx.wind_seed << ")";
   else if (!ctx.wind_file.empty()) o << " (wind file " << ctx.wind_file << ")";
   else o << " (no wind)";
-  o << ", backend " << ctx.backend << ", integrator " << ctx.integrator << ", tol " << fmt("%g", ctx.tol)
-    << ", order " << r.order << "\n";
+  o << ", backend " << ctx.backend << ", integrator " << ctx.integrator << ", tol " << fmt("%g", ctx.tol) << ", order "
+    << r.order << "\n";
   o << "outcome: " << r.outcome << " at t = " << fmt("%.3f", r.t) << " s: H = " << fmt("%.3f", r.H / 1000.0)
     << " km, Mach " << fmt("%.4f", r.mach) << ", d = " << fmt("%.4f", r.d / kDeg) << " deg\n";
   o << "  final V = " << fmt("%.3f", r.state[3]) << " m/s, gamma = " << fmt("%.4f", r.state[4] / kDeg)
@@ -100,8 +101,8 @@ std::string text_summary(const FlightResult& r, const RunContext& ctx) {
   }
   o << "steps " << r.steps;
   if (ctx.integrator != "tsi") o << " (" << r.rejected_steps << " rejected, " << r.rhs_calls << " RHS calls)";
-  o << ", G-stops " << r.gstops_piecewise + r.gstops_table << " (piecewise "
-    << r.gstops_piecewise << ", table " << r.gstops_table << "), model events " << r.events.size() << "\n";
+  o << ", G-stops " << r.gstops_piecewise + r.gstops_table << " (piecewise " << r.gstops_piecewise << ", table "
+    << r.gstops_table << "), model events " << r.events.size() << "\n";
   return o.str();
 }
 

@@ -145,7 +145,8 @@ std::array<tables::Table, 3> wind_tables(const WindSamples& w) {
   const Eigen::Index n = static_cast<Eigen::Index>(w.size());
   const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(w.alt_m.data(), n);
   const auto table = [&](int c) {
-    return tables::natural_spline_table(x, Eigen::Map<const Eigen::VectorXd>(w.v[static_cast<std::size_t>(c)].data(), n));
+    return tables::natural_spline_table(x,
+                                        Eigen::Map<const Eigen::VectorXd>(w.v[static_cast<std::size_t>(c)].data(), n));
   };
   return {table(0), table(1), table(2)};
 }

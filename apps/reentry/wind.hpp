@@ -50,7 +50,7 @@ namespace taylorc::reentry {
 // Per-altitude statistics (models/data/wind_statistics_summary.csv).
 struct WindStatistics {
   std::vector<double> alt_m;
-  std::vector<double> mean_east;  // hwm_absu_mean_ms
+  std::vector<double> mean_east;                   // hwm_absu_mean_ms
   std::vector<double> sd_north, sd_east, sd_down;  // gram_{v,u,w}_sd_nominal_ms
 
   // Linear interpolation in altitude; the end rows held outside.
@@ -80,8 +80,8 @@ struct WindSamples {
 struct GeneratedWind {
   std::uint64_t seed = 0;
   double east_sign = 1.0;
-  WindSamples mean;     // the means at the sample altitudes
-  WindSamples raw;      // mean + perturbation
+  WindSamples mean;      // the means at the sample altitudes
+  WindSamples raw;       // mean + perturbation
   WindSamples smoothed;  // after the moving average: the profile
 };
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "runtime/events/event_actions.hpp"
 #include "runtime/events/find_root.hpp"
 
 namespace taylorc {
@@ -132,25 +133,13 @@ void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptio
   tables_.assign(static_cast<std::size_t>(n_tables_), nullptr);
 
   events_.clear();
-  for (std::size_t e = 0; e < info.events.size(); ++e) {
-    const EventInfo& ev = info.events[e];
-    require(valid_row(ev.var), "event '" + ev.name + "': row out of range");
+  check_event_actions(info, "EventEngine");
+  for (const EventInfo& ev : info.events) {
     Event x;
     x.var = ev.var;
     x.direction = ev.direction;
     x.finder = ev.has_finder && !options.force_finder ? ev.finder : options.default_finder;
-    for (const ActionInfo& a : ev.actions) {
-      if (a.kind == ActionInfo::Kind::AssignState) {
-        require(a.target >= 0 && a.target < info.n_states, "event '" + ev.name + "': state out of range");
-      } else if (a.kind == ActionInfo::Kind::AssignMode) {
-        require(a.target >= 0 && a.target < static_cast<int>(info.mode_names.size()),
-                "event '" + ev.name + "': mode out of range");
-      } else {
-        continue;
-      }
-      require(a.value >= 0 && a.value < info.n_action_values, "event '" + ev.name + "': value out of range");
-      x.assigns = true;
-    }
+    x.assigns = event_assigns(ev);
     events_.push_back(x);
   }
   values_.assign(static_cast<std::size_t>(info.n_action_values), T(0));
@@ -506,23 +495,11 @@ typename EventEngine<T>::Fired EventEngine<T>::fire(const T* tape, int order, co
     e.cool_old = cooldown_at(tape + static_cast<std::ptrdiff_t>(e.var) * stride, order, cut_);
     e.cool_left = e.cool_old;
     e.just_fired = true;
-    for (const ActionInfo& a : info_->events[static_cast<std::size_t>(index)].actions) {
-      switch (a.kind) {
-        case ActionInfo::Kind::Stop:
-          if (out.stop_event < 0) out.stop_event = index;
-          break;
-        case ActionInfo::Kind::Record: break;
-        case ActionInfo::Kind::AssignState:
-          target.x[a.target] = values_[static_cast<std::size_t>(a.value)];
-          if (target.x_lo) target.x_lo[a.target] = T(0);
-          out.assigned = true;
-          break;
-        case ActionInfo::Kind::AssignMode:
-          target.modes[a.target] = values_[static_cast<std::size_t>(a.value)];
-          out.assigned = true;
-          break;
-      }
-    }
+    if (apply_event_actions(info_->events[static_cast<std::size_t>(index)], values_.data(), target.x, target.x_lo,
+                            target.modes) &&
+        out.stop_event < 0)
+      out.stop_event = index;
+    out.assigned = out.assigned || e.assigns;
     ++out.n;
     ++fired_total_;
     if (options_.log) log_.push_back(EventRecord<T>{target.t, EventKind::user, index, x.crossing, -1, -1});

@@ -4,6 +4,8 @@
 #include <string>
 #include <utility>
 
+#include "runtime/events/event_actions.hpp"
+
 namespace taylorc {
 
 const char* to_string(IntegratorStatus status) {
@@ -26,6 +28,13 @@ const char* to_string(StepControl control) {
     case StepControl::Paper: return "paper";
   }
   return "unknown";
+}
+
+std::string event_outcome(const KernelInfo& info, IntegratorStatus status, int stop_event) {
+  if (status == IntegratorStatus::Success) return "t_end";
+  if (status == IntegratorStatus::Stopped && stop_event >= 0)
+    return info.events.at(static_cast<std::size_t>(stop_event)).name;
+  return to_string(status);
 }
 
 namespace {
@@ -172,20 +181,12 @@ void TaylorIntegrator<T>::require_tables() const {
 
 template <class T>
 std::string TaylorIntegrator<T>::event_name(const EventRecord<T>& r) const {
-  switch (r.kind) {
-    case EventKind::user: return info().events.at(static_cast<std::size_t>(r.index)).name;
-    case EventKind::table: return info().tables.at(static_cast<std::size_t>(r.index)).name;
-    case EventKind::piecewise: return "piecewise " + std::to_string(r.index);
-  }
-  return "?";
+  return event_record_name(info(), r);
 }
 
 template <class T>
 std::string TaylorIntegrator<T>::outcome(IntegratorStatus status, int stop_event) const {
-  if (status == IntegratorStatus::Success) return "t_end";
-  if (status == IntegratorStatus::Stopped && stop_event >= 0)
-    return info().events.at(static_cast<std::size_t>(stop_event)).name;
-  return to_string(status);
+  return event_outcome(info(), status, stop_event);
 }
 
 template <class T>

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -38,6 +39,12 @@ enum class IntegratorStatus {
 
 const char* to_string(IntegratorStatus status);
 const char* to_string(StepControl control);
+
+struct KernelInfo;
+// The outcome of a run, as every integrator names it: "t_end" on Success,
+// the terminal event's name (info.events[stop_event]) on Stopped, else the
+// status (to_string).
+std::string event_outcome(const KernelInfo& info, IntegratorStatus status, int stop_event);
 
 template <class T>
 struct TaylorOptions {

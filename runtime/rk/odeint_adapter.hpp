@@ -11,10 +11,17 @@
 //     // ode.outcome(r), ode.event_log(), r.n_steps, r.n_rejected, r.n_rhs
 //
 // The right-hand side is KernelRhs::eval_selected: every stage evaluates the
-// model with the branch/segment its own state selects and with the modes
-// as they are at the step start (the function RkfIntegrator integrates
-// without G-stop and stage_modes = false). Breakpoints, knots and mode
-// changes are stepped over; the error there is limited by the jumps.
+// model with the branch/segment its own state selects and -- with
+// options.stage_modes (default) -- with the modes its own state implies: an
+// event that only assigns modes (a bank reversal) whose function has crossed
+// at that stage's state applies its assignment for that stage (StageModes,
+// stage_modes.hpp: the same function RkfIntegrator integrates without G-stop;
+// stage_modes = false: the modes of the step start). Breakpoints, knots and
+// mode changes are stepped over; the error there is limited by the jumps
+// and by how well the embedded estimate sees them (dopri5's sees a jump of
+// f inside a step and shrinks the step onto it; rkf78's, like RKF5(6)'s,
+// err = 41/840 h (k1 + k11 - k12 - k13) with stages 1, 12 at the step start
+// and 11, 13 at its end, does not: the jump cancels).
 //
 // Stepping (step, propagate_until, and propagate_grid for models with
 // events): one accepted step is odeint's controlled try_step loop,
@@ -58,11 +65,13 @@
 //     fires at the end of the step that crossed: every assignment value
 //     from one Kernel::action_values call at the post-step state, then the
 //     actions in the listed order (STATE = v, MODE = v, record, stop), as
-//     RkfIntegrator without G-stop and stage_modes = false. The next step
-//     starts with the new state and modes (f evaluated afresh). So a mode
-//     change (a bank reversal) takes effect up to a step late, and the
-//     error it causes is not controlled by the tolerance: on HORUS at 1e-10
-//     the reversals come 1.5-3.4 s (dopri5) and 8-27 s (rkf78) late.
+//     RkfIntegrator without G-stop. The next step starts with the new state
+//     and modes (f evaluated afresh). A mode-only event has, with
+//     stage_modes, already set its modes in the stages past its root; with
+//     stage_modes = false its mode change takes effect up to a step late,
+//     and the error it causes is not controlled by the tolerance: on HORUS
+//     at 1e-10 the reversals then come 1.5-3.4 s (dopri5) and 8-27 s
+//     (rkf78) late (tests/rk/test_odeint_events.cpp).
 // The log (event_log) has one EventRecord per fired event in
 // TaylorIntegrator's form (kind user, its time the step end or the cut,
 // crossing +1/-1); there are no G-stops (gstop_count of piecewise and table
@@ -91,7 +100,8 @@
 // unless options.initial_step; set_time/set_state and a change of direction
 // start it afresh.
 //
-// Counts: n_rhs and rhs_evaluations() are exact (KernelRhs::calls), n_steps
+// Counts: n_rhs and rhs_evaluations() are exact (KernelRhs::calls; a stage
+// whose modes differ from the previous stage's costs a second call), n_steps
 // the accepted steps, n_rejected the rejected try_step attempts,
 // n_locate_rhs the evaluations spent locating terminal events. No
 // allocation per step (buffers and odeint's temporaries are sized at
@@ -112,9 +122,10 @@
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
 
-#include "runtime/rk/event_actions.hpp"
+#include "runtime/events/event_actions.hpp"
 #include "runtime/rk/kernel_rhs.hpp"
 #include "runtime/rk/rk_options.hpp"
+#include "runtime/rk/stage_modes.hpp"
 #include "runtime/rk/starting_step.hpp"
 
 namespace taylorc::rk {
@@ -141,6 +152,13 @@ struct OdeintOptions {
   int max_iterations = 100;
   // Events per propagate call, 0 = unlimited (then TooManyEvents).
   std::int64_t max_events = 0;
+  // An event whose actions only assign modes (a bank reversal) applies them
+  // at every stage whose state has crossed its root -- the mode that holds
+  // at each stage, as guidance logic evaluated inside a right-hand side
+  // behaves (the way a user of odeint writes it) -- and fires at the end of
+  // the step (logged there). false: the modes change only at the step end.
+  // As RkOptions::stage_modes (StageModes, stage_modes.hpp).
+  bool stage_modes = true;
   // Keep the event log.
   bool log = true;
 };
@@ -216,6 +234,7 @@ class OdeintIntegrator {
         options_(std::move(options)),
         n_(rhs_.n_states()),
         n_ev_(static_cast<int>(kernel.info().events.size())),
+        stage_modes_(kernel.info(), options_.stage_modes),
         norm_(make_norm(options_, n_)),
         dopri5_(typename Controlled<Dopri5>::error_checker_type(norm_)),
         rkf78_(typename Controlled<Rkf78>::error_checker_type(norm_)) {
@@ -426,10 +445,10 @@ class OdeintIntegrator {
   // odeint's failed_step_checker: rejections in a row before giving up.
   static constexpr int kMaxRejections = 500;
 
-  // The odeint system: x' = f(t, x), KernelRhs::eval_selected.
+  // The odeint system: x' = f(t, x), eval.
   struct System {
-    KernelRhs<T>* rhs;
-    void operator()(const state_type& x, state_type& dxdt, T t) const { rhs->eval_selected(t, x.data(), dxdt.data()); }
+    OdeintIntegrator* self;
+    void operator()(const state_type& x, state_type& dxdt, T t) const { self->eval(t, x.data(), dxdt.data()); }
   };
   // The end of a step of size s from the current point: state, f and the
   // event functions there.
@@ -489,9 +508,17 @@ class OdeintIntegrator {
     return events::accepts(info().events[static_cast<std::size_t>(j)].direction, d) ? (up ? 1 : -1) : 0;
   }
 
+  // f at a stage of the current step: KernelRhs::eval_selected, with the
+  // modes that hold at (t, x) (stage_modes).
+  void eval(T t, const T* x, T* f, int order = 0) {
+    stage_modes_.eval(rhs_, t, x, f, order, [this](int j, T g) { return crossing(j, g) != 0; });
+  }
+
   // f, the event functions and their signs at the current point (an order-1
-  // call when there are events: a function on zero takes its motion's sign).
+  // call when there are events: a function on zero takes its motion's sign);
+  // its modes are the step's.
   IntegratorStatus start_point() {
+    stage_modes_.begin_step(rhs_);
     rhs_.eval_selected(t_, x_.data(), f_.data(), n_ev_ > 0 ? 1 : 0);
     for (std::size_t i = 0; i < x_.size(); ++i)
       if (!math::isfinite(x_[i]) || !math::isfinite(f_[i])) return IntegratorStatus::NonFinite;
@@ -517,7 +544,7 @@ class OdeintIntegrator {
     }
     const int order = method_ == OdeintMethod::dopri5 ? 5 : 7;
     return starting_step(n_, x_.data(), f_.data(), scale_.data(), order, direction_, bound, t_, y_.data(), f1_.data(),
-                         [this](T t, const T* y, T* f) { rhs_.eval_selected(t, y, f); });
+                         [this](T t, const T* y, T* f) { eval(t, y, f); });
   }
 
   // One controlled try_step from the current point into `end` (dopri5: f
@@ -526,8 +553,8 @@ class OdeintIntegrator {
     namespace ode = boost::numeric::odeint;
     T t = t_;
     const ode::controlled_step_result res = method_ == OdeintMethod::dopri5
-                                                ? dopri5_.try_step(System{&rhs_}, x_, f_, t, end.x, end.f, dt)
-                                                : rkf78_.try_step(System{&rhs_}, x_, f_, t, end.x, dt);
+                                                ? dopri5_.try_step(System{this}, x_, f_, t, end.x, end.f, dt)
+                                                : rkf78_.try_step(System{this}, x_, f_, t, end.x, dt);
     return res == ode::success;
   }
 
@@ -535,10 +562,10 @@ class OdeintIntegrator {
   // stepper's do_step), f and the event functions at its end.
   void sample(T s, Slot& slot) {
     if (method_ == OdeintMethod::dopri5) {
-      dopri5_.stepper().do_step(System{&rhs_}, x_, f_, t_, slot.x, slot.f, s);
+      dopri5_.stepper().do_step(System{this}, x_, f_, t_, slot.x, slot.f, s);
     } else {
-      rkf78_.stepper().do_step(System{&rhs_}, x_, f_, t_, slot.x, s);
-      rhs_.eval_selected(t_ + s, slot.x.data(), slot.f.data());
+      rkf78_.stepper().do_step(System{this}, x_, f_, t_, slot.x, s);
+      eval(t_ + s, slot.x.data(), slot.f.data());
     }
     slot.s = s;
     read_events(slot.g);
@@ -621,6 +648,7 @@ class OdeintIntegrator {
     StepResult<T> out;
     out.t = t_;
     auto fail = [&](IntegratorStatus s) {
+      stage_modes_.restore(rhs_);
       out.status = s;
       out.h = T(0);
       out.t = t_;
@@ -662,7 +690,7 @@ class OdeintIntegrator {
     }
     lands = clipped;
     const T t_new = clipped && target ? *target : t_ + h;
-    if (method_ == OdeintMethod::fehlberg78) rhs_.eval_selected(t_new, end.x.data(), end.f.data());
+    if (method_ == OdeintMethod::fehlberg78) eval(t_new, end.x.data(), end.f.data());
     for (std::size_t i = 0; i < end.x.size(); ++i)
       if (!math::isfinite(end.x[i]) || !math::isfinite(end.f[i])) return fail(IntegratorStatus::NonFinite);
     end.s = h;
@@ -688,6 +716,9 @@ class OdeintIntegrator {
       fires_[k] = c;
       if (c != 0) ++n_firing_;
     }
+    // The stages' modes were their own: the point's are the step's until an
+    // event assigns them (f there afresh if it was evaluated with others).
+    if (stage_modes_.restore(rhs_)) have_f_ = false;
     // Move to the cut; the signs from the values there (an exact zero after
     // a crossing takes the sign after it).
     const bool at_end = cut == &end;
@@ -728,7 +759,7 @@ class OdeintIntegrator {
     namespace ode = boost::numeric::odeint;
     Controlled<Stepper> stepper{typename Controlled<Stepper>::error_checker_type(norm_),
                                 ode::default_step_adjuster<T, T>(options_.max_step)};
-    return ode::integrate_times(boost::ref(stepper), System{&rhs_}, x, times.begin(), times.end(), dt, observer);
+    return ode::integrate_times(boost::ref(stepper), System{this}, x, times.begin(), times.end(), dt, observer);
   }
 
   // propagate_grid without events: integrate_times from times[0].
@@ -780,6 +811,7 @@ class OdeintIntegrator {
   OdeintOptions<T> options_;
   int n_ = 0;
   int n_ev_ = 0;
+  StageModes<T> stage_modes_;  // mode-only events per stage (options_.stage_modes)
   std::shared_ptr<odeint_detail::NormData<T>> norm_;
   Controlled<Dopri5> dopri5_;
   Controlled<Rkf78> rkf78_;

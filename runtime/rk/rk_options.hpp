@@ -76,7 +76,8 @@ struct RkOptions {
   // reversal) applies them at every stage whose state has crossed its root
   // -- the mode that holds at each stage, as guidance logic evaluated inside
   // a right-hand side behaves -- and fires at the end of the step. false:
-  // the modes change only at the step end.
+  // the modes change only at the step end. (StageModes, stage_modes.hpp;
+  // OdeintOptions::stage_modes is the same.)
   bool stage_modes = true;
   // Muller's iteration ends when the sample is within rounding of the
   // root (|g| within 16 eps of the argument's magnitude -- of g at the

@@ -4,7 +4,7 @@
 #include <string>
 #include <utility>
 
-#include "runtime/rk/event_actions.hpp"
+#include "runtime/events/event_actions.hpp"
 #include "runtime/rk/rkf56_tableau.hpp"
 #include "runtime/rk/starting_step.hpp"
 
@@ -169,23 +169,11 @@ RkfIntegrator<T>::RkfIntegrator(const Kernel<T>& kernel, RkOptions<T> options)
     ev_dir_.push_back(e.direction);
     ev_stops_.push_back(stops ? 1 : 0);
     ev_assigns_.push_back(event_assigns(e) ? 1 : 0);
-    // Without G-stop, an event that only assigns modes (and records) sets
-    // them at every stage whose state has crossed (stage_modes).
-    bool modes_only = !stops;
-    bool any_mode = false;
-    for (const ActionInfo& a : e.actions) {
-      if (a.kind == ActionInfo::Kind::AssignState) modes_only = false;
-      if (a.kind == ActionInfo::Kind::AssignMode) any_mode = true;
-    }
-    if (!options_.gstop && options_.stage_modes && !options_.locate_events && modes_only && any_mode)
-      stage_mode_events_.push_back(static_cast<int>(ev_dir_.size()) - 1);
   }
   values_.assign(static_cast<std::size_t>(info.n_action_values), T(0));
-  stage_values_.assign(static_cast<std::size_t>(info.n_action_values), T(0));
-  mode_base_ = rhs_.modes();
-  desired_ = rhs_.modes();
-  stage_modes_used_ = rhs_.modes();
-  stage_crossed_.assign(static_cast<std::size_t>(n_ev_), 0);
+  // Without G-stop, an event that only assigns modes (and records) sets
+  // them at every stage whose state has crossed (stage_modes).
+  stage_modes_ = StageModes<T>(info, !options_.gstop && options_.stage_modes && !options_.locate_events);
   keep_hermite_ = options_.grid == GridMode::hermite;
   if (keep_hermite_) {
     her_x0_ = Vector<T>::Zero(n_);
@@ -297,43 +285,9 @@ void RkfIntegrator<T>::eval(T t, const T* x, T* f, int order) {
     rhs_.eval_held(t, x, f, order);
     return;
   }
-  rhs_.eval_selected(t, x, f, order);
-  if (stage_mode_events_.empty()) return;
   // The modes that hold at this stage: those at the step start, changed by
   // the mode-assigning events whose functions have crossed here.
-  bool crossed = false;
-  for (int j : stage_mode_events_) {
-    const bool c = event_crosses(j, rhs_.value(info().events[static_cast<std::size_t>(j)].var), direction_);
-    stage_crossed_[static_cast<std::size_t>(j)] = c ? 1 : 0;
-    crossed = crossed || c;
-  }
-  const Eigen::Index nm = mode_base_.size();
-  T* modes = rhs_.modes_data();
-  for (Eigen::Index m = 0; m < nm; ++m) desired_[m] = mode_base_[m];
-  if (crossed) {
-    // Assignment values from this stage's state with the step's modes.
-    for (Eigen::Index m = 0; m < nm; ++m) modes[m] = mode_base_[m];
-    rhs_.kernel().action_values(x, rhs_.inputs(t), stage_values_.data());
-    for (int j : stage_mode_events_) {
-      if (!stage_crossed_[static_cast<std::size_t>(j)]) continue;
-      for (const ActionInfo& a : info().events[static_cast<std::size_t>(j)].actions)
-        if (a.kind == ActionInfo::Kind::AssignMode) desired_[a.target] = stage_values_[static_cast<std::size_t>(a.value)];
-    }
-    // The call above used the modes of the previous stage: redo it unless
-    // they were these.
-    bool same = true;
-    for (Eigen::Index m = 0; m < nm; ++m) same = same && stage_modes_used_[m] == desired_[m];
-    for (Eigen::Index m = 0; m < nm; ++m) modes[m] = desired_[m];
-    if (!same) rhs_.eval_selected(t, x, f, order);
-  } else {
-    bool same = true;
-    for (Eigen::Index m = 0; m < nm; ++m) same = same && modes[m] == desired_[m];
-    if (!same) {
-      for (Eigen::Index m = 0; m < nm; ++m) modes[m] = desired_[m];
-      rhs_.eval_selected(t, x, f, order);
-    }
-  }
-  for (Eigen::Index m = 0; m < nm; ++m) stage_modes_used_[m] = modes[m];
+  stage_modes_.eval(rhs_, t, x, f, order, [this](int j, T g) { return event_crosses(j, g, direction_); });
 }
 
 template <class T>
@@ -390,8 +344,7 @@ IntegratorStatus RkfIntegrator<T>::start_point(int direction, bool after_event) 
   for (int i = 0; i < n_; ++i)
     if (!math::isfinite(k1[i]) || !math::isfinite(x[i])) return IntegratorStatus::NonFinite;
   read_values(g0_);
-  for (Eigen::Index m = 0; m < mode_base_.size(); ++m) mode_base_[m] = rhs_.modes()[m];
-  stage_modes_used_ = mode_base_;
+  stage_modes_.begin_step(rhs_);
   for (int j = 0; j < n_ev_; ++j) {
     const int fn = n_sw_ + j;
     const T g = g0_[static_cast<std::size_t>(fn)];
@@ -737,10 +690,7 @@ template <class T>
 void RkfIntegrator<T>::commit(Slot& slot) {
   // Stage modes (without G-stop) were the stages' own: the point's modes are
   // the step's until an event assigns them.
-  if (!stage_mode_events_.empty()) {
-    T* modes = rhs_.modes_data();
-    for (Eigen::Index m = 0; m < mode_base_.size(); ++m) modes[m] = mode_base_[m];
-  }
+  stage_modes_.restore(rhs_);
   state_.swap(slot.x);
   state_lo_.swap(slot.x_lo);
   k1_.swap(slot.f);

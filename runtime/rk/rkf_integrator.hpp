@@ -26,14 +26,15 @@
 // selects (KernelRhs::eval_selected), and -- stage_modes -- with the modes
 // its own state implies: an event that only assigns modes (a bank reversal)
 // whose function has crossed at that stage's state applies its assignment
-// for that stage. So the method steps over breakpoints, knots and mode
-// changes, and its error there is limited by the jumps, not by the
-// tolerance (the embedded estimate is even blind to a jump inside a step:
-// stages 1, 7 sit at its start and 6, 8 at its end, and the jump cancels in
-// k7 + k8 - k1 - k6). Model events are detected by the sign of their
-// function at the step ends and fire at the end of the step that crossed;
-// terminal events (`stop`) are located like G-stops when locate_stop_events
-// (default), so the integration ends on them (locate_events: all events).
+// for that stage (StageModes, stage_modes.hpp, as OdeintIntegrator). So the
+// method steps over breakpoints, knots and mode changes, and its error
+// there is limited by the jumps, not by the tolerance (the embedded
+// estimate is even blind to a jump inside a step: stages 1, 7 sit at its
+// start and 6, 8 at its end, and the jump cancels in k7 + k8 - k1 - k6).
+// Model events are detected by the sign of their function at the step ends
+// and fire at the end of the step that crossed; terminal events (`stop`)
+// are located like G-stops when locate_stop_events (default), so the
+// integration ends on them (locate_events: all events).
 //
 // With G-stop: the branches, segments and modes are held over a step (the
 // stages see a smooth model). After an accepted step, a switching point the
@@ -97,6 +98,7 @@
 #include "runtime/kernel/kernel.hpp"
 #include "runtime/rk/kernel_rhs.hpp"
 #include "runtime/rk/rk_options.hpp"
+#include "runtime/rk/stage_modes.hpp"
 #include "runtime/tables/table.hpp"
 
 namespace taylorc::rk {
@@ -257,10 +259,7 @@ class RkfIntegrator {
   std::vector<char> ev_stops_, ev_assigns_;
   std::vector<T> values_;  // Kernel::action_values' output
   // Without G-stop: mode-assigning events applied per stage (stage_modes).
-  std::vector<int> stage_mode_events_;
-  std::vector<char> stage_crossed_;
-  std::vector<T> stage_values_;
-  Vector<T> mode_base_, desired_, stage_modes_used_;
+  StageModes<T> stage_modes_;
   int direction_ = 1;
 
   // Firing list of the current cut: function, crossing (+1 up, -1 down in

@@ -4,6 +4,7 @@ add_executable(reentry_tests
   test_wind.cpp
   test_flight.cpp
   test_cli.cpp
+  test_compare.cpp
 )
 target_link_libraries(reentry_tests PRIVATE reentry_lib GTest::gtest_main)
 target_compile_definitions(reentry_tests PRIVATE

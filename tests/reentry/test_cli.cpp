@@ -5,6 +5,7 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -49,9 +50,13 @@ int lines(const std::string& s) {
   return n;
 }
 
-void expect_error(const std::string& args, const std::string& what) {
+// code -1: any non-zero exit code.
+void expect_error(const std::string& args, const std::string& what, int code = -1) {
   const Result r = run(args);
   EXPECT_NE(r.rc, 0) << args;
+  if (code >= 0) {
+    EXPECT_EQ(r.rc, code) << args;
+  }
   EXPECT_EQ(lines(r.err), 1) << args << "\n" << r.err;
   EXPECT_NE(r.err.find(what), std::string::npos) << args << "\n" << r.err;
   EXPECT_TRUE(r.out.empty()) << args << "\n" << r.out;
@@ -76,7 +81,8 @@ TEST(Cli, SimulateJsonHasTheReportKeys) {
 }
 
 TEST(Cli, JsonIsDeterministic) {
-  const Result a = run("simulate --backend jit --wind-seed 3 --json"), b = run("simulate --backend jit --wind-seed 3 --json");
+  const Result a = run("simulate --backend jit --wind-seed 3 --json"),
+               b = run("simulate --backend jit --wind-seed 3 --json");
   ASSERT_EQ(a.rc, 0) << a.err;
   EXPECT_EQ(a.out, b.out);
 }
@@ -127,6 +133,88 @@ TEST(Cli, BadInputIsOneLineAndNonZero) {
   expect_error("simulate --backend cpp --wind-seed 1 --wind-file " + bad, "exclude each other");
   expect_error("simulate --backend cpp --export-wind " + temp("x.csv"), "--export-wind needs");
   expect_error("simulate --models /nonexistent --backend jit", "horus.ode");
+}
+
+TEST(Cli, SimulateIntegratorJsonHasTheRungeKuttaKeys) {
+  const Result r = run("simulate --backend cpp --integrator rkf56 --json");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"integrator", "rejected_steps", "rhs_calls", "outcome", "steps"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["integrator"], "rkf56");
+  EXPECT_GT(j["rhs_calls"].get<long long>(), j["steps"].get<long long>());
+  EXPECT_GE(j["rejected_steps"].get<long long>(), 0);
+  // The Taylor report has no Runge-Kutta counts.
+  const Result t = run("simulate --backend cpp --integrator tsi --json");
+  ASSERT_EQ(t.rc, 0) << t.err;
+  const auto jt = nlohmann::json::parse(t.out);
+  EXPECT_EQ(jt["integrator"], "tsi");
+  EXPECT_FALSE(jt.contains("rhs_calls"));
+}
+
+TEST(Cli, SimulateCartesianReachesTaem) {
+  const Result r = run("simulate --backend cpp --cartesian --integrator rkf56-gstop --json");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["model"], "horus_cartesian");
+  EXPECT_EQ(j["outcome"], "taem");
+  EXPECT_NEAR(j["H"].get<double>(), 27500, 1);
+}
+
+TEST(Cli, CompareJsonHasTheTablesKeys) {
+  const Result r = run("compare --seeds 1 --json --no-figure");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"tol", "alpha_nodes_deg", "sigma_nodes_deg", "reference", "cases"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_FALSE(j.contains("figure"));
+  EXPECT_EQ(j["tol"], 1e-14);
+  EXPECT_EQ(j["reference"]["precision"], "long-double");
+  ASSERT_EQ(j["cases"].size(), 2u);
+  EXPECT_EQ(j["cases"][0]["name"], "no wind");
+  EXPECT_TRUE(j["cases"][0]["wind_seed"].is_null());
+  EXPECT_EQ(j["cases"][1]["wind_seed"], 1);
+  for (const auto& c : j["cases"]) {
+    for (const char* k : {"name", "wind_seed", "tsi", "rkf56", "rkf56_gstop", "rkf56_vs_tsi", "rkf56_gstop_vs_tsi",
+                          "reference", "tsi_vs_reference", "rkf56_gstop_vs_reference", "rkf56_vs_reference"})
+      EXPECT_TRUE(c.contains(k)) << k;
+    for (const char* k : {"outcome", "t", "H", "tau", "delta", "V_G", "Q"}) EXPECT_TRUE(c["tsi"].contains(k)) << k;
+    for (const char* k : {"H", "tau", "delta", "V_G", "Q"}) {
+      EXPECT_LT(std::fabs(c["rkf56_gstop_vs_tsi"][k].get<double>()), 1e-10) << k;
+      EXPECT_LT(std::fabs(c["tsi_vs_reference"][k].get<double>()), 1e-11) << k;
+    }
+  }
+}
+
+TEST(Cli, CompareWritesTheFigureCsvAndItsMarks) {
+  const std::string csv = temp("fig4.csv"), marks = temp("fig4_marks.csv");
+  const Result r = run("compare --seeds '' --reference none --csv " + csv);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  for (const char* k : {"Table 3", "Table 4", "Fig. 4", "at the last grid time", "at the terminal event"})
+    EXPECT_NE(r.out.find(k), std::string::npos) << k << "\n" << r.out;
+  const std::string text = slurp(csv), m = slurp(marks);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "t,H,V,dH_rkf56,dV_rkf56,dH_rkf56_gstop,dV_rkf56_gstop");
+  EXPECT_GT(lines(text), 500);  // every 2 s to ~1190 s
+  EXPECT_EQ(m.substr(0, m.find('\n')), "t,kind,what");
+  EXPECT_NE(m.find(",gstop,\"H = 120000 (piecewise 0)\""), std::string::npos) << m;
+  EXPECT_NE(m.find(",reversal,\"bank reversal\""), std::string::npos) << m;
+  EXPECT_GT(lines(m), 20);
+}
+
+TEST(Cli, IntegratorAndCompareErrors) {
+  expect_error("simulate --backend cpp --cartesian --wind-seed 1", "--cartesian flies the model without wind", 2);
+  expect_error("simulate --backend cpp --integrator rkf56 --order 10", "--order is the Taylor order", 2);
+  expect_error("compare --seeds 1,x", "--seeds: 'x' is not a seed", 2);
+  expect_error("compare --figure-dt 0", "--figure-dt must be positive", 2);
+  expect_error("compare --no-figure --csv " + temp("nofig.csv"), "not with --no-figure", 2);
+  // CLI11's own checks.
+  const Result r = run("compare --reference xyz");
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.err.find("--reference"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  const Result s = run("simulate --integrator euler");
+  EXPECT_NE(s.rc, 0);
+  EXPECT_NE(s.err.find("--integrator"), std::string::npos) << s.err;
 }
 
 TEST(Cli, ParseErrorsAreNonZero) {

@@ -1,14 +1,17 @@
 // The odeint baselines (dopri5, rkf78) on models with events, against
 // analytic solutions: terminal events located on the step to rounding, mode
-// assignments at the end of the step that crossed (and the new equations
-// after them), step() and its max_h, propagate_until as the step loop, and
-// HORUS flown to taem with the Taylor integrator's reversals but without
-// G-stop's accuracy.
+// assignments per stage (stage modes: the new equations from the root on)
+// or at the end of the step that crossed (stage_modes = false), step() and
+// its max_h, propagate_until as the step loop, and HORUS flown to taem with
+// the Taylor integrator's reversals but without G-stop's accuracy.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "runtime/integrator/taylor_integrator.hpp"
@@ -119,9 +122,9 @@ TEST(OdeintEvents, WithoutLocationTheStopIsAtTheStepEnd) {
   }
 }
 
-// x = cos t until `slow` (x = 1/2 going down) fires at the end of the
-// step that crossed, at t_e; then the mode w = 4: x'' = -4 x from
-// x(t_e) = cos t_e, x'(t_e) = -sin t_e.
+// x = cos t until `slow` (x = 1/2 going down) sets the mode w = 4 at t_e:
+// then x'' = -4 x from x(t_e) = cos t_e, x'(t_e) = -sin t_e. With stage
+// modes t_e is the root, pi/3, else the end of the step that crossed it.
 const char* kModeSwitch = R"(model mode_switch
 state x = 1
 state v = 0
@@ -137,11 +140,13 @@ void after_switch(double t_e, double t, double& x, double& v) {
   v = -2 * x0 * std::sin(2 * s) + v0 * std::cos(2 * s);
 }
 
-TEST(OdeintEvents, ModeAssignmentFiresAtTheEndOfTheStepThatCrossed) {
+TEST(OdeintEvents, WithoutStageModesAModeAssignmentActsAtTheEndOfTheStepThatCrossed) {
   const auto k = rk_test::kernel_from(kModeSwitch);
   const double t_star = M_PI / 3, t_end = 4.0;
   for (OdeintMethod m : kMethods) {
-    OdeintIntegrator<double> ode(*k, m, odeint_tolerance(1e-12));
+    OdeintOptions<double> o = odeint_tolerance(1e-12);
+    o.stage_modes = false;
+    OdeintIntegrator<double> ode(*k, m, o);
     double t_cross_start = -1, t_cross_end = -1;
     while (ode.time() < t_end) {
       const double t0 = ode.time();
@@ -171,6 +176,72 @@ TEST(OdeintEvents, ModeAssignmentFiresAtTheEndOfTheStepThatCrossed) {
         to_string(m), e.t, t_star, t_cross_start, t_cross_end, ode.time(), ode.state()[0] - x);
     EXPECT_NEAR(ode.state()[0], x, 1e-9);
     EXPECT_NEAR(ode.state()[1], v, 1e-9);
+  }
+}
+
+// With stage modes every stage past the root already has w = 4, so the
+// solution after the event is the one that switches at pi/3 itself, to the
+// level the error control reaches over the step with the jump in f (the
+// event is still logged at the end of the step that crossed); without them
+// the switch comes up to a step late, and nothing controls that error
+// (1e-2 .. 3e-1 here). For scale, the method's error without any jump: the
+// same flight in two legs, w set to 4 between them at exactly pi/3.
+//   - dopri5: its error estimate sees the jump, and the controller shrinks
+//     the step onto it; the error scales with the tolerance (65 tol at
+//     1e-8, 1 tol at 1e-11: the step over the jump is accepted on an
+//     estimate that is not quite its error), 4e4-3e9 times below the
+//     step-end one.
+//   - rkf78: its estimate is blind to a jump of f inside a step (err = 41/840
+//     h (k1 + k11 - k12 - k13), stages 1, 12 at the step start, 11, 13 at
+//     its end: the jump cancels, as in RKF5(6)), so the step over the root is
+//     not cut down to the tolerance: 5e-4 at 1e-8, 4e-3 at 1e-11 (where the
+//     step over the root happens to fall), still 30-400 times below the
+//     step-end error.
+TEST(OdeintEvents, StageModesSwitchTheEquationsAtTheRoot) {
+  const auto k = rk_test::kernel_from(kModeSwitch);
+  const auto legs =
+      rk_test::kernel_from("model legs\nstate x = 1\nstate v = 0\nmode w = 1\nder x = v\nder v = -w * x\n");
+  const double t_star = M_PI / 3, t_end = 4.0;
+  double x, v;
+  after_switch(t_star, t_end, x, v);
+  const auto error = [&](const Vector<double>& s) { return std::max(std::abs(s[0] - x), std::abs(s[1] - v)); };
+  for (OdeintMethod m : kMethods) {
+    for (double tol : {1e-8, 1e-11}) {
+      OdeintIntegrator<double> two(*legs, m, odeint_tolerance(tol));
+      ASSERT_EQ(two.propagate_until(t_star).status, IntegratorStatus::Success);
+      two.set_modes(std::vector<double>{4.0});
+      ASSERT_EQ(two.propagate_until(t_end).status, IntegratorStatus::Success);
+      const double level = error(two.state());
+      double err[2] = {0, 0};
+      for (bool stage_modes : {false, true}) {
+        OdeintOptions<double> o = odeint_tolerance(tol);
+        o.stage_modes = stage_modes;
+        OdeintIntegrator<double> ode(*k, m, o);
+        const auto r = ode.propagate_until(t_end);
+        ASSERT_EQ(r.status, IntegratorStatus::Success);
+        ASSERT_GE(ode.event_log().size(), 1u);
+        const auto& e = ode.event_log()[0];
+        EXPECT_EQ(ode.event_name(e), "slow");
+        EXPECT_GE(e.t, t_star);
+        EXPECT_EQ(ode.modes()[0], 4.0);
+        err[stage_modes] = error(ode.state());
+        std::printf(
+            "  mode switch %s tol %.0e, stage modes %s: logged at t - pi/3 = %.2e; at t = %.0f error %.2e "
+            "(%lld steps, %lld rejected, %lld RHS; in two legs: %.2e)\n",
+            to_string(m), tol, stage_modes ? "on " : "off", e.t - t_star, t_end, err[stage_modes],
+            static_cast<long long>(r.n_steps), static_cast<long long>(r.n_rejected), static_cast<long long>(r.n_rhs),
+            level);
+      }
+      EXPECT_LT(level, 10 * tol);
+      EXPECT_GT(err[0], 1e-3) << to_string(m) << " " << tol;
+      if (m == OdeintMethod::dopri5) {
+        EXPECT_LT(err[1], 300 * tol) << tol;
+        EXPECT_LT(1e4 * err[1], err[0]) << tol;
+      } else {
+        EXPECT_LT(err[1], 1e-2) << tol;
+        EXPECT_LT(10 * err[1], err[0]) << tol;
+      }
+    }
   }
 }
 
@@ -302,17 +373,85 @@ TEST(OdeintEvents, GridWithEventsStepsOntoThePointsAndStops) {
   }
 }
 
-// HORUS without wind, dopri5 and rkf78 at 1e-10 against the Taylor
-// integrator at 1e-13. Without G-stop, and with the bank reversals (mode
-// assignments) applied at the ends of the steps that crossed them, each
-// reversal comes up to a step late (rkf78's steps are tens of seconds), so
-// the trajectory drifts from the Taylor one by far more than the
-// tolerance. What holds: the flight ends on a terminal event located to
-// rounding, with the Taylor integrator's sequence of reversals, the first
-// logged at the end of the step over the Taylor reversal time.
-TEST(OdeintEvents, HorusFliesToATerminalEventWithTheTaylorReversals) {
-  const rk_test::Horus h = rk_test::horus();
+// One HORUS flight (no wind) with an odeint method at 1e-10, stepped to
+// its terminal event; the reversals logged and the start of each one's step.
+struct HorusFlight {
+  StepResult<double> last;
+  std::string outcome;
+  double t = 0;
+  Vector<double> state;
+  double g_end = 0, g_start = 0;  // the stopping function at the end and at the last step's start
+  std::vector<EventRecord<double>> reversals;
+  std::vector<std::string> names;
+  std::vector<double> step_start;
+  std::int64_t steps = 0, rejected = 0, rhs = 0;
+};
+
+bool is_reversal(const std::string& name) { return name.rfind("reversal", 0) == 0; }
+
+HorusFlight fly_horus(const rk_test::Horus& h, OdeintMethod m, bool stage_modes) {
   const KernelInfo& info = h.kernel->info();
+  OdeintOptions<double> o = odeint_tolerance(1e-10);
+  o.stage_modes = stage_modes;
+  OdeintIntegrator<double> ode(*h.kernel, m, o);
+  rk_test::setup(ode, h);
+  HorusFlight f;
+  std::vector<double> g_before(info.events.size(), 0.0);
+  do {
+    const double t0 = ode.time();
+    const std::size_t logged = ode.event_log().size();
+    // The event functions at the step start (the tape holds the last
+    // evaluation: the previous step's end).
+    for (std::size_t j = 0; j < info.events.size(); ++j) g_before[j] = ode.rhs().value(info.events[j].var);
+    f.last = ode.step(1e4 - t0);
+    for (std::size_t i = logged; i < ode.event_log().size(); ++i)
+      if (is_reversal(ode.event_name(ode.event_log()[i]))) f.step_start.push_back(t0);
+  } while (f.last.status == IntegratorStatus::Success);
+  f.outcome = ode.outcome(f.last.status, f.last.stop_event);
+  f.t = ode.time();
+  f.state = ode.state();
+  if (f.last.stop_event >= 0) {
+    f.g_end = ode.rhs().value(info.events[static_cast<std::size_t>(f.last.stop_event)].var);
+    f.g_start = g_before[static_cast<std::size_t>(f.last.stop_event)];
+  }
+  for (const auto& e : ode.event_log()) {
+    if (!is_reversal(ode.event_name(e))) continue;
+    f.reversals.push_back(e);
+    f.names.push_back(ode.event_name(e));
+  }
+  f.steps = ode.accepted_steps();
+  f.rejected = ode.rejected_steps();
+  f.rhs = ode.rhs_evaluations();
+  return f;
+}
+
+// HORUS without wind, dopri5 and rkf78 at 1e-10 against the Taylor
+// integrator at 1e-13, with and without stage modes. No G-stop: the
+// atmosphere layers, the table knots of the control profile and the bank
+// reversals (mode assignments) are stepped over.
+//   - stage_modes = false: each reversal takes effect at the end of the step
+//     that crossed it, up to a step late (rkf78's steps are tens of
+//     seconds), so the trajectory drifts from the Taylor one by far more
+//     than the tolerance (dopri5 2e-2; rkf78 3e-1 and it ends on low_mach,
+//     not taem). What holds: a terminal event located to rounding, the
+//     Taylor sequence of reversals, the first logged at the end of the step
+//     over the Taylor reversal time.
+//   - stage_modes (default): every stage flies the bank sign its own state
+//     implies, and both methods end on taem. dopri5's error estimate sees
+//     the jump inside a step and the controller shrinks the steps onto each
+//     reversal (130 more rejections): the reversals are logged within 1e-4 s
+//     of the Taylor times, taem 3e-4 s early, the final state 4e-6 from the
+//     Taylor one (RKF5(6) with stage modes: 3.7e-3 at this tolerance).
+//     rkf78's estimate, err = 41/840 h (k1 + k11 - k12 - k13), is blind to a
+//     jump of f inside a step (stages 1, 12 at its start, 11, 13 at its end:
+//     the jump cancels, as in RKF5(6)), so it keeps its long steps over the
+//     knots and reversals with an error limited by the jumps: its own roots
+//     come 0.5 s after the Taylor ones (at the first reversal already: the
+//     step that crossed it started 0.23 s after the Taylor time), taem
+//     0.4 s late, the final state at 3e-3 -- still 100 times better than
+//     with the reversals at the step ends.
+TEST(OdeintEvents, HorusWithStageModesFliesToTaemWithTheTaylorReversals) {
+  const rk_test::Horus h = rk_test::horus();
   TaylorOptions<double> to;
   to.tol_abs = to.tol_rel = 1e-13;
   TaylorIntegrator<double> ti(*h.kernel, to);
@@ -320,59 +459,60 @@ TEST(OdeintEvents, HorusFliesToATerminalEventWithTheTaylorReversals) {
   const auto rt = ti.propagate_until(1e4);
   ASSERT_EQ(rt.status, IntegratorStatus::Stopped);
   ASSERT_EQ(ti.outcome(rt), "taem");
-  const auto is_reversal = [](const std::string& name) { return name.rfind("reversal", 0) == 0; };
   std::vector<std::pair<std::string, double>> reversals;
   for (const auto& e : ti.event_log())
     if (e.kind == EventKind::user && is_reversal(ti.event_name(e)))
       reversals.emplace_back(ti.event_name(e), static_cast<double>(e.t));
   ASSERT_GE(reversals.size(), 2u);
 
+  // With stage modes, per method: bounds on the final state's relative
+  // difference from the Taylor one, on |t_taem - t_taem,Taylor| and on the
+  // reversals' lag (about 10 times what they are).
+  struct Bounds {
+    double diff, t_end, lag;
+  };
   for (OdeintMethod m : kMethods) {
-    OdeintIntegrator<double> ode(*h.kernel, m, odeint_tolerance(1e-10));
-    rk_test::setup(ode, h);
-    std::vector<double> step_start;  // per logged reversal: the start of its step
-    std::vector<double> g_before(info.events.size(), 0.0);
-    StepResult<double> s;
-    do {
-      const double t0 = ode.time();
-      const std::size_t logged = ode.event_log().size();
-      // The event functions at the step start (the tape holds the last
-      // evaluation: the previous step's end).
-      for (std::size_t j = 0; j < info.events.size(); ++j) g_before[j] = ode.rhs().value(info.events[j].var);
-      s = ode.step(1e4 - t0);
-      for (std::size_t i = logged; i < ode.event_log().size(); ++i)
-        if (is_reversal(ode.event_name(ode.event_log()[i]))) step_start.push_back(t0);
-    } while (s.status == IntegratorStatus::Success);
-    ASSERT_EQ(s.status, IntegratorStatus::Stopped) << to_string(s.status);
-    // Located: the stopping function is at its rounding level at the end.
-    const double g_end = ode.rhs().value(info.events[static_cast<std::size_t>(s.stop_event)].var);
-    const double g_start = g_before[static_cast<std::size_t>(s.stop_event)];
-    EXPECT_LE(std::abs(g_end), 1e-10 * std::abs(g_start)) << g_end << " " << g_start;
-
-    std::vector<EventRecord<double>> got;
-    for (const auto& e : ode.event_log())
-      if (is_reversal(ode.event_name(e))) got.push_back(e);
-    ASSERT_EQ(got.size(), reversals.size()) << to_string(m);
-    std::string lags;
-    for (std::size_t i = 0; i < got.size(); ++i) {
-      EXPECT_EQ(ode.event_name(got[i]), reversals[i].first) << i;
-      lags += " " + std::to_string(got[i].t - reversals[i].second);
+    const Bounds b = m == OdeintMethod::dopri5 ? Bounds{4e-5, 3e-3, 1e-3} : Bounds{1.5e-2, 4.0, 5.0};
+    double diff[2] = {0, 0};
+    for (bool stage_modes : {false, true}) {
+      const HorusFlight f = fly_horus(h, m, stage_modes);
+      ASSERT_EQ(f.last.status, IntegratorStatus::Stopped) << to_string(f.last.status);
+      // Located: the stopping function is at its rounding level at the end.
+      EXPECT_LE(std::abs(f.g_end), 1e-10 * std::abs(f.g_start)) << f.g_end << " " << f.g_start;
+      ASSERT_EQ(f.reversals.size(), reversals.size()) << to_string(m) << " " << stage_modes;
+      std::string lags;
+      double worst_lag = 0;
+      for (std::size_t i = 0; i < f.reversals.size(); ++i) {
+        EXPECT_EQ(f.names[i], reversals[i].first) << i;
+        const double lag = f.reversals[i].t - reversals[i].second;
+        worst_lag = std::max(worst_lag, std::abs(lag));
+        lags += " " + std::to_string(lag);
+      }
+      diff[stage_modes] = rk_test::max_relative_difference(f.state, ti.state());
+      std::printf(
+          "  HORUS %s tol 1e-10, stage modes %s: %s at t = %.6f (Taylor 1e-13: taem at %.6f), %lld steps, "
+          "%lld rejected, %lld RHS; reversals late by%s s; max relative state difference %.2e\n",
+          to_string(m), stage_modes ? "on " : "off", f.outcome.c_str(), f.t, static_cast<double>(rt.t),
+          static_cast<long long>(f.steps), static_cast<long long>(f.rejected), static_cast<long long>(f.rhs),
+          lags.c_str(), diff[stage_modes]);
+      std::printf("    state:");
+      for (Eigen::Index i = 0; i < f.state.size(); ++i) std::printf(" %.9g (%.9g)", f.state[i], ti.state()[i]);
+      std::printf("\n");
+      if (!stage_modes) {
+        // Up to the first reversal the flights are the same; its step
+        // started before the Taylor time and the reversal came at its end.
+        EXPECT_LE(f.step_start[0], reversals[0].second);
+        EXPECT_GE(f.reversals[0].t, reversals[0].second);
+        EXPECT_GT(diff[0], 1e-6);  // far more than the tolerance
+        EXPECT_LT(diff[0], 1.0);
+        continue;
+      }
+      EXPECT_EQ(f.outcome, "taem") << to_string(m);
+      EXPECT_LT(std::abs(f.t - static_cast<double>(rt.t)), b.t_end) << to_string(m);
+      EXPECT_LT(worst_lag, b.lag) << to_string(m);
+      EXPECT_LT(diff[1], b.diff) << to_string(m);
     }
-    // The first reversal: up to it the two trajectories agree to ~1e-10.
-    EXPECT_LE(step_start[0], reversals[0].second);
-    EXPECT_GE(got[0].t, reversals[0].second);
-    const double diff = rk_test::max_relative_difference(ode.state(), ti.state());
-    std::printf(
-        "  HORUS %s tol 1e-10: %s at t = %.6f (Taylor 1e-13: taem at %.6f), %lld steps, %lld rejected, "
-        "%lld RHS; reversals late by%s s; max relative state difference %.2e\n",
-        to_string(m), ode.outcome(s.status, s.stop_event).c_str(), ode.time(), static_cast<double>(rt.t),
-        static_cast<long long>(ode.accepted_steps()), static_cast<long long>(ode.rejected_steps()),
-        static_cast<long long>(ode.rhs_evaluations()), lags.c_str(), diff);
-    std::printf("    state:");
-    for (Eigen::Index i = 0; i < ode.state().size(); ++i) std::printf(" %.9g (%.9g)", ode.state()[i], ti.state()[i]);
-    std::printf("\n");
-    EXPECT_GT(diff, 1e-6);  // far more than the tolerance
-    EXPECT_LT(diff, 1.0);
+    EXPECT_LT(20 * diff[1], diff[0]) << to_string(m);
   }
 }
 

@@ -1,7 +1,8 @@
-// Model events as the Runge-Kutta integrators fire them themselves
-// (RkfIntegrator, OdeintIntegrator): the checks of a KernelInfo's events,
-// the actions of one event, and the names of log entries and outcomes in
-// TaylorIntegrator's form.
+// Model events' actions, shared by every integrator that fires them
+// (EventEngine for TaylorIntegrator, RkfIntegrator, OdeintIntegrator): the
+// checks of a KernelInfo's events, the actions of one event, and the names
+// of log entries. (The outcome string of a run: event_outcome,
+// runtime/integrator/taylor_options.hpp.)
 //
 // An event's actions run in their listed order; the values of its
 // assignments (and of every other event firing at the same point) all come
@@ -12,10 +13,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "runtime/integrator/taylor_options.hpp"
+#include "runtime/events/event_options.hpp"
 #include "runtime/kernel/kernel.hpp"
 
-namespace taylorc::rk {
+namespace taylorc {
 
 inline bool event_stops(const EventInfo& e) {
   for (const ActionInfo& a : e.actions)
@@ -29,20 +30,23 @@ inline bool event_assigns(const EventInfo& e) {
   return false;
 }
 
-// Throws std::invalid_argument ("<who>: ...") unless every event's row,
-// assignment targets and value indices are in range.
+// Throws std::invalid_argument ("<who>: event 'NAME': ...") unless every
+// event's row, assignment targets and value indices are in range.
 inline void check_event_actions(const KernelInfo& info, const char* who) {
-  const auto require = [who](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(std::string(who) + ": " + what);
-  };
   for (const EventInfo& e : info.events) {
-    require(e.var >= 0 && e.var < info.n_vars, "event row out of range");
+    const auto require = [&](bool ok, const char* what) {
+      if (!ok) throw std::invalid_argument(std::string(who) + ": event '" + e.name + "': " + what);
+    };
+    require(e.var >= 0 && e.var < info.n_vars, "row out of range");
     for (const ActionInfo& a : e.actions) {
-      if (a.kind != ActionInfo::Kind::AssignState && a.kind != ActionInfo::Kind::AssignMode) continue;
-      require(a.value >= 0 && a.value < info.n_action_values, "action value index out of range");
-      const int n_targets =
-          a.kind == ActionInfo::Kind::AssignState ? info.n_states : static_cast<int>(info.mode_names.size());
-      require(a.target >= 0 && a.target < n_targets, "assignment target out of range");
+      if (a.kind == ActionInfo::Kind::AssignState) {
+        require(a.target >= 0 && a.target < info.n_states, "state out of range");
+      } else if (a.kind == ActionInfo::Kind::AssignMode) {
+        require(a.target >= 0 && a.target < static_cast<int>(info.mode_names.size()), "mode out of range");
+      } else {
+        continue;
+      }
+      require(a.value >= 0 && a.value < info.n_action_values, "value out of range");
     }
   }
 }
@@ -68,7 +72,7 @@ bool apply_event_actions(const EventInfo& e, const T* values, T* x, T* x_lo, T* 
   return stops;
 }
 
-// A log entry's name: the event's or table's, "piecewise <i>".
+// A log entry's name: the event's, the table's, or "piecewise <i>".
 template <class T>
 std::string event_record_name(const KernelInfo& info, const EventRecord<T>& r) {
   switch (r.kind) {
@@ -79,13 +83,4 @@ std::string event_record_name(const KernelInfo& info, const EventRecord<T>& r) {
   return "?";
 }
 
-// "t_end" on Success, the stopping event's name when Stopped, else the
-// status.
-inline std::string event_outcome(const KernelInfo& info, IntegratorStatus status, int stop_event) {
-  if (status == IntegratorStatus::Success) return "t_end";
-  if (status == IntegratorStatus::Stopped && stop_event >= 0)
-    return info.events.at(static_cast<std::size_t>(stop_event)).name;
-  return to_string(status);
-}
-
-}  // namespace taylorc::rk
+}  // namespace taylorc
