@@ -2,7 +2,8 @@
 # The main job of `make run`: a short taylorc demonstration, then the
 # reentry application (docs/reentry.md): the reference HORUS trajectory
 # without and with wind, its plots (paper Figs. 1-3, ground track) in out/,
-# and a short timing table.
+# the TSI-vs-RKF comparison (paper Tables 3-4, Fig. 4) and a short timing
+# table.
 set -euo pipefail
 build=${1:-build}
 tc="$build/apps/taylorc"
@@ -39,6 +40,10 @@ for s in 2 3 4; do
 done
 
 echo
+echo "== reentry compare: TSI vs RKF5(6) with and without G-stop vs a long double reference (Tables 3-4, Fig. 4)"
+"$re" compare --csv "$out/fig4_compare.csv"
+
+echo
 echo "== plots"
 if "$py" -c "import matplotlib" 2> /dev/null; then
   "$py" scripts/plot_trajectory.py --csv "no wind=$out/reference.csv" --csv "wind 1=$out/wind1_traj.csv" \
@@ -51,6 +56,7 @@ if "$py" -c "import matplotlib" 2> /dev/null; then
   "$py" scripts/plot_groundtrack.py --csv "no wind=$out/reference.csv" --csv "wind 1=$out/wind1_traj.csv" \
     --csv "wind 2=$out/wind2_traj.csv" --csv "wind 3=$out/wind3_traj.csv" --csv "wind 4=$out/wind4_traj.csv" \
     --out "$out/groundtrack.png"
+  "$py" scripts/plot_compare.py --csv "$out/fig4_compare.csv" --out "$out/fig4_compare.png"
   ls -1 "$out"/*.png
 else
   echo "(matplotlib not found: no plots)"
