@@ -9,7 +9,11 @@
 
 namespace taylorc::reentry {
 
-FinalValues final_values(const FlightResult& r) {
+namespace {
+
+// FlightResult and ReferenceResult name the end the same way.
+template <class Result>
+FinalValues end_values(const Result& r) {
   FinalValues f;
   f.outcome = r.outcome;
   f.t = r.t;
@@ -17,13 +21,10 @@ FinalValues final_values(const FlightResult& r) {
   return f;
 }
 
-FinalValues final_values(const ReferenceResult& r) {
-  FinalValues f;
-  f.outcome = r.outcome;
-  f.t = r.t;
-  f.v = {r.H, r.state[1], r.state[2], r.state[3], r.state[6]};
-  return f;
-}
+}  // namespace
+
+FinalValues final_values(const FlightResult& r) { return end_values(r); }
+FinalValues final_values(const ReferenceResult& r) { return end_values(r); }
 
 std::array<double, kCompared> relative_difference(const FinalValues& a, const FinalValues& b) {
   std::array<double, kCompared> d{};

@@ -194,7 +194,7 @@ namespace detail {
 
 FlightRecorder::FlightRecorder(const Simulator& sim, const FlightSpec& spec, const FlightStart& start,
                                FlightResult& out)
-    : sim_(&sim), start_(&start), out_(&out), ev_(sim.kernel()), csv_dt_(spec.csv_dt) {
+    : sim_(&sim), spec_(&spec), start_(&start), out_(&out), ev_(sim.kernel()), csv_dt_(spec.csv_dt) {
   ev_.set_tables(start.tables);
   o_H_ = ev_.output_index("H");
   o_mach_ = ev_.output_index("Mach");

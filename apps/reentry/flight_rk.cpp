@@ -27,49 +27,23 @@ void step_loop(Integrator& integ, const Simulator& sim, const FlightSpec& spec, 
   FlightRecorder rec(sim, spec, st, out);
   rec.begin();
   out.max_method = MaxMethod::step_ends;
-  std::vector<double> x(7), modes_before;
-  IntegratorStatus status = IntegratorStatus::Success;
-  int stop_event = -1;
-  for (;;) {
-    const double t0 = integ.time();
-    if (t0 >= spec.t_max) {
-      out.outcome = "t_max";
-      break;
-    }
-    if (out.steps >= spec.max_steps) {
-      status = IntegratorStatus::MaxSteps;
-      break;
-    }
-    modes_before.assign(integ.modes().data(), integ.modes().data() + integ.modes().size());
+  std::vector<double> x(st.x0);
+  while (rec.before_step(integ)) {
     // Land on the next grid time (samples at the integrator's own points).
+    const double t0 = integ.time();
     double max_h = spec.t_max - t0;
     if (rec.sampling()) max_h = std::min(max_h, rec.next_sample() - t0);
     const StepResult<double> r = integ.step(max_h);
-    status = r.status;
     const auto& xs = integ.state();
     for (int i = 0; i < 7; ++i) x[static_cast<std::size_t>(i)] = xs[i];
-    if (r.h != 0.0 && (r.status == IntegratorStatus::Success || r.status == IntegratorStatus::Stopped ||
-                       r.status == IntegratorStatus::Zeno)) {
-      ++out.steps;
+    if (FlightRecorder::moved(r)) {
       const double t1 = integ.time();
-      if (spec.track) rec.update_maxima(t1, x.data(), modes_before.data());
-      if (rec.sampling() && t1 >= rec.next_sample()) rec.sample(t1, x.data(), modes_before.data());
+      if (spec.track) rec.update_maxima(t1, x.data(), rec.modes_before());
+      if (rec.sampling() && t1 >= rec.next_sample()) rec.sample(t1, x.data(), rec.modes_before());
     }
-    for (Eigen::Index i = 0; i < integ.modes().size(); ++i)
-      if (integ.modes()[i] != modes_before[static_cast<std::size_t>(i)]) {
-        out.reversals.push_back(integ.time());
-        break;
-      }
-    if (r.status == IntegratorStatus::Stopped) {
-      stop_event = r.stop_event;
-      break;
-    }
-    if (r.status != IntegratorStatus::Success) break;
+    if (!rec.after_step(integ, r)) break;
   }
-  if (out.outcome.empty()) out.outcome = integ.outcome(status, stop_event);
-  out.status = to_string(status);
-  out.terminal = status == IntegratorStatus::Stopped;
-  rec.finish(integ, integ.time(), x.data(), integ.modes().data());
+  rec.end(integ, x.data());
 }
 
 }  // namespace

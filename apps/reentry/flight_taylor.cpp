@@ -87,32 +87,15 @@ void fly_taylor(const Simulator& sim, const FlightSpec& spec, const FlightStart&
   }
   out.max_method = rows_ok ? MaxMethod::step_polynomials : MaxMethod::dense_points;
 
-  std::vector<double> x(7), modes_before;
-  IntegratorStatus status = IntegratorStatus::Success;
-  int stop_event = -1;
+  std::vector<double> x(7);
   if (!spec.track) {
     const PropagateResult<double> pr = ti.propagate_until(spec.t_max);
-    status = pr.status;
-    stop_event = pr.stop_event;
-    out.steps = pr.n_steps;
-    if (status == IntegratorStatus::Success) out.outcome = "t_max";
+    rec.set_end(pr.status, pr.stop_event, pr.n_steps);
   }
-  for (; spec.track;) {
-    if (ti.time() >= spec.t_max) {
-      out.outcome = "t_max";
-      break;
-    }
-    if (out.steps >= spec.max_steps) {
-      status = IntegratorStatus::MaxSteps;
-      break;
-    }
-    modes_before.assign(ti.modes().data(), ti.modes().data() + ti.modes().size());
+  while (spec.track && rec.before_step(ti)) {
     const double t0 = ti.time();
     const StepResult<double> r = ti.step(spec.t_max - t0);
-    status = r.status;
-    if (r.h != 0.0 && (r.status == IntegratorStatus::Success || r.status == IntegratorStatus::Stopped ||
-                       r.status == IntegratorStatus::Zeno)) {
-      ++out.steps;
+    if (FlightRecorder::moved(r)) {
       const double t1 = ti.time();
       // Maxima over the step's polynomials.
       const int K = ti.order(), stride = K + 1;
@@ -126,7 +109,7 @@ void fly_taylor(const Simulator& sim, const FlightSpec& spec, const FlightStart&
         for (int j = 1; j <= 8; ++j) {
           const double tj = t0 + r.h * j / 8.0;
           p.evaluate(tj, x.data());
-          rec.update_maxima(tj, x.data(), modes_before.data());
+          rec.update_maxima(tj, x.data(), rec.modes_before());
         }
       }
       // Samples on the grid inside this step, with the modes of the step.
@@ -135,26 +118,14 @@ void fly_taylor(const Simulator& sim, const FlightSpec& spec, const FlightStart&
         while (rec.next_sample() <= t1) {
           const double ts = rec.next_sample();
           p.evaluate(ts, x.data());
-          rec.sample(ts, x.data(), modes_before.data());
+          rec.sample(ts, x.data(), rec.modes_before());
         }
       }
     }
-    for (Eigen::Index i = 0; i < ti.modes().size(); ++i)
-      if (ti.modes()[i] != modes_before[static_cast<std::size_t>(i)]) {
-        out.reversals.push_back(ti.time());
-        break;
-      }
-    if (r.status == IntegratorStatus::Stopped) {
-      stop_event = r.stop_event;
-      break;
-    }
-    if (r.status != IntegratorStatus::Success) break;
+    if (!rec.after_step(ti, r)) break;
   }
-  if (out.outcome.empty()) out.outcome = ti.outcome(status, stop_event);
-  out.status = to_string(status);
-  out.terminal = status == IntegratorStatus::Stopped;
   for (int i = 0; i < 7; ++i) x[static_cast<std::size_t>(i)] = ti.state()[i];
-  rec.finish(ti, ti.time(), x.data(), ti.modes().data());
+  rec.end(ti, x.data());
 }
 
 }  // namespace taylorc::reentry::detail

@@ -276,4 +276,17 @@ inline Csv read_csv(const std::string& path) {
 
 inline double rel(double got, double want) { return std::abs(got - want) / std::abs(want); }
 
+// A node parameter (E_nodes, alpha_nodes, sigma_nodes) at the model's
+// defaults in increasing-energy order (the parameters list the entry node
+// first): the knots and values of the control tables.
+inline Eigen::VectorXd default_nodes_increasing(const KernelInfo& info, const std::string& name) {
+  for (const auto& q : info.params)
+    if (q.name == name) {
+      Eigen::VectorXd v(q.size);
+      for (int i = 0; i < q.size; ++i) v[q.size - 1 - i] = info.default_params[static_cast<std::size_t>(q.offset + i)];
+      return v;
+    }
+  throw std::invalid_argument("no parameter " + name);
+}
+
 }  // namespace taylorc::horus_test

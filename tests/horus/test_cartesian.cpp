@@ -266,16 +266,7 @@ struct Flight {
 
 Flight fly(const Kernel<double>& kernel, double tol) {
   const KernelInfo& info = kernel.info();
-  const std::vector<double>& p = info.default_params;
-  const auto nodes = [&](const char* name) {
-    for (const auto& q : info.params)
-      if (q.name == name) {
-        Eigen::VectorXd v(q.size);
-        for (int i = 0; i < q.size; ++i) v[q.size - 1 - i] = p[static_cast<std::size_t>(q.offset + i)];
-        return v;
-      }
-    throw std::invalid_argument(name);
-  };
+  const auto nodes = [&](const char* name) { return default_nodes_increasing(info, name); };
   TaylorOptions<double> opts;
   opts.tol_abs = opts.tol_rel = tol;
   TaylorIntegrator<double> ti(kernel, opts);

@@ -164,16 +164,7 @@ TaylorFlight fly_taylor(const std::string& file, double tol) {
   const model::Model m = load_model_file(model_path(file));
   const auto kernel = make_interpreter<double>(m);
   const KernelInfo& info = kernel->info();
-  std::vector<double> p = info.default_params;
-  const auto nodes = [&](const char* name) {
-    for (const auto& q : info.params)
-      if (q.name == name) {
-        Eigen::VectorXd v(q.size);
-        for (int i = 0; i < q.size; ++i) v[q.size - 1 - i] = p[static_cast<std::size_t>(q.offset + i)];
-        return v;
-      }
-    throw std::invalid_argument(name);
-  };
+  const auto nodes = [&](const char* name) { return default_nodes_increasing(info, name); };
   TaylorOptions<double> opts;
   opts.tol_abs = opts.tol_rel = tol;
   TaylorIntegrator<double> ti(*kernel, opts);

@@ -19,34 +19,17 @@
 #include "apps/reentry/kernels.hpp"
 #include "apps/reentry/reference.hpp"
 #include "runtime/kernel/scalar_math.hpp"
+#include "tests/reentry/reentry_support.hpp"
 
 namespace taylorc::reentry {
 namespace {
 
-const std::string kModels = TAYLORC_MODELS_DIR;
+using testing::kModels;
+using testing::Model;
+using testing::wind_of_seed;
 
-enum class Model { plain, wind, cartesian };
-
-// One generated (cpp) kernel per model for the whole test program.
-const Simulator& simulator(Model m) {
-  static std::map<Model, std::unique_ptr<Simulator>> cache;
-  auto& s = cache[m];
-  if (!s) {
-    KernelRequest r;
-    r.backend = Backend::cpp;
-    r.wind = m == Model::wind;
-    r.cartesian = m == Model::cartesian;
-    r.models_dir = kModels;
-    s = std::make_unique<Simulator>(load_horus_kernel(r).kernel);
-  }
-  return *s;
-}
-
-WindSamples wind_of_seed(std::uint64_t seed) {
-  WindChoice w;
-  w.seed = seed;
-  return *load_wind(w, kModels);
-}
+// The generated (cpp) kernels.
+const Simulator& simulator(Model m) { return testing::cached_simulator(Backend::cpp, m); }
 
 // What `reentry compare` runs by default: no wind and seeds 1-4 at eps 1e-14
 // with the long-double reference, and the Fig. 4 flights at 1e-15 (once).

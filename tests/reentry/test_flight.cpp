@@ -12,31 +12,16 @@
 #include "apps/reentry/kernels.hpp"
 #include "apps/reentry/optimize.hpp"
 #include "apps/reentry/report.hpp"
+#include "tests/reentry/reentry_support.hpp"
 
 namespace taylorc::reentry {
 namespace {
 
-const std::string kModels = TAYLORC_MODELS_DIR;
+using testing::kModels;
+using testing::wind_of_seed;
 
-// One kernel per (backend, wind) for the whole test program.
 const Simulator& simulator(Backend b, bool wind) {
-  static std::map<std::pair<int, bool>, std::unique_ptr<Simulator>> cache;
-  auto& s = cache[{static_cast<int>(b), wind}];
-  if (!s) {
-    KernelRequest r;
-    r.backend = b;
-    r.wind = wind;
-    r.order = 13;
-    r.models_dir = kModels;
-    s = std::make_unique<Simulator>(load_horus_kernel(r).kernel);
-  }
-  return *s;
-}
-
-WindSamples wind_of_seed(std::uint64_t seed) {
-  WindChoice w;
-  w.seed = seed;
-  return *load_wind(w, kModels);
+  return testing::cached_simulator(b, wind ? testing::Model::wind : testing::Model::plain);
 }
 
 FlightResult fly(Backend b, double tol, std::optional<WindSamples> wind = std::nullopt,
