@@ -45,6 +45,7 @@ void run(const CompareOptions& o) {
   if (o.reference == "none") spec.reference = std::nullopt;
   else spec.reference = parse_precision(o.reference);
   spec.reference_tol = o.reference_tol;
+  if (spec.reference) check_reference_tol(*spec.reference, spec.reference_tol);
   std::string cur;
   std::vector<std::uint64_t> seeds;
   for (std::size_t i = 0; i <= o.seeds.size(); ++i) {

@@ -1,6 +1,7 @@
 #include "apps/reentry/reference.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <stdexcept>
 
 #include "model_horus/horus.hpp"
@@ -20,6 +21,19 @@ Precision parse_precision(const std::string& name) {
 const char* to_string(Precision p) { return p == Precision::long_double ? "long-double" : "float128"; }
 
 double default_reference_tol(Precision p) { return p == Precision::long_double ? 1e-18 : 1e-28; }
+
+void check_reference_tol(Precision p, double tol) {
+  if (tol == 0) return;
+  const double eps = p == Precision::long_double ? static_cast<double>(math::epsilon<long double>()) : 1.925929944387236e-34;
+  // Below ~the type's rounding unit a tolerance asks for what no step can
+  // deliver (the steps would only shrink towards the rounding floor).
+  if (!(tol >= 10 * eps)) {
+    char m[200];
+    std::snprintf(m, sizeof m, "the reference tolerance %g is below 10 x the rounding unit of %s (%.2g)", tol,
+                  to_string(p), eps);
+    throw std::invalid_argument(m);
+  }
+}
 
 namespace {
 
@@ -84,8 +98,8 @@ ReferenceResult fly_reference(const Simulator& sim, const FlightSpec& spec, doub
 }  // namespace
 
 ReferenceResult reference_flight(const Simulator& sim, const FlightSpec& spec, Precision precision, double tol) {
+  check_reference_tol(precision, tol);
   if (tol == 0) tol = default_reference_tol(precision);
-  if (!(tol > 0)) throw std::invalid_argument("the reference tolerance must be positive");
   if (precision == Precision::long_double) return fly_reference<long double>(sim, spec, tol);
 #ifdef TAYLORC_HAS_FLOAT128
   return fly_reference<__float128>(sim, spec, tol);

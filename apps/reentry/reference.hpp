@@ -25,6 +25,9 @@ const char* to_string(Precision p);
 // double run can be compared against, the cost of its software arithmetic
 // kept to seconds).
 double default_reference_tol(Precision p);
+// Throws std::invalid_argument for a tolerance below 10x the type's rounding
+// unit or not positive (0: the default, accepted).
+void check_reference_tol(Precision p, double tol);
 
 struct ReferenceResult {
   std::string outcome;  // as FlightResult::outcome

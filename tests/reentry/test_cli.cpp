@@ -207,6 +207,7 @@ TEST(Cli, IntegratorAndCompareErrors) {
   expect_error("compare --seeds 1,x", "--seeds: 'x' is not a seed", 2);
   expect_error("compare --figure-dt 0", "--figure-dt must be positive", 2);
   expect_error("compare --no-figure --csv " + temp("nofig.csv"), "not with --no-figure", 2);
+  expect_error("compare --reference-tol 1e-30", "below 10 x the rounding unit of long-double", 2);
   // CLI11's own checks.
   const Result r = run("compare --reference xyz");
   EXPECT_NE(r.rc, 0);
