@@ -6,6 +6,7 @@ add_executable(llvm_tests
   disk_cache_test.cpp
   threads_test.cpp
   api_test.cpp
+  branch_guard_test.cpp
 )
 target_link_libraries(llvm_tests PRIVATE compiler_llvm GTest::gtest_main Threads::Threads)
 target_compile_definitions(llvm_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -41,8 +41,9 @@ std::string canonical_text(const Decomposition& d) {
   for (const AuxVar& a : d.aux) {
     s += "op " + std::to_string(static_cast<int>(a.op)) + " args" + ints(a.args) + " scalar " +
          std::to_string(static_cast<int>(a.scalar.kind)) + " " + bits(a.scalar.value) + " " +
-         std::to_string(a.scalar.index) + (a.scalar.reciprocal ? " reciprocal" : "") + " exp " + bits(a.exponent) + " partner " + std::to_string(a.partner) +
-         " index " + std::to_string(a.index) + "\n";
+         std::to_string(a.scalar.index) + (a.scalar.reciprocal ? " reciprocal" : "") + " exp " + bits(a.exponent) +
+         " partner " + std::to_string(a.partner) + " index " + std::to_string(a.index) + " guard " +
+         std::to_string(a.guard) + " " + std::to_string(a.guard_branch) + "\n";
   }
   s += "step rows " + std::to_string(d.n_step_vars) + "\n";
   s += "der" + ints(d.der_var) + "\noutputs" + ints(d.output_var) + "\nevents" + ints(d.event_var) + "\n";
@@ -53,15 +54,15 @@ CacheKey make_cache_key(const LoweredModel& lowered, const ModuleSpec& spec, con
   std::string text = "taylorc jit code v" + std::to_string(kCodeFormatVersion) + "\n" + host_description + "\n";
   text += "scalar " + std::to_string(static_cast<int>(spec.config.scalar)) + " shape " +
           std::to_string(static_cast<int>(spec.shape)) + " order " + std::to_string(spec.order) + " fallback " +
-          std::to_string(spec.compact_fallback) + " contract " + std::to_string(spec.config.fp_contract) +
-          " fast " + std::to_string(spec.config.fast_math) + "\n";
+          std::to_string(spec.compact_fallback) + " contract " + std::to_string(spec.config.fp_contract) + " fast " +
+          std::to_string(spec.config.fast_math) + "\n";
   text += "inputs " + std::to_string(spec.counts.n_params) + " " + std::to_string(spec.counts.n_modes) + " " +
           std::to_string(spec.counts.n_tables) + " " + std::to_string(spec.counts.n_piecewise) + "\n";
-  text += "[dynamics]\n" + canonical_text(lowered.dynamics) + "[initial]\n" + canonical_text(lowered.initial) + "[actions]\n" +
-          canonical_text(lowered.actions);
+  text += "[dynamics]\n" + canonical_text(lowered.dynamics) + "[initial]\n" + canonical_text(lowered.initial) +
+          "[actions]\n" + canonical_text(lowered.actions);
   CacheKey key;
-  key.digest = llvm::SHA256::hash(llvm::ArrayRef<std::uint8_t>(
-      reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+  key.digest =
+      llvm::SHA256::hash(llvm::ArrayRef<std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
   return key;
 }
 

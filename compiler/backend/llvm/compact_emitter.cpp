@@ -171,6 +171,7 @@ class CompactDriver {
         d_(d),
         cfg_(cfg),
         plan_(plan_compact(d)),
+        guards_(row_guards(d)),
         ir_(llvm::BasicBlock::Create(m.getContext(), "entry", f)),
         real_(scalar_llvm_type(m.getContext(), cfg.scalar)),
         tape_(f->getArg(0)),
@@ -186,6 +187,8 @@ class CompactDriver {
     for (const auto* levels : {&plan_.step_levels, &plan_.output_levels})
       for (const auto& level : *levels)
         for (const auto& s : level.selections) loader_.branch(s.piecewise, static_cast<int>(s.args.size()));
+    for (const RowGuard& g : guards_)
+      if (g.active()) loader_.branch(g.piecewise, g.n_branches);
     order64_ = ir_.CreateSExt(order_, ir_.getInt64Ty(), "order64");
     stride_ = ir_.CreateAdd(order64_, ir_.getInt64(1), "stride");
 
@@ -298,9 +301,37 @@ class CompactDriver {
 
   void emit_pass(const std::vector<CompactPlan::Level>& levels, llvm::Value* k, bool zero) {
     for (const auto& level : levels) {
-      for (const auto& g : level.groups) emit_group(g, offsets_.at(&g), k, zero);
-      for (const auto& s : level.selections) emit_selection(s, k);
+      for (const auto& g : level.groups) {
+        set_guard(guards_[static_cast<std::size_t>(g.entries.front().w)]);
+        emit_group(g, offsets_.at(&g), k, zero);
+      }
+      for (const auto& s : level.selections) {
+        set_guard(guards_[static_cast<std::size_t>(s.row)]);
+        emit_selection(s, k);
+      }
     }
+    set_guard({});
+  }
+
+  // What is emitted from here on runs only while g holds: one test of
+  // in.branches (loaded once, at entry) per run of groups with one guard.
+  void set_guard(const RowGuard& g) {
+    if (g == guard_) return;
+    if (guard_.active()) {
+      ir_.CreateBr(guard_end_);
+      ir_.SetInsertPoint(guard_end_);
+    }
+    guard_ = g;
+    if (!g.active()) return;
+    llvm::LLVMContext& ctx = m_.getContext();
+    llvm::Function* f = ir_.GetInsertBlock()->getParent();
+    const std::string name = "branch" + std::to_string(g.piecewise) + "." + std::to_string(g.branch);
+    auto* then = llvm::BasicBlock::Create(ctx, name, f);
+    guard_end_ = llvm::BasicBlock::Create(ctx, name + ".end", f);
+    llvm::Value* active =
+        ir_.CreateICmpEQ(loader_.branch(g.piecewise, g.n_branches), ir_.getInt32(static_cast<std::uint32_t>(g.branch)));
+    ir_.CreateCondBr(active, then, guard_end_);
+    ir_.SetInsertPoint(then);
   }
 
   void emit_group(const CompactPlan::Group& g, std::size_t offset, llvm::Value* k, bool zero) {
@@ -334,6 +365,9 @@ class CompactDriver {
   const Decomposition& d_;
   const EmitConfig& cfg_;
   CompactPlan plan_;
+  std::vector<RowGuard> guards_;  // per row
+  RowGuard guard_;                // the guard of the block ir_ emits into
+  llvm::BasicBlock* guard_end_ = nullptr;
   llvm::IRBuilder<> ir_;
   llvm::Type* real_;
   llvm::Value* tape_;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <map>
 #include <tuple>
+#include <utility>
 
 namespace taylorc::llvm_backend {
 
@@ -58,8 +59,9 @@ CompactPlan plan_compact(const Decomposition& d) {
   CompactPlan plan;
   SlotTable slots(plan.slots);
   std::vector<int> level(static_cast<std::size_t>(d.n_vars()), 0);
-  // Per level: op -> group index, keeping groups in first-appearance order.
-  std::vector<std::map<AuxOp, std::size_t>> step_groups, output_groups;
+  // Per level: (op, guard) -> group index, keeping groups in first-appearance order.
+  using GroupKey = std::pair<AuxOp, CompactPlan::Guard>;
+  std::vector<std::map<GroupKey, std::size_t>> step_groups, output_groups;
 
   for (int v = d.n_states; v < d.n_vars(); ++v) {
     const AuxVar& a = d.var(v);
@@ -81,8 +83,9 @@ CompactPlan plan_compact(const Decomposition& d) {
       group_of.resize(li + 1);
     }
     CompactPlan::Level& L = levels[li];
+    const CompactPlan::Guard guard{a.guard, a.guard < 0 ? -1 : a.guard_branch};
     if (a.op == AuxOp::Select) {
-      L.selections.push_back({v, a.index, a.args});
+      L.selections.push_back({v, a.index, a.args, guard});
       continue;
     }
     CompactPlan::Entry e;
@@ -95,10 +98,17 @@ CompactPlan plan_compact(const Decomposition& d) {
     else if (a.op == AuxOp::Pow) e.slot = slots.constant(a.exponent);
     else if (has_scalar(a.op)) e.slot = slots.scalar(a.scalar);
 
-    auto [it, inserted] = group_of[li].emplace(a.op, L.groups.size());
-    if (inserted) L.groups.push_back({a.op, {}});
+    auto [it, inserted] = group_of[li].emplace(GroupKey{a.op, guard}, L.groups.size());
+    if (inserted) L.groups.push_back({a.op, guard, {}});
     L.groups[it->second].entries.push_back(e);
   }
+  for (auto* levels : {&plan.step_levels, &plan.output_levels})
+    for (CompactPlan::Level& L : *levels) {
+      std::stable_sort(L.groups.begin(), L.groups.end(),
+                       [](const auto& x, const auto& y) { return x.guard < y.guard; });
+      std::stable_sort(L.selections.begin(), L.selections.end(),
+                       [](const auto& x, const auto& y) { return x.guard < y.guard; });
+    }
   return plan;
 }
 

@@ -6,8 +6,16 @@
 // operation form a group computed by one shared routine, called in a loop
 // over a table of operand records. Code size is then proportional to
 // levels x operation kinds, not to the number of rows.
+//
+// Branch guards (AuxVar::guard) split the groups: a group holds rows of one
+// operation and one guard, so that the emitter skips a whole group (one test
+// of StepInputs::branches per level and guard) while its branch is inactive,
+// and the loops stay free of per-row tests. Within a level the groups and
+// selections are sorted by guard (unguarded first): rows of one level are
+// independent of each other, so their order does not matter.
 #pragma once
 
+#include <compare>
 #include <vector>
 
 #include "compiler/decompose/decomposition.hpp"
@@ -20,14 +28,23 @@ struct CompactPlan {
     int w = 0, a = 0, b = 0, c = 0;
     int slot = 0;  // the row's scalar operand, an index into `slots`
   };
+  // Rows computed only while piecewise definition `piecewise` is in branch
+  // `branch`, as AuxVar::guard/guard_branch; piecewise < 0: always.
+  struct Guard {
+    int piecewise = -1;
+    int branch = -1;
+    auto operator<=>(const Guard&) const = default;
+  };
   struct Group {
     AuxOp op = AuxOp::Add;
+    Guard guard;
     std::vector<Entry> entries;
   };
   struct Selection {
     int row = 0;
     int piecewise = 0;
     std::vector<int> args;
+    Guard guard;
   };
   struct Level {
     std::vector<Group> groups;

@@ -138,14 +138,29 @@ llvm::Value* ScalarLoader::branch(int index, int n_branches) {
     throw CompileError("taylorc: LLVM backend: piecewise branches are not available here (initial values?)");
   if (index < 0 || index >= counts_.n_piecewise) bad_input("piecewise index " + std::to_string(index));
   llvm::Type* i32 = ir_.getInt32Ty();
-  llvm::Value* b = ir_.CreateLoad(i32, ir_.CreateConstInBoundsGEP1_64(i32, src_.branches, static_cast<std::uint64_t>(index)),
-                                  "branch" + std::to_string(index));
+  llvm::Value* b =
+      ir_.CreateLoad(i32, ir_.CreateConstInBoundsGEP1_64(i32, src_.branches, static_cast<std::uint64_t>(index)),
+                     "branch" + std::to_string(index));
   // Out-of-range branches select the last one rather than reading past the
   // operand list.
   llvm::Value* last = ir_.getInt32(n_branches - 1);
   b = ir_.CreateSelect(ir_.CreateICmpULT(b, last), b, last);
   branches_.emplace(index, b);
   return b;
+}
+
+std::vector<RowGuard> row_guards(const Decomposition& d) {
+  std::map<int, int> n_branches;  // piecewise -> operands of its Select rows
+  for (const AuxVar& a : d.aux)
+    if (a.op == AuxOp::Select) n_branches[a.index] = static_cast<int>(a.args.size());
+  std::vector<RowGuard> guards(static_cast<std::size_t>(d.n_vars()));
+  for (int v = d.n_states; v < d.n_vars(); ++v) {
+    const AuxVar& a = d.var(v);
+    const auto it = n_branches.find(a.guard);
+    if (a.guard < 0 || it == n_branches.end() || a.guard_branch < 0 || a.guard_branch >= it->second) continue;
+    guards[static_cast<std::size_t>(v)] = {a.guard, a.guard_branch, it->second};
+  }
+  return guards;
 }
 
 void check_inputs(const Decomposition& d, const InputCounts& counts) {

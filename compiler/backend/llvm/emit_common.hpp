@@ -4,6 +4,7 @@
 
 #include <map>
 #include <utility>
+#include <vector>
 
 #include <llvm/IR/IRBuilder.h>
 #include <llvm/IR/Module.h>
@@ -73,6 +74,22 @@ class ScalarLoader {
   std::map<std::pair<int, int>, llvm::Value*> loaded_;  // (kind, index)
   std::map<int, llvm::Value*> branches_;
 };
+
+// A row's branch guard (AuxVar::guard) as the JIT applies it: the row is
+// computed only while piecewise definition `piecewise` (with `n_branches`
+// branches) is in branch `branch`. piecewise < 0: always computed.
+struct RowGuard {
+  int piecewise = -1;
+  int branch = -1;
+  int n_branches = 0;
+  bool active() const { return piecewise >= 0; }
+  bool operator==(const RowGuard&) const = default;
+};
+
+// The guards of d's rows, indexed by row (states: none). A guard naming a
+// definition that no Select of d reads, or a branch it does not have, is
+// dropped (the row is then always computed, which is always correct).
+std::vector<RowGuard> row_guards(const Decomposition& d);
 
 // Rejects scalar and piecewise references out of range before any IR exists.
 void check_inputs(const Decomposition& d, const InputCounts& counts);

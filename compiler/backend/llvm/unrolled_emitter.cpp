@@ -43,6 +43,16 @@ class UnrolledPolicy {
     ++current_;
   }
 
+  // The code emitted until end_conditional() runs only sometimes (a branch
+  // guard): its SSA values do not dominate what follows, so they are
+  // forgotten there and later reads load the tape.
+  void begin_conditional() { conditional_ = true; }
+  void end_conditional() {
+    for (std::size_t c : scoped_) generation_[c] = 0;
+    scoped_.clear();
+    conditional_ = false;
+  }
+
   void set_order(int k) { k_ = k; }
   bool order_zero() const { return k_ == 0; }
   int k() const { return k_; }
@@ -97,6 +107,7 @@ class UnrolledPolicy {
     return ir_.CreateConstInBoundsGEP1_64(real_, tape_, static_cast<std::uint64_t>(cell(r, j)));
   }
   llvm::Value* remember(std::size_t c, llvm::Value* v) {
+    if (conditional_) scoped_.push_back(c);
     values_[c] = v;
     generation_[c] = current_;
     return v;
@@ -111,7 +122,9 @@ class UnrolledPolicy {
   std::vector<llvm::Value*> values_;
   std::vector<unsigned> generation_;  // values_[c] is valid iff == current_
   std::vector<bool> computed_;
-  unsigned current_ = 0;
+  unsigned current_ = 0;  // generation 0 is never current
+  bool conditional_ = false;
+  std::vector<std::size_t> scoped_;  // cells remembered since begin_conditional()
 };
 
 llvm::Value* scalar_operand(ScalarLoader& loader, const AuxVar& a, llvm::Type* real) {
@@ -130,8 +143,8 @@ llvm::Value* scalar_operand(ScalarLoader& loader, const AuxVar& a, llvm::Type* r
 }
 
 // Order k of auxiliary row v.
-void emit_row(UnrolledPolicy& p, RecurrenceEmitter<UnrolledPolicy>& rec, ScalarLoader& loader,
-              const Decomposition& d, int v) {
+void emit_row(UnrolledPolicy& p, RecurrenceEmitter<UnrolledPolicy>& rec, ScalarLoader& loader, const Decomposition& d,
+              int v) {
   llvm::IRBuilder<>& ir = p.ir();
   const AuxVar& a = d.var(v);
   if (a.op == AuxOp::Select) {
@@ -154,18 +167,21 @@ bool computed_by_partner(AuxOp op) { return op == AuxOp::Cos || op == AuxOp::Cos
 // The jet as a sequence of segment functions, each called from the jet.
 class SegmentedJet {
  public:
-  SegmentedJet(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg, const InputCounts& counts,
-               int order_k, llvm::Function* jet)
+  SegmentedJet(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg, const InputCounts& counts, int order_k,
+               llvm::Function* jet)
       : m_(m),
         d_(d),
         cfg_(cfg),
         counts_(counts),
         order_k_(order_k),
         jet_(jet),
+        guards_(row_guards(d)),
         calls_(llvm::BasicBlock::Create(m.getContext(), "entry", jet)),
+        head_(m.getContext()),
         body_(m.getContext()),
         p_(body_, cfg.scalar, d.n_vars(), d.n_states, order_k),
         rec_(p_) {
+    head_.setFastMathFlags(cfg.fast_math_flags());
     body_.setFastMathFlags(cfg.fast_math_flags());
   }
 
@@ -176,11 +192,12 @@ class SegmentedJet {
       // Eq. 21: (x)_k = (f)_{k-1} / k.
       for (int i = 0; k > 0 && i < d_.n_states; ++i) {
         make_room(row_cost(d_, i, k));
+        set_guard({});
         p_.set(i, body_.CreateFDiv(p_.coef(d_.der_var[static_cast<std::size_t>(i)], k - 1), p_.fp(k)));
       }
       emit_rows(d_.n_states, d_.n_step_vars);
     }
-    body_.CreateRetVoid();
+    end_segment();
     if (d_.n_step_vars < d_.n_vars()) emit_output_rows();
     calls_.CreateRetVoid();
     // A single segment may be inlined into the jet.
@@ -193,6 +210,7 @@ class SegmentedJet {
     for (int v = first; v < last; ++v) {
       if (computed_by_partner(d_.var(v).op)) continue;
       make_room(row_cost(d_, v, p_.k()));
+      set_guard(guards_[static_cast<std::size_t>(v)]);
       emit_row(p_, rec_, *loader_, d_, v);
     }
   }
@@ -210,14 +228,14 @@ class SegmentedJet {
       p_.set_order(k);
       emit_rows(d_.n_step_vars, d_.n_vars());
     }
-    body_.CreateRetVoid();
+    end_segment();
     calls_.CreateBr(done);
     calls_.SetInsertPoint(done);
   }
 
   void make_room(double cost) {
     if (used_ > 0.0 && used_ + cost > kSegmentCost) {
-      body_.CreateRetVoid();
+      end_segment();
       begin_segment();
     }
     used_ += cost;
@@ -237,10 +255,43 @@ class SegmentedJet {
     segments_.push_back(f);
     calls_.CreateCall(f, {jet_->getArg(0), jet_->getArg(2)});
 
-    body_.SetInsertPoint(llvm::BasicBlock::Create(ctx, "entry", f));
-    loader_.emplace(body_, cfg_.scalar, ScalarLoader::from_step_inputs(body_, cfg_.scalar, f->getArg(1)), counts_);
+    // Inputs are loaded in the entry block, which dominates every row, also
+    // those in guarded blocks.
+    head_.SetInsertPoint(llvm::BasicBlock::Create(ctx, "entry", f));
+    loader_.emplace(head_, cfg_.scalar, ScalarLoader::from_step_inputs(head_, cfg_.scalar, f->getArg(1)), counts_);
+    rows_ = llvm::BasicBlock::Create(ctx, "rows", f);
+    body_.SetInsertPoint(rows_);
     p_.begin_function(f->getArg(0));
     used_ = 0.0;
+  }
+
+  void end_segment() {
+    set_guard({});
+    body_.CreateRetVoid();
+    head_.CreateBr(rows_);
+  }
+
+  // Rows emitted from here on are computed only while g holds
+  // (`if (in.branches[p] == b)`, one block per run of rows with one guard).
+  void set_guard(const RowGuard& g) {
+    if (g == guard_) return;
+    if (guard_.active()) {
+      body_.CreateBr(guard_end_);
+      body_.SetInsertPoint(guard_end_);
+      p_.end_conditional();
+    }
+    guard_ = g;
+    if (!g.active()) return;
+    llvm::LLVMContext& ctx = m_.getContext();
+    llvm::Function* f = body_.GetInsertBlock()->getParent();
+    const std::string name = "branch" + std::to_string(g.piecewise) + "." + std::to_string(g.branch);
+    auto* then = llvm::BasicBlock::Create(ctx, name, f);
+    guard_end_ = llvm::BasicBlock::Create(ctx, name + ".end", f);
+    llvm::Value* active = body_.CreateICmpEQ(loader_->branch(g.piecewise, g.n_branches),
+                                             body_.getInt32(static_cast<std::uint32_t>(g.branch)));
+    body_.CreateCondBr(active, then, guard_end_);
+    body_.SetInsertPoint(then);
+    p_.begin_conditional();
   }
 
   llvm::Module& m_;
@@ -249,8 +300,13 @@ class SegmentedJet {
   const InputCounts& counts_;
   int order_k_;
   llvm::Function* jet_;
-  llvm::IRBuilder<> calls_;  // in the jet: one call per segment
-  llvm::IRBuilder<> body_;   // in the current segment
+  std::vector<RowGuard> guards_;      // per row
+  llvm::IRBuilder<> calls_;           // in the jet: one call per segment
+  llvm::IRBuilder<> head_;            // the current segment's entry block: input loads
+  llvm::IRBuilder<> body_;            // in the current segment
+  llvm::BasicBlock* rows_ = nullptr;  // the first block after the entry block
+  RowGuard guard_;                    // the guard of the block body_ emits into
+  llvm::BasicBlock* guard_end_ = nullptr;
   UnrolledPolicy p_;
   RecurrenceEmitter<UnrolledPolicy> rec_;
   std::optional<ScalarLoader> loader_;
