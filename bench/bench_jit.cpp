@@ -58,7 +58,8 @@ void jet_loop(benchmark::State& state, const taylorc::Kernel<double>& k, int ord
   in.branches = branches.data();
   in.skip_outputs = 1;  // as an integrator calls it
   for (auto _ : state) {
-    for (int i = 0; i < info.n_states; ++i) tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
+    for (int i = 0; i < info.n_states; ++i)
+      tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
     k.jet(tape.data(), order, in);
     benchmark::DoNotOptimize(tape.data());
     benchmark::ClobberMemory();
@@ -116,16 +117,32 @@ BENCHMARK_CAPTURE(jet, horus_interp, "horus", 0)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, horus_compact, "horus", 2)->Arg(11)->Arg(19);
 
 BENCHMARK_CAPTURE(compile, kepler_unrolled_cold, "kepler", JitShape::Unrolled, 0)
-    ->Arg(11)->Arg(19)->Iterations(5)->Unit(benchmark::kMillisecond);
+    ->Arg(11)
+    ->Arg(19)
+    ->Iterations(5)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(compile, kepler_compact_cold, "kepler", JitShape::Compact, 0)
-    ->Arg(11)->Arg(19)->Iterations(5)->Unit(benchmark::kMillisecond);
+    ->Arg(11)
+    ->Arg(19)
+    ->Iterations(5)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(compile, kepler_unrolled_disk, "kepler", JitShape::Unrolled, 1)
-    ->Arg(11)->Arg(19)->Iterations(20)->Unit(benchmark::kMillisecond);
+    ->Arg(11)
+    ->Arg(19)
+    ->Iterations(20)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(compile, kepler_compact_disk, "kepler", JitShape::Compact, 1)
-    ->Arg(11)->Arg(19)->Iterations(20)->Unit(benchmark::kMillisecond);
+    ->Arg(11)
+    ->Arg(19)
+    ->Iterations(20)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(compile, kepler_unrolled_memory, "kepler", JitShape::Unrolled, 2)
-    ->Arg(11)->Arg(19)->Unit(benchmark::kMicrosecond);
+    ->Arg(11)
+    ->Arg(19)
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(compile, kepler_compact_memory, "kepler", JitShape::Compact, 2)
-    ->Arg(11)->Arg(19)->Unit(benchmark::kMicrosecond);
+    ->Arg(11)
+    ->Arg(19)
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

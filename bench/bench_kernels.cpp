@@ -22,7 +22,8 @@ std::unique_ptr<Kernel<double>> kernel(const std::string& model, bool generated)
     if (model == "kepler") return taylorc::generated::kepler::make_kernel<double>();
     return taylorc::generated::example13::make_kernel<double>();
   }
-  return taylorc::make_interpreter<double>(taylorc::load_model_file(std::string(TAYLORC_MODELS_DIR) + "/" + model + ".ode"));
+  return taylorc::make_interpreter<double>(
+      taylorc::load_model_file(std::string(TAYLORC_MODELS_DIR) + "/" + model + ".ode"));
 }
 
 // One jet per iteration at order K = range(0), as a step computes it (the
@@ -39,13 +40,15 @@ void jet(benchmark::State& state, const std::string& model, bool generated) {
   in.params = params.data();
   in.skip_outputs = 1;  // what an integrator step computes
   for (auto _ : state) {
-    for (int i = 0; i < info.n_states; ++i) tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
+    for (int i = 0; i < info.n_states; ++i)
+      tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
     k->jet(tape.data(), order, in);
     benchmark::DoNotOptimize(tape.data());
     benchmark::ClobberMemory();
   }
-  state.counters["ns_per_coeff"] = benchmark::Counter(static_cast<double>(state.iterations()) * (order + 1) * info.n_vars,
-                                                      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_coeff"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * (order + 1) * info.n_vars,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["aux_vars"] = info.n_vars - info.n_states;
 }
 

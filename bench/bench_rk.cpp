@@ -58,7 +58,8 @@ Run run_once(Method m, double tol) {
     case Method::rkf78: {
       rk::OdeintOptions<double> o;
       o.tol_abs = o.tol_rel = tol;
-      rk::OdeintIntegrator<double> ode(kepler(), m == Method::dopri5 ? rk::OdeintMethod::dopri5 : rk::OdeintMethod::fehlberg78, o);
+      rk::OdeintIntegrator<double> ode(
+          kepler(), m == Method::dopri5 ? rk::OdeintMethod::dopri5 : rk::OdeintMethod::fehlberg78, o);
       const auto r = ode.propagate_until(kTEnd);
       out.x = ode.state();
       out.rhs = r.n_rhs;
@@ -98,8 +99,9 @@ void kepler_orbits(benchmark::State& state, Method m) {
   state.counters["rejected"] = static_cast<double>(last.rejected);
   state.counters["pos_err"] = static_cast<double>(math::sqrt(dx * dx + dy * dy));
   state.counters["energy_err"] = static_cast<double>(math::fabs((e1 - e0) / e0));
-  state.counters["ns_per_rhs"] = benchmark::Counter(static_cast<double>(last.rhs) * static_cast<double>(state.iterations()),
-                                                    benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_rhs"] =
+      benchmark::Counter(static_cast<double>(last.rhs) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // The cost of one right-hand side: the kernel's order-0 jet alone, and

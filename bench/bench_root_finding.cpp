@@ -55,16 +55,14 @@ void detect(benchmark::State& state, FinderKind kind, int n, Case c) {
   for (auto _ : state) {
     found = 0;
     for (const auto& p : g) {
-      const auto r = taylorc::events::find_root(kind, std::span<const double>(p), kStep,
-                                                Direction::any);
+      const auto r = taylorc::events::find_root(kind, std::span<const double>(p), kStep, Direction::any);
       found += r.found;
       benchmark::DoNotOptimize(r.s);
     }
   }
   if (found != (c == Case::one ? 1 : 0)) state.SkipWithError("unexpected number of roots");
   state.counters["per_function_ns"] = benchmark::Counter(
-      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
-                                  benchmark::Counter::kInvert);
+      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 }  // namespace
@@ -74,14 +72,12 @@ int main(int argc, char** argv) {
                                                         {FinderKind::ratio, "ratio"},
                                                         {FinderKind::muller, "muller"},
                                                         {FinderKind::newton, "newton"}};
-  const std::pair<Case, const char*> cases[] = {
-      {Case::none, "none"}, {Case::near, "near"}, {Case::one, "one"}};
+  const std::pair<Case, const char*> cases[] = {{Case::none, "none"}, {Case::near, "near"}, {Case::one, "one"}};
   for (const auto& [c, case_name] : cases)
     for (const auto& [kind, finder_name] : finders)
       for (int n : {1, 10, 50})
-        benchmark::RegisterBenchmark(
-            (std::string(case_name) + "/" + finder_name + "/" + std::to_string(n)).c_str(),
-            [=](benchmark::State& s) { detect(s, kind, n, c); });
+        benchmark::RegisterBenchmark((std::string(case_name) + "/" + finder_name + "/" + std::to_string(n)).c_str(),
+                                     [=](benchmark::State& s) { detect(s, kind, n, c); });
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

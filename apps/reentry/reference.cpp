@@ -24,7 +24,8 @@ double default_reference_tol(Precision p) { return p == Precision::long_double ?
 
 void check_reference_tol(Precision p, double tol) {
   if (tol == 0) return;
-  const double eps = p == Precision::long_double ? static_cast<double>(math::epsilon<long double>()) : 1.925929944387236e-34;
+  const double eps =
+      p == Precision::long_double ? static_cast<double>(math::epsilon<long double>()) : 1.925929944387236e-34;
   // Below ~the type's rounding unit a tolerance asks for what no step can
   // deliver (the steps would only shrink towards the rounding floor).
   if (!(tol >= 10 * eps)) {

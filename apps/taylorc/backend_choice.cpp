@@ -10,7 +10,8 @@
 namespace taylorc::cli {
 
 void add_backend_options(CLI::App& cmd, BackendChoice& choice) {
-  cmd.add_option("--backend", choice.name, "executor of the decomposition: jit (LLVM) or interp (reference interpreter)")
+  cmd.add_option("--backend", choice.name,
+                 "executor of the decomposition: jit (LLVM) or interp (reference interpreter)")
       ->check(CLI::IsMember({"jit", "interp"}))
       ->capture_default_str();
   cmd.add_option("--shape", choice.shape, "JIT code shape")
@@ -32,7 +33,7 @@ std::shared_ptr<const Kernel<double>> load_kernel(const std::string& file, const
   }
   JitOptions opts;
   opts.order = order;
-  opts.shape = choice.shape == "unrolled" ? JitShape::Unrolled
+  opts.shape = choice.shape == "unrolled"  ? JitShape::Unrolled
                : choice.shape == "compact" ? JitShape::Compact
                                            : JitShape::Auto;
   opts.verbose = choice.verbose;

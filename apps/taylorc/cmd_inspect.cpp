@@ -17,10 +17,9 @@ void add_check_command(CLI::App& app) {
   cmd->add_option("FILE", *file, "model file (.ode)")->required();
   cmd->callback([file] {
     const model::Model m = load_model_file(*file);
-    std::cout << *file << ": model " << m.name << " is valid: " << m.states.size() << " states, "
-              << m.params.size() << " params, " << m.outputs.size() << " outputs, " << m.events.size()
-              << " events, " << m.piecewise.size() << " piecewise, " << m.tables.size() << " tables, "
-              << m.modes.size() << " modes\n";
+    std::cout << *file << ": model " << m.name << " is valid: " << m.states.size() << " states, " << m.params.size()
+              << " params, " << m.outputs.size() << " outputs, " << m.events.size() << " events, " << m.piecewise.size()
+              << " piecewise, " << m.tables.size() << " tables, " << m.modes.size() << " modes\n";
   });
 }
 
@@ -53,8 +52,8 @@ void add_emit_cpp_command(CLI::App& app) {
     const model::Model m = load_model_file(*file);
     const LoweredModel lowered = decompose(m);
     const std::string name = stem->empty() ? cpp_identifier(m.name) : *stem;
-    const CppSource src = emit_cpp(m, lowered, std::filesystem::path(*file).filename().string(), name + ".hpp",
-                                   *orders);
+    const CppSource src =
+        emit_cpp(m, lowered, std::filesystem::path(*file).filename().string(), name + ".hpp", *orders);
     std::filesystem::create_directories(*dir);
     for (auto [ext, text] : {std::pair{".hpp", &src.header}, std::pair{".cpp", &src.source}}) {
       const auto path = std::filesystem::path(*dir) / (name + ext);
@@ -62,8 +61,8 @@ void add_emit_cpp_command(CLI::App& app) {
       out << *text;
       if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
     }
-    std::cout << "wrote " << (std::filesystem::path(*dir) / name).string() << ".{hpp,cpp} (namespace taylorc::generated::"
-              << src.name << ")\n";
+    std::cout << "wrote " << (std::filesystem::path(*dir) / name).string()
+              << ".{hpp,cpp} (namespace taylorc::generated::" << src.name << ")\n";
   });
 }
 
@@ -78,12 +77,16 @@ void add_emit_llvm_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   cmd->add_option("FILE", o->file, "model file (.ode)")->required();
   cmd->add_option("--order", o->order, "Taylor order to specialise on (unrolled shape)")->check(CLI::Range(0, 200));
-  cmd->add_option("--shape", o->shape, "code shape")->check(CLI::IsMember({"auto", "unrolled", "compact"}))->capture_default_str();
+  cmd->add_option("--shape", o->shape, "code shape")
+      ->check(CLI::IsMember({"auto", "unrolled", "compact"}))
+      ->capture_default_str();
   cmd->add_flag("--unoptimised", o->unoptimised, "print the IR before the O3 pipeline");
   cmd->callback([o] {
     JitOptions opts;
     opts.order = o->order;
-    opts.shape = o->shape == "unrolled" ? JitShape::Unrolled : o->shape == "compact" ? JitShape::Compact : JitShape::Auto;
+    opts.shape = o->shape == "unrolled"  ? JitShape::Unrolled
+                 : o->shape == "compact" ? JitShape::Compact
+                                         : JitShape::Auto;
     std::cout << emit_llvm_ir(load_model_file(o->file), opts, !o->unoptimised);
   });
 }

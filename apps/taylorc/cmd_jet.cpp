@@ -28,7 +28,8 @@ void run_jet(const JetOptions& o) {
 
   const int stride = o.order + 1;
   std::vector<double> tape(static_cast<std::size_t>(info.n_vars * stride));
-  for (int i = 0; i < info.n_states; ++i) tape[static_cast<std::size_t>(i * stride)] = inputs.state[static_cast<std::size_t>(i)];
+  for (int i = 0; i < info.n_states; ++i)
+    tape[static_cast<std::size_t>(i * stride)] = inputs.state[static_cast<std::size_t>(i)];
   std::vector<double> modes = info.default_modes;
   StepInputs<double> in;
   in.t = o.time;
@@ -36,9 +37,7 @@ void run_jet(const JetOptions& o) {
   in.modes = modes.data();
   kernel->jet(tape.data(), o.order, in);
 
-  auto row = [&](int v) {
-    return std::vector<double>(tape.begin() + v * stride, tape.begin() + (v + 1) * stride);
-  };
+  auto row = [&](int v) { return std::vector<double>(tape.begin() + v * stride, tape.begin() + (v + 1) * stride); };
   nlohmann::ordered_json states = nlohmann::ordered_json::object();
   nlohmann::ordered_json outputs = nlohmann::ordered_json::object();
   for (int i = 0; i < info.n_states; ++i) states[info.state_names[static_cast<std::size_t>(i)]] = row(i);
@@ -52,12 +51,14 @@ void run_jet(const JetOptions& o) {
     std::cout << j.dump() << '\n';
     return;
   }
-  std::cout << "Taylor coefficients (normalised, x^(k)/k!) of model " << info.model_name << " at t = " << o.time << "\n";
+  std::cout << "Taylor coefficients (normalised, x^(k)/k!) of model " << info.model_name << " at t = " << o.time
+            << "\n";
   std::cout << std::setprecision(17);
   for (auto* group : {&states, &outputs})
     for (const auto& [name, coeffs] : group->items()) {
       std::cout << name << ":\n";
-      for (std::size_t k = 0; k < coeffs.size(); ++k) std::cout << "  [" << k << "] " << coeffs[k].get<double>() << "\n";
+      for (std::size_t k = 0; k < coeffs.size(); ++k)
+        std::cout << "  [" << k << "] " << coeffs[k].get<double>() << "\n";
     }
 }
 

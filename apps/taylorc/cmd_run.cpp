@@ -182,8 +182,8 @@ int run(const RunOptions& o) {
     j["gstops"] = {{"piecewise", ti.gstop_count(EventKind::piecewise)}, {"table", ti.gstop_count(EventKind::table)}};
     std::cout << j.dump() << '\n';
   } else {
-    std::cout << std::setprecision(17) << "model " << info.model_name << ": " << to_string(status) << " at t = "
-              << ti.time() << " after " << steps << " steps (order " << ti.order() << ")";
+    std::cout << std::setprecision(17) << "model " << info.model_name << ": " << to_string(status)
+              << " at t = " << ti.time() << " after " << steps << " steps (order " << ti.order() << ")";
     if (status == IntegratorStatus::Stopped) std::cout << ", outcome " << outcome;
     std::cout << "\n";
     for (int i = 0; i < info.n_states; ++i)
@@ -213,7 +213,9 @@ void add_run_command(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
   cmd->add_option("FILE", o->file, "model file (.ode)")->required();
   cmd->add_option("--t-end", o->t_end, "final time (may be negative)")->required();
-  cmd->add_option("--tol", o->tol, "relative and absolute tolerance")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--tol", o->tol, "relative and absolute tolerance")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   cmd->add_option("--order", o->order, "Taylor order (0: automatic)")->check(CLI::Range(0, 200))->capture_default_str();
   cmd->add_option("--controller", o->controller, "step-size controller")
       ->check(CLI::IsMember({"jorba-zou", "paper"}))

@@ -58,8 +58,8 @@ std::vector<tables::Table> load_tables(const TableSources& sources, const Kernel
       if (i == n) {
         std::string known;
         for (const auto& t : info.tables) known += (known.empty() ? "" : ", ") + t.name;
-        throw std::invalid_argument(std::string(option_name(kind)) + " " + spec + ": the model has no table '" +
-                                    name + "'" + (known.empty() ? " (it has none)" : " (its tables: " + known + ")"));
+        throw std::invalid_argument(std::string(option_name(kind)) + " " + spec + ": the model has no table '" + name +
+                                    "'" + (known.empty() ? " (it has none)" : " (its tables: " + known + ")"));
       }
       if (found[i]) throw std::invalid_argument("table '" + name + "' given twice");
       found[i] = build(kind, path, name);
@@ -73,8 +73,8 @@ std::vector<tables::Table> load_tables(const TableSources& sources, const Kernel
   for (std::size_t i = 0; i < n; ++i) {
     const std::string& name = info.tables[i].name;
     if (!found[i])
-      throw std::invalid_argument("table '" + name + "' has no data: give --spline " + name + "=FILE, --pchip " +
-                                  name + "=FILE, --linear " + name + "=FILE or --table " + name + "=FILE");
+      throw std::invalid_argument("table '" + name + "' has no data: give --spline " + name + "=FILE, --pchip " + name +
+                                  "=FILE, --linear " + name + "=FILE or --table " + name + "=FILE");
     out.push_back(std::move(*found[i]));
   }
   return out;

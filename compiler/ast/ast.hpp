@@ -40,8 +40,8 @@ struct Expr;
 
 // An operand of the operator chains: a leaf or a bracketed construct.
 // Parenthesised expressions are the Expr alternative.
-struct Operand : x3::variant<Number, Name, x3::forward_ast<Call>, x3::forward_ast<Index>,
-                             x3::forward_ast<Piecewise>, x3::forward_ast<Expr>> {
+struct Operand : x3::variant<Number, Name, x3::forward_ast<Call>, x3::forward_ast<Index>, x3::forward_ast<Piecewise>,
+                             x3::forward_ast<Expr>> {
   using base_type::base_type;
   using base_type::operator=;
 };

@@ -9,8 +9,8 @@ namespace taylorc::ast {
 // Words that structure declarations. The grammar never reads them as an
 // operand, so a missing expression is reported at the keyword that follows.
 inline constexpr std::array<std::string_view, 19> kStructuralKeywords = {
-    "model", "import", "const", "param", "state", "let", "der", "output", "mode", "table",
-    "event", "piecewise", "else", "up", "down", "any", "stop", "record", "using"};
+    "model", "import",    "const", "param", "state", "let", "der",  "output", "mode", "table",
+    "event", "piecewise", "else",  "up",    "down",  "any", "stop", "record", "using"};
 
 // Predefined names: the time and the constant pi.
 inline constexpr std::string_view kTime = "t";

@@ -38,8 +38,7 @@ model::RootFinder to_model(const boost::optional<ast::Finder>& f) {
 // and outputs in dependency order, then everything that uses them.
 class Checker {
  public:
-  explicit Checker(const Program& program)
-      : program_(program), builder_(scope_, defs_, model_, piecewise_) {}
+  explicit Checker(const Program& program) : program_(program), builder_(scope_, defs_, model_, piecewise_) {}
 
   model::Model run() {
     name_model();
@@ -56,13 +55,11 @@ class Checker {
     for (const auto& der : ders_) build_der(der);
     for (const auto& def : defs_)
       if (def.kind == SymbolKind::Output)
-        model_.outputs.push_back({def.source.decl->name.text, def.value->expr,
-                                  def.source.loc(def.source.decl->name)});
+        model_.outputs.push_back({def.source.decl->name.text, def.value->expr, def.source.loc(def.source.decl->name)});
     for (const auto& event : events_) build_event(event);
     for (std::size_t i = 0; i < states_.size(); ++i)
       if (!model_.states[i].der)
-        throw CompileError(model_.states[i].loc,
-                           "missing 'der' for state '" + model_.states[i].name + "'");
+        throw CompileError(model_.states[i].loc, "missing 'der' for state '" + model_.states[i].name + "'");
     piecewise_.finish(model_);
     return std::move(model_);
   }
@@ -75,8 +72,7 @@ class Checker {
 
   void name_model() {
     const auto& m = program_.model;
-    if (!m.decl)
-      throw CompileError(SourceLoc{program_.main, 0}, "missing 'model NAME' declaration");
+    if (!m.decl) throw CompileError(SourceLoc{program_.main, 0}, "missing 'model NAME' declaration");
     check_declarable(m.decl->name.text, m.loc(m.decl->name));
     model_.name = m.decl->name.text;
   }
@@ -94,8 +90,7 @@ class Checker {
       scope_.declare(t->name.text, SymbolKind::Table, static_cast<int>(model_.tables.size()), loc);
       model_.tables.push_back({t->name.text, loc});
     } else if (const auto* e = boost::get<ast::EventDecl>(&decl)) {
-      scope_.declare(e->name.text, SymbolKind::Event, static_cast<int>(events_.size()),
-                     located.loc(e->name));
+      scope_.declare(e->name.text, SymbolKind::Event, static_cast<int>(events_.size()), located.loc(e->name));
       events_.push_back({e, located.file});
     }
     // model and import declarations were consumed by load_program.
@@ -142,14 +137,13 @@ class Checker {
       const unsigned size = *p.decl->size;
       if (size == 0) throw CompileError(loc, "array '" + name + "' must have at least 1 element");
       if (size > kMaxArraySize)
-        throw CompileError(loc, "array '" + name + "' is too large (the limit is " +
-                                    std::to_string(kMaxArraySize) + " elements)");
+        throw CompileError(
+            loc, "array '" + name + "' is too large (the limit is " + std::to_string(kMaxArraySize) + " elements)");
       param.size = static_cast<int>(size);
     }
     param.offset = model_.n_params();
     if (param.offset > kMaxParams - param.size)
-      throw CompileError(loc, "too many params (the limit is " + std::to_string(kMaxParams) +
-                                  " values)");
+      throw CompileError(loc, "too many params (the limit is " + std::to_string(kMaxParams) + " values)");
     model_.params.push_back(std::move(param));
     params_.push_back(p);
   }
@@ -173,17 +167,15 @@ class Checker {
       if (!param.is_array)
         throw CompileError(loc, "'" + param.name + "' is a scalar param: its default is one value, not a list");
       if (static_cast<int>(list->elements.size()) != param.size)
-        throw CompileError(loc, "array '" + param.name + "' has " + std::to_string(param.size) +
-                                    " elements but " + std::to_string(list->elements.size()) +
-                                    " default values are given");
-      for (const auto& e : list->elements)
-        param.defaults.push_back(build(p, e, kConstantUsage).value());
+        throw CompileError(loc, "array '" + param.name + "' has " + std::to_string(param.size) + " elements but " +
+                                    std::to_string(list->elements.size()) + " default values are given");
+      for (const auto& e : list->elements) param.defaults.push_back(build(p, e, kConstantUsage).value());
       return;
     }
     const auto& expr = boost::get<ast::Expr>(value);
     if (param.is_array)
-      throw CompileError(p.loc(expr), "array '" + param.name + "' needs a list of " +
-                                          std::to_string(param.size) + " default values [v0, v1, ...]");
+      throw CompileError(p.loc(expr), "array '" + param.name + "' needs a list of " + std::to_string(param.size) +
+                                          " default values [v0, v1, ...]");
     param.defaults.push_back(build(p, expr, kConstantUsage).value());
   }
 
@@ -196,12 +188,10 @@ class Checker {
     const SourceLoc loc = der.loc(der.decl->name);
     const Symbol* symbol = scope_.find(name);
     if (!symbol) throw CompileError(loc, "'der' of unknown name '" + name + "'");
-    if (symbol->kind != SymbolKind::State)
-      throw CompileError(loc, "'der' of '" + name + "', which is not a state");
+    if (symbol->kind != SymbolKind::State) throw CompileError(loc, "'der' of '" + name + "', which is not a state");
     auto& first = der_at_[symbol->index];
     if (first)
-      throw CompileError(loc, "duplicate 'der' for state '" + name + "' (first at " +
-                                  position_text(*first) + ")");
+      throw CompileError(loc, "duplicate 'der' for state '" + name + "' (first at " + position_text(*first) + ")");
     first = loc;
     model_.states[symbol->index].der = build(der, der.decl->value, kDynamicUsage).expr;
   }
@@ -233,13 +223,11 @@ class Checker {
     const SourceLoc loc = e.loc(a.target);
     const Symbol* symbol = scope_.find(target);
     if (!symbol) throw CompileError(loc, "unknown name '" + target + "'");
-    if (symbol->kind == SymbolKind::State)
-      action.kind = model::Action::Kind::AssignState;
-    else if (symbol->kind == SymbolKind::Mode)
-      action.kind = model::Action::Kind::AssignMode;
+    if (symbol->kind == SymbolKind::State) action.kind = model::Action::Kind::AssignState;
+    else if (symbol->kind == SymbolKind::Mode) action.kind = model::Action::Kind::AssignMode;
     else
-      throw CompileError(loc, "cannot assign to " + std::string(kind_name(symbol->kind)) + " '" +
-                                  target + "': an event can assign only states and modes");
+      throw CompileError(loc, "cannot assign to " + std::string(kind_name(symbol->kind)) + " '" + target +
+                                  "': an event can assign only states and modes");
     action.target = symbol->index;
     action.value = build(e, *a.value, kDynamicUsage).expr;
     return action;
@@ -249,9 +237,9 @@ class Checker {
   model::Model model_;
   Scope scope_;
   NamedExprs defs_;
-  std::vector<Located<ast::ParamDecl>> params_;       // parallel to model_.params
-  std::vector<Located<ast::Definition>> states_;      // parallel to model_.states
-  std::vector<Located<ast::Definition>> modes_;       // parallel to model_.modes
+  std::vector<Located<ast::ParamDecl>> params_;   // parallel to model_.params
+  std::vector<Located<ast::Definition>> states_;  // parallel to model_.states
+  std::vector<Located<ast::Definition>> modes_;   // parallel to model_.modes
   std::vector<Located<ast::Definition>> ders_;
   std::vector<Located<ast::EventDecl>> events_;
   std::vector<std::optional<SourceLoc>> der_at_;  // per state: its 'der', once seen

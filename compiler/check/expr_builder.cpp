@@ -90,13 +90,9 @@ Built ExprBuilder::signs(const ast::Factor& factor, Built value) {
   return value;
 }
 
-Built ExprBuilder::operand(const ast::Operand& operand) {
-  return boost::apply_visitor(*this, operand);
-}
+Built ExprBuilder::operand(const ast::Operand& operand) { return boost::apply_visitor(*this, operand); }
 
-Built ExprBuilder::operator()(const x3::forward_ast<ast::Expr>& parenthesised) {
-  return sum(parenthesised.get());
-}
+Built ExprBuilder::operator()(const x3::forward_ast<ast::Expr>& parenthesised) { return sum(parenthesised.get()); }
 
 // --- leaves --------------------------------------------------------------------
 
@@ -120,8 +116,7 @@ Built ExprBuilder::operator()(const ast::Name& name) {
 
   const Symbol* symbol = scope_.find(text);
   if (!symbol) {
-    if (find_function(text))
-      throw CompileError(loc, "'" + text + "' is a function: call it as " + text + "(...)");
+    if (find_function(text)) throw CompileError(loc, "'" + text + "' is a function: call it as " + text + "(...)");
     throw CompileError(loc, "unknown name '" + text + "'");
   }
   const std::string what = std::string(kind_name(symbol->kind)) + " '" + text + "'";
@@ -133,36 +128,27 @@ Built ExprBuilder::operator()(const ast::Name& name) {
       if (!value) throw CompileError(loc, "internal error: '" + text + "' used before it was checked");
       if (symbol->kind == SymbolKind::Const) return constant(value->value(), loc);
       if (const unsigned bad = value->deps & ~usage_.allowed)
-        throw CompileError(loc, what + " depends on " + dependency_text(bad) +
-                                    " and cannot be used in " + usage_.where);
+        throw CompileError(loc,
+                           what + " depends on " + dependency_text(bad) + " and cannot be used in " + usage_.where);
       return *value;  // shared, not copied
     }
-    case SymbolKind::State:
-      require(kOnState, what, loc);
-      return leaf(Kind::State, symbol->index, kOnState, loc);
+    case SymbolKind::State: require(kOnState, what, loc); return leaf(Kind::State, symbol->index, kOnState, loc);
     case SymbolKind::Param: {
       const model::Param& param = model_.params[symbol->index];
-      if (param.is_array)
-        throw CompileError(loc, "'" + text + "' is an array: index it as " + text + "[i]");
+      if (param.is_array) throw CompileError(loc, "'" + text + "' is an array: index it as " + text + "[i]");
       require(kOnParam, what, loc);
       return leaf(Kind::Param, param.offset, kOnParam, loc);
     }
-    case SymbolKind::Mode:
-      require(kOnMode, what, loc);
-      return leaf(Kind::Mode, symbol->index, kOnMode, loc);
-    case SymbolKind::Table:
-      throw CompileError(loc, "'" + text + "' is a table: call it as " + text + "(x)");
-    case SymbolKind::Event:
-      break;
+    case SymbolKind::Mode: require(kOnMode, what, loc); return leaf(Kind::Mode, symbol->index, kOnMode, loc);
+    case SymbolKind::Table: throw CompileError(loc, "'" + text + "' is a table: call it as " + text + "(x)");
+    case SymbolKind::Event: break;
   }
   throw CompileError(loc, "'" + text + "' is an event, not a value");
 }
 
 // --- calls and indexing --------------------------------------------------------
 
-Built ExprBuilder::operator()(const x3::forward_ast<ast::Call>& call) {
-  return this->call(call.get());
-}
+Built ExprBuilder::operator()(const x3::forward_ast<ast::Call>& call) { return this->call(call.get()); }
 
 Built ExprBuilder::call(const ast::Call& call) {
   const SourceLoc loc = at(call.function);
@@ -171,8 +157,7 @@ Built ExprBuilder::call(const ast::Call& call) {
 
   if (const Function* f = find_function(name)) {
     if (given != f->arity)
-      throw CompileError(loc, "'" + name + "' takes " + arguments(f->arity) + ", got " +
-                                  std::to_string(given));
+      throw CompileError(loc, "'" + name + "' takes " + arguments(f->arity) + ", got " + std::to_string(given));
     std::vector<Built> args;
     for (const auto& a : call.args) args.push_back(sum(a));
     return apply(f->func, args, loc);
@@ -180,14 +165,12 @@ Built ExprBuilder::call(const ast::Call& call) {
 
   const Symbol* symbol = scope_.find(name);
   if (!symbol) {
-    if (name == ast::kTime || name == ast::kPi)
-      throw CompileError(loc, "'" + name + "' is not a function");
+    if (name == ast::kTime || name == ast::kPi) throw CompileError(loc, "'" + name + "' is not a function");
     throw CompileError(loc, "unknown function '" + name + "'");
   }
   if (symbol->kind != SymbolKind::Table)
     throw CompileError(loc, "'" + name + "' is " + a_kind(symbol->kind) + ", not a function");
-  if (given != 1)
-    throw CompileError(loc, "table '" + name + "' takes 1 argument, got " + std::to_string(given));
+  if (given != 1) throw CompileError(loc, "table '" + name + "' takes 1 argument, got " + std::to_string(given));
   require(kOnTable, "table '" + name + "'", loc);
   const Built argument = sum(call.args.front());
   model::Expr e;
@@ -197,9 +180,7 @@ Built ExprBuilder::call(const ast::Call& call) {
   return compound(std::move(e), {&argument}, kOnTable);
 }
 
-Built ExprBuilder::operator()(const x3::forward_ast<ast::Index>& index) {
-  return element(index.get());
-}
+Built ExprBuilder::operator()(const x3::forward_ast<ast::Index>& index) { return element(index.get()); }
 
 Built ExprBuilder::element(const ast::Index& index) {
   const SourceLoc loc = at(index.array);
@@ -217,8 +198,8 @@ Built ExprBuilder::element(const ast::Index& index) {
   if (!i.is_const() || i.value() != std::floor(i.value()))
     throw CompileError(index_loc, "index must be a constant integer");
   if (i.value() < 0 || i.value() >= param.size)
-    throw CompileError(index_loc, "index " + format_number(i.value()) + " out of range for '" +
-                                      name + "' (size " + std::to_string(param.size) + ")");
+    throw CompileError(index_loc, "index " + format_number(i.value()) + " out of range for '" + name + "' (size " +
+                                      std::to_string(param.size) + ")");
   return leaf(Kind::Param, param.offset + static_cast<int>(i.value()), kOnParam, loc);
 }
 
@@ -237,9 +218,8 @@ Built ExprBuilder::piecewise(const ast::Piecewise& pw) {
     const SourceLoc bound_loc = at(branch.bound);
     if (!bound.is_const()) throw CompileError(bound_loc, "breakpoint must be a constant");
     if (!breakpoints.empty() && !(bound.value() > breakpoints.back()))
-      throw CompileError(bound_loc, "breakpoints must be strictly increasing: " +
-                                        format_number(bound.value()) + " after " +
-                                        format_number(breakpoints.back()));
+      throw CompileError(bound_loc, "breakpoints must be strictly increasing: " + format_number(bound.value()) +
+                                        " after " + format_number(breakpoints.back()));
     breakpoints.push_back(bound.value());
     branches.push_back(sum(branch.value));
   }

@@ -17,8 +17,7 @@ struct Usage {
   const char* where;  // for messages: "... cannot be used in <where>"
 };
 inline constexpr Usage kConstantUsage{0, "a constant expression"};
-inline constexpr Usage kInitialUsage{kOnParam,
-                                     "an initial value (only consts and params are allowed)"};
+inline constexpr Usage kInitialUsage{kOnParam, "an initial value (only consts and params are allowed)"};
 inline constexpr Usage kDynamicUsage{kOnAnything, "an expression"};
 
 // Piecewise nodes get their Model::piecewise index only when the model is
@@ -43,8 +42,7 @@ class PiecewiseList {
 class ExprBuilder {
  public:
   // `model` holds the params (with offsets) and tables declared so far.
-  ExprBuilder(const Scope& scope, const NamedExprs& defs, const model::Model& model,
-              PiecewiseList& piecewise)
+  ExprBuilder(const Scope& scope, const NamedExprs& defs, const model::Model& model, PiecewiseList& piecewise)
       : scope_(scope), defs_(defs), model_(model), piecewise_(piecewise) {}
 
   // Throws CompileError for unknown names, misuse and failed folding.
@@ -70,9 +68,7 @@ class ExprBuilder {
 
   // Throws unless the usage allows a dependency `dep` on `what`.
   void require(unsigned dep, const std::string& what, const SourceLoc& loc) const;
-  SourceLoc at(const x3::position_tagged& node) const {
-    return SourceLoc{file_, ast::offset_of(node)};
-  }
+  SourceLoc at(const x3::position_tagged& node) const { return SourceLoc{file_, ast::offset_of(node)}; }
 
   const Scope& scope_;
   const NamedExprs& defs_;

@@ -20,8 +20,8 @@ Built make(model::Expr expr, unsigned deps, int depth) {
 
 Built node(std::shared_ptr<const model::Expr> expr, unsigned deps, int depth) {
   if (depth > kMaxDepth)
-    throw CompileError(expr->loc, "expression is too deep (more than " +
-                                      std::to_string(kMaxDepth) + " nested operations)");
+    throw CompileError(expr->loc,
+                       "expression is too deep (more than " + std::to_string(kMaxDepth) + " nested operations)");
   return Built{std::move(expr), deps, depth};
 }
 
@@ -44,8 +44,7 @@ Built leaf(Kind kind, int index, unsigned deps, const SourceLoc& loc) {
 
 Built apply(model::Func func, const std::vector<Built>& args, const SourceLoc& loc) {
   if (std::all_of(args.begin(), args.end(), [](const Built& a) { return a.is_const(); }))
-    return constant(evaluate(func, args.at(0).value(), args.size() > 1 ? args[1].value() : 0.0),
-                    loc);
+    return constant(evaluate(func, args.at(0).value(), args.size() > 1 ? args[1].value() : 0.0), loc);
   model::Expr e;
   e.kind = Kind::Call;
   e.func = func;

@@ -9,7 +9,6 @@ namespace {
 
 using model::Func;
 
-
 const std::array kFunctions = {
     Function{"sqrt", Func::Sqrt, 1, [](double x) { return std::sqrt(x); }},
     Function{"exp", Func::Exp, 1, [](double x) { return std::exp(x); }},

@@ -37,10 +37,8 @@ class Importer {
 
   // Includes `file` (found in `dir`, identified by `key`) and returns the
   // model declaration that names it: its own, else its first import's.
-  Located<ast::ModelDecl> include(const SourceFilePtr& file, const fs::path& dir,
-                                  const fs::path& key) {
-    auto& module = *program_.modules.emplace_back(
-        std::make_unique<ast::Module>(parse::parse(file)));
+  Located<ast::ModelDecl> include(const SourceFilePtr& file, const fs::path& dir, const fs::path& key) {
+    auto& module = *program_.modules.emplace_back(std::make_unique<ast::Module>(parse::parse(file)));
     if (stack_.empty() && module.declarations.empty())
       throw CompileError(SourceLoc{file, 0}, "empty model: expecting a 'model NAME' declaration");
 
@@ -92,19 +90,16 @@ class Importer {
     }
     if (done_.count(key)) return {};
     if (static_cast<int>(stack_.size()) >= kMaxImportDepth)
-      throw CompileError(loc, "imports nested too deeply (the limit is " +
-                                  std::to_string(kMaxImportDepth) + " files)");
+      throw CompileError(loc, "imports nested too deeply (the limit is " + std::to_string(kMaxImportDepth) + " files)");
 
     auto text = read_text_file(actual);
     if (!text) throw CompileError(loc, "cannot open '" + import.decl->path + "'");
-    return include(std::make_shared<SourceFile>(display, std::move(*text)), actual.parent_path(),
-                   key);
+    return include(std::make_shared<SourceFile>(display, std::move(*text)), actual.parent_path(), key);
   }
 
-  static CompileError duplicate_model(const Located<ast::ModelDecl>& first,
-                                      const Located<ast::ModelDecl>& second) {
-    return CompileError(second.loc(*second.decl), "duplicate 'model' declaration (first at " +
-                                                      position_text(first.loc(*first.decl)) + ")");
+  static CompileError duplicate_model(const Located<ast::ModelDecl>& first, const Located<ast::ModelDecl>& second) {
+    return CompileError(second.loc(*second.decl),
+                        "duplicate 'model' declaration (first at " + position_text(first.loc(*first.decl)) + ")");
   }
 
   Program& program_;
@@ -114,8 +109,7 @@ class Importer {
 
 }  // namespace
 
-Program load_program(const SourceFilePtr& main, const fs::path& main_dir,
-                     const fs::path& main_key) {
+Program load_program(const SourceFilePtr& main, const fs::path& main_dir, const fs::path& main_key) {
   Program program;
   program.main = main;
   program.model = Importer(program).include(main, main_dir, main_key);

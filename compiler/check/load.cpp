@@ -41,15 +41,12 @@ model::Model load_model_file(const std::string& path) {
     std::error_code ec;
     fs::path key = fs::weakly_canonical(path, ec);
     if (ec) key = fs::path(path).lexically_normal();
-    return load(std::make_shared<SourceFile>(path, std::move(*text)), fs::path(path).parent_path(),
-                key);
+    return load(std::make_shared<SourceFile>(path, std::move(*text)), fs::path(path).parent_path(), key);
   });
 }
 
 model::Model load_model_string(const std::string& text, const std::string& display_path) {
-  return guarded([&] {
-    return load(std::make_shared<SourceFile>(display_path, text), fs::path(), fs::path());
-  });
+  return guarded([&] { return load(std::make_shared<SourceFile>(display_path, text), fs::path(), fs::path()); });
 }
 
 }  // namespace taylorc

@@ -16,7 +16,6 @@ model::Model load_model_file(const std::string& path);
 
 // The same for source text; `display_path` names it in diagnostics and its
 // imports are relative to the current directory.
-model::Model load_model_string(const std::string& text,
-                               const std::string& display_path = "<string>");
+model::Model load_model_string(const std::string& text, const std::string& display_path = "<string>");
 
 }  // namespace taylorc

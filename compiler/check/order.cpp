@@ -54,8 +54,7 @@ std::string cycle_message(const NamedExprs& defs, const std::vector<int>& cycle)
   for (int i : cycle) kinds.insert(defs[i].kind);
   for (int i : cycle) path += defs[i].source.decl->name.text + " -> ";
   path += defs[cycle.front()].source.decl->name.text;
-  const std::string among =
-      kinds.size() > 1 ? "definitions" : std::string(kind_name(*kinds.begin())) + "s";
+  const std::string among = kinds.size() > 1 ? "definitions" : std::string(kind_name(*kinds.begin())) + "s";
   return "cycle among " + among + ": " + path;
 }
 
@@ -69,8 +68,7 @@ std::vector<int> dependency_order(const NamedExprs& defs, const Scope& scope) {
     NameCollector{names}(defs[i].source.decl->value);
     for (const ast::Name* name : names) {
       const Symbol* s = scope.find(name->text);
-      if (s && (s->kind == SymbolKind::Const || s->kind == SymbolKind::Let ||
-                s->kind == SymbolKind::Output))
+      if (s && (s->kind == SymbolKind::Const || s->kind == SymbolKind::Let || s->kind == SymbolKind::Output))
         uses[i].push_back(s->index);
     }
   }

@@ -19,9 +19,7 @@ struct Located {
   const Decl* decl = nullptr;
   SourceFilePtr file;
 
-  SourceLoc loc(const x3::position_tagged& node) const {
-    return SourceLoc{file, ast::offset_of(node)};
-  }
+  SourceLoc loc(const x3::position_tagged& node) const { return SourceLoc{file, ast::offset_of(node)}; }
 };
 
 // "file:line:col", for messages that refer to a second location.

@@ -31,8 +31,7 @@ void Scope::declare(const std::string& name, SymbolKind kind, int index, const S
   check_declarable(name, loc);
   auto [it, inserted] = symbols_.try_emplace(name, Symbol{kind, index, loc});
   if (!inserted)
-    throw CompileError(loc, "duplicate name '" + name + "' (first defined at " +
-                                position_text(it->second.loc) + ")");
+    throw CompileError(loc, "duplicate name '" + name + "' (first defined at " + position_text(it->second.loc) + ")");
 }
 
 const Symbol* Scope::find(const std::string& name) const {

@@ -16,8 +16,8 @@ std::string_view kind_name(SymbolKind kind);
 
 struct Symbol {
   SymbolKind kind;
-  int index;       // into the checker's list for that kind
-  SourceLoc loc;   // the name in its declaration
+  int index;      // into the checker's list for that kind
+  SourceLoc loc;  // the name in its declaration
 };
 
 // Throws CompileError if `name` is a keyword or a built-in function.

@@ -58,8 +58,7 @@ void assign_branch_guards(Decomposition& d) {
     a.guard_branch = mine.kind == Need::Kind::Branch ? mine.branch : -1;
     for (std::size_t j = 0; j < a.args.size(); ++j) {
       const int arg = a.args[j];
-      const bool sole_branch_operand =
-          a.op == AuxOp::Select && std::count(a.args.begin(), a.args.end(), arg) == 1;
+      const bool sole_branch_operand = a.op == AuxOp::Select && std::count(a.args.begin(), a.args.end(), arg) == 1;
       need[static_cast<std::size_t>(arg)].add(sole_branch_operand ? Need::when(a.index, static_cast<int>(j)) : mine);
     }
   }

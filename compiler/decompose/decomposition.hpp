@@ -43,33 +43,33 @@ struct Scalar {
 // Elementary operations. Operand conventions: `a`, `b`, `c` are variable
 // indices (rows of the tape), `s` is a Scalar.
 enum class AuxOp {
-  Time,      // u = t: (u)_0 = t, (u)_1 = 1
+  Time,        // u = t: (u)_0 = t, (u)_1 = 1
   FromScalar,  // u = s
-  Add,       // a + b
-  AddScalar,  // a + s
-  Sub,       // a - b
-  SubScalar,  // a - s
-  ScalarSub,  // s - a
-  Neg,       // -a
-  Mul,       // a * b
-  MulScalar,  // a * s    (division by a constant becomes this with 1/c)
-  Div,       // a / b
-  DivScalar,  // a / s    (s a runtime scalar; constants use MulScalar)
-  ScalarDiv,  // s / a
-  Square,    // a^2, with half the products
-  Pow,       // a^exponent, exponent a non-integer constant
-  Sqrt,      // sqrt(a)
-  Exp,       // exp(a)
-  Log,       // log(a)
-  Sin,       // sin(a); first row of the pair, computes the Cos row `partner` too
-  Cos,       // cos(a); filled by its Sin partner
-  Sinh,      // sinh(a); first row of the pair, computes the Cosh row `partner` too
-  Cosh,      // cosh(a); filled by its Sinh partner
-  Asin,      // asin(a), b = sqrt(1 - a^2)              (Eq. 12 with cos = b)
-  Acos,      // acos(a), b = sqrt(1 - a^2)
-  Atan,      // atan(a), b = 1 + a^2
-  Atan2,     // atan2(a, b), c = a^2 + b^2
-  Select,    // piecewise: the row args[StepInputs::branches[index]]
+  Add,         // a + b
+  AddScalar,   // a + s
+  Sub,         // a - b
+  SubScalar,   // a - s
+  ScalarSub,   // s - a
+  Neg,         // -a
+  Mul,         // a * b
+  MulScalar,   // a * s    (division by a constant becomes this with 1/c)
+  Div,         // a / b
+  DivScalar,   // a / s    (s a runtime scalar; constants use MulScalar)
+  ScalarDiv,   // s / a
+  Square,      // a^2, with half the products
+  Pow,         // a^exponent, exponent a non-integer constant
+  Sqrt,        // sqrt(a)
+  Exp,         // exp(a)
+  Log,         // log(a)
+  Sin,         // sin(a); first row of the pair, computes the Cos row `partner` too
+  Cos,         // cos(a); filled by its Sin partner
+  Sinh,        // sinh(a); first row of the pair, computes the Cosh row `partner` too
+  Cosh,        // cosh(a); filled by its Sinh partner
+  Asin,        // asin(a), b = sqrt(1 - a^2)              (Eq. 12 with cos = b)
+  Acos,        // acos(a), b = sqrt(1 - a^2)
+  Atan,        // atan(a), b = 1 + a^2
+  Atan2,       // atan2(a, b), c = a^2 + b^2
+  Select,      // piecewise: the row args[StepInputs::branches[index]]
 };
 
 struct AuxVar {
@@ -84,7 +84,7 @@ struct AuxVar {
   // Backends may skip it otherwise: its coefficients are then unspecified.
   int guard = -1;
   int guard_branch = -1;
-  std::string text;       // readable form of the expression it computes
+  std::string text;  // readable form of the expression it computes
 };
 
 struct Decomposition {

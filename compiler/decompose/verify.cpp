@@ -47,8 +47,8 @@ void verify(const Decomposition& d) {
       if (a.partner != expect || expect < d.n_states || expect >= d.n_vars()) fail(v, "pair is not adjacent");
       const AuxVar& p = d.var(expect);
       if (p.partner != v || p.args != a.args) fail(v, "pair partner mismatch");
-      const AuxOp want = a.op == AuxOp::Sin ? AuxOp::Cos
-                         : a.op == AuxOp::Cos ? AuxOp::Sin
+      const AuxOp want = a.op == AuxOp::Sin    ? AuxOp::Cos
+                         : a.op == AuxOp::Cos  ? AuxOp::Sin
                          : a.op == AuxOp::Sinh ? AuxOp::Cosh
                                                : AuxOp::Sinh;
       if (p.op != want) fail(v, "pair of the wrong kind");
@@ -78,8 +78,8 @@ void verify(const Decomposition& d) {
 
 std::string to_string(const Decomposition& d) {
   std::string out;
-  out += "# model " + d.model_name + ": " + std::to_string(d.n_states) + " states, " +
-         std::to_string(d.aux.size()) + " auxiliary variables\n";
+  out += "# model " + d.model_name + ": " + std::to_string(d.n_states) + " states, " + std::to_string(d.aux.size()) +
+         " auxiliary variables\n";
   for (int v = d.n_states; v < d.n_vars(); ++v) {
     const AuxVar& a = d.var(v);
     out += "u" + std::to_string(v) + " = " + a.text;
@@ -87,7 +87,9 @@ std::string to_string(const Decomposition& d) {
       out += "    [only in branch " + std::to_string(a.guard_branch) + " of piecewise#" + std::to_string(a.guard) + "]";
     out += "\n";
   }
-  auto name = [&](int r) { return r < d.n_states ? d.state_names[static_cast<std::size_t>(r)] : "u" + std::to_string(r); };
+  auto name = [&](int r) {
+    return r < d.n_states ? d.state_names[static_cast<std::size_t>(r)] : "u" + std::to_string(r);
+  };
   for (int i = 0; i < d.n_states; ++i)
     out += d.state_names[static_cast<std::size_t>(i)] + "' = " + name(d.der_var[static_cast<std::size_t>(i)]) + "\n";
   for (std::size_t i = 0; i < d.output_var.size(); ++i)
@@ -97,7 +99,8 @@ std::string to_string(const Decomposition& d) {
   for (std::size_t i = 0; i < d.piecewise_arg_var.size(); ++i)
     out += "piecewise#" + std::to_string(i) + " switches on " + name(d.piecewise_arg_var[i]) + "\n";
   for (std::size_t i = 0; i < d.table_arg_var.size(); ++i)
-    if (d.table_arg_var[i] >= 0) out += "table#" + std::to_string(i) + " switches on " + name(d.table_arg_var[i]) + "\n";
+    if (d.table_arg_var[i] >= 0)
+      out += "table#" + std::to_string(i) + " switches on " + name(d.table_arg_var[i]) + "\n";
   return out;
 }
 

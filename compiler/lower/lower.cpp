@@ -112,7 +112,8 @@ Value Lowering::table(int table, const Value& arg, const SourceLoc& loc) {
   // The runtime tracks one active segment per table, so every use of a
   // table must have the same argument (after CSE).
   const int x = as_node(arg);
-  if (table_args_.size() <= static_cast<std::size_t>(table)) table_args_.resize(static_cast<std::size_t>(table) + 1, -1);
+  if (table_args_.size() <= static_cast<std::size_t>(table))
+    table_args_.resize(static_cast<std::size_t>(table) + 1, -1);
   int& known = table_args_[static_cast<std::size_t>(table)];
   if (known >= 0 && known != x)
     throw CompileError(loc, "table '" + model_.tables.at(static_cast<std::size_t>(table)).name +
@@ -200,8 +201,7 @@ Value Lowering::call(Func f, const std::vector<Value>& a, double exponent) {
       if (a[1].is_scalar) return with_scalar(AuxOp::DivScalar, as_node(a[0]), a[1].scalar);
       if (a[0].is_scalar) return with_scalar(AuxOp::ScalarDiv, a[1].node, a[0].scalar);
       return binary(AuxOp::Div, a[0].node, a[1].node);
-    case Func::Neg:
-      return unary(AuxOp::Neg, as_node(a[0]));
+    case Func::Neg: return unary(AuxOp::Neg, as_node(a[0]));
     case Func::Pow: {
       if (exponent == 0.0) return scalar_value(constant(1.0));
       if (exponent == 1.0) return a[0];

@@ -16,8 +16,25 @@ namespace taylorc::model {
 // Elementary functions of the language. Pow carries its (constant) exponent
 // in Expr::value.
 enum class Func {
-  Add, Sub, Mul, Div, Neg, Pow,
-  Sqrt, Exp, Log, Sin, Cos, Tan, Asin, Acos, Atan, Atan2, Sinh, Cosh, Tanh,
+  Add,
+  Sub,
+  Mul,
+  Div,
+  Neg,
+  Pow,
+  Sqrt,
+  Exp,
+  Log,
+  Sin,
+  Cos,
+  Tan,
+  Asin,
+  Acos,
+  Atan,
+  Atan2,
+  Sinh,
+  Cosh,
+  Tanh,
 };
 
 struct Expr;
@@ -119,9 +136,7 @@ struct Model {
   std::vector<Output> outputs;
   std::vector<Event> events;
 
-  int n_params() const {
-    return params.empty() ? 0 : params.back().offset + params.back().size;
-  }
+  int n_params() const { return params.empty() ? 0 : params.back().offset + params.back().size; }
   std::vector<double> default_params() const {
     std::vector<double> p;
     for (const auto& d : params) p.insert(p.end(), d.defaults.begin(), d.defaults.end());

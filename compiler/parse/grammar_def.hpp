@@ -43,26 +43,23 @@ struct reserved_symbols : x3::symbols<int> {
 };
 struct def_kind_symbols : x3::symbols<ast::DefKind> {
   def_kind_symbols() {
-    add("const", ast::DefKind::Const)("state", ast::DefKind::State)("let", ast::DefKind::Let)(
-        "der", ast::DefKind::Der)("output", ast::DefKind::Output)("mode", ast::DefKind::Mode);
+    add("const", ast::DefKind::Const)("state", ast::DefKind::State)("let", ast::DefKind::Let)("der", ast::DefKind::Der)(
+        "output", ast::DefKind::Output)("mode", ast::DefKind::Mode);
   }
 };
 struct direction_symbols : x3::symbols<ast::Direction> {
-  direction_symbols() {
-    add("up", ast::Direction::Up)("down", ast::Direction::Down)("any", ast::Direction::Any);
-  }
+  direction_symbols() { add("up", ast::Direction::Up)("down", ast::Direction::Down)("any", ast::Direction::Any); }
 };
 struct finder_symbols : x3::symbols<ast::Finder> {
   finder_symbols() {
-    add("poly", ast::Finder::Poly)("ratio", ast::Finder::Ratio)("muller", ast::Finder::Muller)(
-        "newton", ast::Finder::Newton);
+    add("poly", ast::Finder::Poly)("ratio", ast::Finder::Ratio)("muller", ast::Finder::Muller)("newton",
+                                                                                               ast::Finder::Newton);
   }
 };
 const reserved_symbols reserved;
 const def_kind_symbols def_kinds;
 const direction_symbols directions;
 const finder_symbols finders;
-
 
 // --- rule ids ----------------------------------------------------------------
 
@@ -131,8 +128,7 @@ x3::rule<call_class, ast::Call> const call = "a call";
 x3::rule<close_args_class> const close_args = "',' or ')'";
 x3::rule<index_class, ast::Index> const index = "an indexed name";
 x3::rule<piecewise_class, ast::Piecewise> const piecewise = "'piecewise'";
-x3::rule<branches_class, std::vector<ast::Branch>> const branches =
-    "a branch '< bound : value'";
+x3::rule<branches_class, std::vector<ast::Branch>> const branches = "a branch '< bound : value'";
 x3::rule<branch_class, ast::Branch> const branch = "a branch '< bound : value'";
 x3::rule<otherwise_class, ast::Expr> const otherwise = "'<' or 'else'";
 
@@ -146,21 +142,17 @@ x3::rule<file_name_class, std::string> const file_name = "a file name in quotes"
 x3::rule<definition_class, ast::Definition> const definition = "a definition";
 x3::rule<param_decl_class, ast::ParamDecl> const param_decl = "'param'";
 x3::rule<array_size_class, unsigned> const array_size = "an array size";
-x3::rule<param_value_class, x3::variant<ast::Expr, ast::ArrayLiteral>> const param_value =
-    "a default value";
+x3::rule<param_value_class, x3::variant<ast::Expr, ast::ArrayLiteral>> const param_value = "a default value";
 x3::rule<array_literal_class, ast::ArrayLiteral> const array_literal = "'['";
 x3::rule<close_list_class> const close_list = "',' or ']'";
 x3::rule<table_decl_class, ast::TableDecl> const table_decl = "'table'";
 x3::rule<event_decl_class, ast::EventDecl> const event_decl = "'event'";
 x3::rule<arrow_class, ast::Direction> const arrow = "'up', 'down', 'any' or '->'";
 x3::rule<arrow_token_class> const arrow_token = "'->'";
-x3::rule<actions_class, std::vector<ast::Action>> const actions =
-    "an action ('stop', 'record' or NAME = expression)";
-x3::rule<action_class, ast::Action> const action =
-    "an action ('stop', 'record' or NAME = expression)";
+x3::rule<actions_class, std::vector<ast::Action>> const actions = "an action ('stop', 'record' or NAME = expression)";
+x3::rule<action_class, ast::Action> const action = "an action ('stop', 'record' or NAME = expression)";
 x3::rule<action_keyword_class, ast::Name> const action_keyword = "'stop' or 'record'";
-x3::rule<finder_class, ast::Finder> const finder =
-    "a root finder ('poly', 'ratio', 'muller' or 'newton')";
+x3::rule<finder_class, ast::Finder> const finder = "a root finder ('poly', 'ratio', 'muller' or 'newton')";
 
 // --- expressions -------------------------------------------------------------
 // Precedence is in the shape, loosest first: expr (+ -), product (* /), power
@@ -172,9 +164,8 @@ auto const word_def = lexeme[(ascii::alpha | ascii::char_('_')) >> *ident_char];
 auto const name_def = !whole_word(reserved) >> word;
 // Kept as written; the checker converts it (and reports out-of-range values).
 auto const digits = +ascii::digit;
-auto const number_text_def =
-    x3::raw[lexeme[(digits >> -('.' >> *ascii::digit) | '.' >> digits) >>
-                   -(ascii::char_("eE") >> -ascii::char_("+-") >> digits)]];
+auto const number_text_def = x3::raw[lexeme[(digits >> -('.' >> *ascii::digit) | '.' >> digits) >>
+                                            -(ascii::char_("eE") >> -ascii::char_("+-") >> digits)]];
 auto const number_def = number_text;
 
 auto const expr_def = product >> *add_op;
@@ -194,8 +185,7 @@ auto const call_def = name >> '(' > -expr_list > close_args;
 auto const close_args_def = lit(')');
 auto const index_def = name >> '[' > expr > ']';
 
-auto const piecewise_def =
-    kw("piecewise") > '(' > expr > ')' > '{' > branches > otherwise > '}';
+auto const piecewise_def = kw("piecewise") > '(' > expr > ')' > '{' > branches > otherwise > '}';
 auto const branches_def = +branch;
 auto const branch_def = '<' > expr > ':' > expr;
 auto const otherwise_def = kw("else") > ':' > expr;
@@ -207,16 +197,14 @@ auto const top_def = x3::skip(skipper)[*declaration > end_of_input];
 // operator before it (reported as such by the handler when on the same line).
 auto const end_of_input_def = x3::eoi | (&(number_text | name | '(') > missing_operator);
 auto const missing_operator_def = !x3::eps;
-auto const declaration_def =
-    model_decl | import_decl | definition | param_decl | table_decl | event_decl;
+auto const declaration_def = model_decl | import_decl | definition | param_decl | table_decl | event_decl;
 
 auto const model_decl_def = kw("model") > name;
 auto const import_decl_def = kw("import") > file_name;
 auto const file_name_def = lexeme['"' > *(x3::standard::char_ - '"' - x3::eol) > '"'];
 auto const definition_def = whole_word(def_kinds) > name > '=' > expr;
 
-auto const param_decl_def =
-    kw("param") > name > -('[' > array_size > ']') > '=' > param_value;
+auto const param_decl_def = kw("param") > name > -('[' > array_size > ']') > '=' > param_value;
 auto const array_size_def = x3::uint_;
 auto const param_value_def = array_literal | expr;
 auto const array_literal_def = '[' > expr_list > close_list;
@@ -224,24 +212,18 @@ auto const close_list_def = lit(']');
 
 auto const table_decl_def = kw("table") > name > '(' > name > ')';
 
-auto const event_decl_def = kw("event") > name > ':' > expr > arrow > actions >
-                            -(kw("using") > finder);
-auto const arrow_def = (whole_word(directions) > arrow_token) |
-                       (attr(ast::Direction::Any) >> arrow_token);
+auto const event_decl_def = kw("event") > name > ':' > expr > arrow > actions > -(kw("using") > finder);
+auto const arrow_def = (whole_word(directions) > arrow_token) | (attr(ast::Direction::Any) >> arrow_token);
 auto const arrow_token_def = lit("->");
 auto const actions_def = action > *(',' > action);
-auto const action_def =
-    (action_keyword >> attr(boost::optional<ast::Expr>())) | (name > '=' > expr);
-auto const action_keyword_def =
-    whole_word(x3::string("stop") | x3::string("record"));
+auto const action_def = (action_keyword >> attr(boost::optional<ast::Expr>())) | (name > '=' > expr);
+auto const action_keyword_def = whole_word(x3::string("stop") | x3::string("record"));
 auto const finder_def = whole_word(finders);
 
-BOOST_SPIRIT_DEFINE(word, name, number_text, number, expr, add_op, product, mul_op, power,
-                    pow_op, factor, operand, paren, expr_list, call, close_args, index, piecewise,
-                    branches, branch, otherwise)
-BOOST_SPIRIT_DEFINE(top, end_of_input, missing_operator, declaration, model_decl, import_decl,
-                    file_name, definition, param_decl, array_size, param_value, array_literal,
-                    close_list, table_decl, event_decl, arrow, arrow_token, actions, action,
-                    action_keyword, finder)
+BOOST_SPIRIT_DEFINE(word, name, number_text, number, expr, add_op, product, mul_op, power, pow_op, factor, operand,
+                    paren, expr_list, call, close_args, index, piecewise, branches, branch, otherwise)
+BOOST_SPIRIT_DEFINE(top, end_of_input, missing_operator, declaration, model_decl, import_decl, file_name, definition,
+                    param_decl, array_size, param_value, array_literal, close_list, table_decl, event_decl, arrow,
+                    arrow_token, actions, action, action_keyword, finder)
 
 }  // namespace taylorc::parse::grammar

@@ -7,8 +7,7 @@ namespace {
 // X3 names literal strings with double quotes ("->"); the diagnostics quote
 // tokens with single quotes throughout.
 std::string describe(const std::string& what) {
-  if (what.size() >= 2 && what.front() == '"' && what.back() == '"')
-    return "'" + what.substr(1, what.size() - 2) + "'";
+  if (what.size() >= 2 && what.front() == '"' && what.back() == '"') return "'" + what.substr(1, what.size() - 2) + "'";
   return what;
 }
 
@@ -57,8 +56,7 @@ void throw_expecting(const ParseState& state, iterator_type where, const std::st
   const std::size_t previous = previous_token_end(text, token);
   // The caret goes under the next token if it is on the line of the previous
   // one (or there is no previous one), else just past the previous token.
-  const bool at_token =
-      token < text.size() && (previous == 0 || text.find('\n', previous) >= token);
+  const bool at_token = token < text.size() && (previous == 0 || text.find('\n', previous) >= token);
 
   if (what == kExpectOperator || what == kExpectDeclaration) {
     // The token itself is wrong: point at it.
@@ -66,8 +64,7 @@ void throw_expecting(const ParseState& state, iterator_type where, const std::st
         what == kExpectOperator && at_token && previous > 0 ? kExpectOperator : kExpectDeclaration;
     throw CompileError(SourceLoc{state.file, token}, "expecting " + expected);
   }
-  throw CompileError(SourceLoc{state.file, at_token ? token : previous},
-                     "expecting " + describe(what));
+  throw CompileError(SourceLoc{state.file, at_token ? token : previous}, "expecting " + describe(what));
 }
 
 }  // namespace taylorc::parse

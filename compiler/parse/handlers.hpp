@@ -12,8 +12,7 @@ namespace taylorc::parse {
 // (rules call on_success with `first` past the skipped whitespace).
 struct annotate {
   template <typename Iterator, typename Attribute, typename Context>
-  void on_success(const Iterator& first, const Iterator& last, Attribute& node,
-                  const Context& context) const {
+  void on_success(const Iterator& first, const Iterator& last, Attribute& node, const Context& context) const {
     if constexpr (std::is_base_of_v<x3::position_tagged, Attribute>) {
       const ParseState& state = x3::get<parse_state_tag>(context);
       node.id_first = static_cast<int>(first - state.begin);
@@ -34,8 +33,7 @@ inline constexpr const char* kExpectOperator = "an operator ('+', '-', '*', '/' 
 // `where`. The caret goes to the next token; if that is on a later line (or
 // there is none), to the end of the previous token, where the missing token
 // belongs.
-[[noreturn]] void throw_expecting(const ParseState& state, iterator_type where,
-                                  const std::string& what);
+[[noreturn]] void throw_expecting(const ParseState& state, iterator_type where, const std::string& what);
 
 // For the top rule: turns any expectation failure below it into a diagnostic.
 struct report_errors {

@@ -15,11 +15,9 @@ ast::Module parse(const SourceFilePtr& file) {
   ast::Module module;
   // The top rule expects the end of the input, so it either consumes all of
   // it or throws a diagnostic; a plain failure would be a grammar bug.
-  const bool ok =
-      x3::parse(first, last, x3::with<parse_state_tag>(state)[module_rule()], module.declarations);
+  const bool ok = x3::parse(first, last, x3::with<parse_state_tag>(state)[module_rule()], module.declarations);
   if (!ok || first != last)
-    throw CompileError(SourceLoc{file, static_cast<std::size_t>(first - state.begin)},
-                       "expecting a declaration");
+    throw CompileError(SourceLoc{file, static_cast<std::size_t>(first - state.begin)}, "expecting a declaration");
   return module;
 }
 

@@ -47,15 +47,14 @@ void check_text(const SourceFilePtr& file) {
   const std::string& text = file->text();
   if (text.size() > kMaxFileSize)
     throw CompileError(SourceLoc{file, 0}, "file is too large (" + std::to_string(text.size()) +
-                                               " bytes; the limit is " +
-                                               std::to_string(kMaxFileSize) + ")");
+                                               " bytes; the limit is " + std::to_string(kMaxFileSize) + ")");
   for (std::size_t i = 0; i < text.size();) {
     const auto c = static_cast<unsigned char>(text[i]);
     const std::size_t n = utf8_sequence(text, i);
     const bool control = (c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7F;
     if (n == 0 || control)
-      throw CompileError(SourceLoc{file, i}, "file is not text (byte " + hex_byte(c) +
-                                                 " at offset " + std::to_string(i) + ")");
+      throw CompileError(SourceLoc{file, i},
+                         "file is not text (byte " + hex_byte(c) + " at offset " + std::to_string(i) + ")");
     i += n;
   }
 }
@@ -76,16 +75,15 @@ void check_nesting(const SourceFilePtr& file) {
       case '[':
       case '{':
         if (++depth > kMaxNesting)
-          throw CompileError(SourceLoc{file, i}, "brackets nested too deeply (the limit is " +
-                                                     std::to_string(kMaxNesting) + " levels)");
+          throw CompileError(SourceLoc{file, i},
+                             "brackets nested too deeply (the limit is " + std::to_string(kMaxNesting) + " levels)");
         break;
       case ')':
       case ']':
       case '}':
         if (depth > 0) --depth;
         break;
-      default:
-        break;
+      default: break;
     }
   }
 }

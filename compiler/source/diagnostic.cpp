@@ -5,8 +5,7 @@
 
 namespace taylorc {
 
-SourceFile::SourceFile(std::string path, std::string text)
-    : path_(std::move(path)), text_(std::move(text)) {
+SourceFile::SourceFile(std::string path, std::string text) : path_(std::move(path)), text_(std::move(text)) {
   line_starts_.push_back(0);
   for (std::size_t i = 0; i < text_.size(); ++i)
     if (text_[i] == '\n') line_starts_.push_back(i + 1);
@@ -23,9 +22,7 @@ SourceFile::LineCol SourceFile::line_col(std::size_t offset) const {
 std::string SourceFile::line_text(int line) const {
   if (line < 1 || static_cast<std::size_t>(line) > line_starts_.size()) return {};
   const std::size_t begin = line_starts_[line - 1];
-  std::size_t end = static_cast<std::size_t>(line) < line_starts_.size()
-                        ? line_starts_[line] - 1
-                        : text_.size();
+  std::size_t end = static_cast<std::size_t>(line) < line_starts_.size() ? line_starts_[line] - 1 : text_.size();
   if (end > begin && text_[end - 1] == '\r') --end;  // CRLF files
   return text_.substr(begin, end - begin);
 }
@@ -73,8 +70,7 @@ std::string format_diagnostic(const SourceLoc& loc, const std::string& message) 
 
   const SourceFile& file = *loc.file;
   const auto [line, col] = file.line_col(loc.offset);
-  std::string out = file.path() + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                    ": error: " + message + "\n";
+  std::string out = file.path() + ":" + std::to_string(line) + ":" + std::to_string(col) + ": error: " + message + "\n";
 
   std::string text = printable(file.line_text(line));
   auto caret = static_cast<std::size_t>(col - 1);
@@ -101,10 +97,8 @@ std::string format_diagnostic(const SourceLoc& loc, const std::string& message) 
   std::string pad;
   for (std::size_t i = 0; i < caret; ++i) {
     const auto c = static_cast<unsigned char>(text[i]);
-    if (c == '\t')
-      pad += '\t';
-    else if (!is_continuation(c))
-      pad += ' ';
+    if (c == '\t') pad += '\t';
+    else if (!is_continuation(c)) pad += ' ';
   }
   out += gutter + " | " + pad + "^";
   return out;

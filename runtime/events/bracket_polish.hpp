@@ -23,8 +23,8 @@ struct PolishResult {
 // |c| <= eps_abs, at an exact zero, or when the bracket or the Newton
 // correction is down to a few ulps.
 template <class T>
-PolishResult<T> polish_bracketed(std::span<const T> c, T lo, T hi, T f_lo, T f_hi, int sign_lo,
-                                 T eps_abs, int max_iterations) {
+PolishResult<T> polish_bracketed(std::span<const T> c, T lo, T hi, T f_lo, T f_hi, int sign_lo, T eps_abs,
+                                 int max_iterations) {
   const T eps = math::epsilon<T>();
   // Absolute floor so that roots at (or next to) s = 0 also terminate.
   const T floor = eps * eps * (hi - lo);
@@ -53,8 +53,7 @@ PolishResult<T> polish_bracketed(std::span<const T> c, T lo, T hi, T f_lo, T f_h
     // Newton unless it leaves the bracket or does not at least halve the
     // step every second iteration (slow convergence near multiple roots).
     T next = x - newton;
-    const bool newton_ok = next > lo && next < hi &&
-                           math::fabs(T(2) * (next - x)) <= math::fabs(step_before_last);
+    const bool newton_ok = next > lo && next < hi && math::fabs(T(2) * (next - x)) <= math::fabs(step_before_last);
     if (!newton_ok) next = lo + (hi - lo) / T(2);
     step_before_last = last_step;
     last_step = next - x;

@@ -17,8 +17,8 @@ namespace taylorc::events {
 
 template <class T>
 struct EndPointBracket {
-  RootResult<T> result;  // final unless `search`: an exact end crossing, or none
-  bool search = false;   // a matching sign change inside: search [lo, hi]
+  RootResult<T> result;        // final unless `search`: an exact end crossing, or none
+  bool search = false;         // a matching sign change inside: search [lo, hi]
   T lo = T(0), hi = T(0);      // in s, lo < hi
   T f_lo = T(0), f_hi = T(0);  // g(lo), g(hi)
   int sign_lo = 0;             // sign of g just above lo (the opposite just below hi)
@@ -33,8 +33,7 @@ EndPointBracket<T> end_point_bracket(std::span<const T> g, T h, Direction direct
     return e;
   }
   const T g0 = g[0], gh = poly_eval(g, h);
-  if (!math::isfinite(h) || !math::isfinite(g0) || !math::isfinite(gh) ||
-      (h == T(0) && !all_finite(g))) {
+  if (!math::isfinite(h) || !math::isfinite(g0) || !math::isfinite(gh) || (h == T(0) && !all_finite(g))) {
     r.status = RootStatus::non_finite_input;
     return e;
   }
@@ -51,8 +50,7 @@ EndPointBracket<T> end_point_bracket(std::span<const T> g, T h, Direction direct
     if (gh == T(0)) ath = zero_sides(g, h, std::span<T>(work));
   }
   auto exact_crossing = [&](T value, ZeroSides sides, T s) {
-    if (value != T(0) || sides.before == 0 || sides.after == 0 || sides.before == sides.after)
-      return false;
+    if (value != T(0) || sides.before == 0 || sides.after == 0 || sides.before == sides.after) return false;
     if (!accepts(direction, crossing_with_sign_after(sides.after))) return false;
     r.found = true;
     r.s = s;
@@ -64,8 +62,7 @@ EndPointBracket<T> end_point_bracket(std::span<const T> g, T h, Direction direct
   const bool forward = h > T(0);
   const int in0 = forward ? at0.after : at0.before;  // just inside the step
   const int inh = forward ? ath.before : ath.after;
-  if (in0 != 0 && inh != 0 && in0 != inh &&
-      accepts(direction, crossing_with_sign_after(forward ? inh : in0))) {
+  if (in0 != 0 && inh != 0 && in0 != inh && accepts(direction, crossing_with_sign_after(forward ? inh : in0))) {
     e.search = true;
     e.lo = forward ? T(0) : h;
     e.hi = forward ? h : T(0);

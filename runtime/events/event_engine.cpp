@@ -208,8 +208,7 @@ int EventEngine<T>::choose_region(const Switch& sw, T x, int motion_sign) const 
   if (motion_sign < 0) return static_cast<int>(std::lower_bound(begin, end, x) - begin);
   const int r = static_cast<int>(std::upper_bound(begin, end, x) - begin);
   // At rest on the last knot a table stays in its last segment (Table::segment).
-  if (motion_sign == 0 && sw.kind == EventKind::table && !sw.points.empty() && x == sw.points.back())
-    return r - 1;
+  if (motion_sign == 0 && sw.kind == EventKind::table && !sw.points.empty() && x == sw.points.back()) return r - 1;
   return r;
 }
 
@@ -238,8 +237,7 @@ bool EventEngine<T>::select(const T* tape, int order, int direction, T t) {
   const T eps16 = T(16) * math::epsilon<T>();
   bool changed = false;
   for (Switch& sw : switches_) {
-    if (sw.arg_var < 0 || (sw.kind == EventKind::table && !tables_[static_cast<std::size_t>(sw.index)]))
-      continue;
+    if (sw.arg_var < 0 || (sw.kind == EventKind::table && !tables_[static_cast<std::size_t>(sw.index)])) continue;
     const T* row = tape + static_cast<std::ptrdiff_t>(sw.arg_var) * stride;
     const T x = row[0];
     const int mot = motion(row, order, direction);

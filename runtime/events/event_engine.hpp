@@ -89,8 +89,8 @@ template <class T>
 class EventEngine {
  public:
   struct Hit {
-    bool found = false;   // something fires at s
-    T s = T(0);           // signed offset of the cut from the step start
+    bool found = false;    // something fires at s
+    T s = T(0);            // signed offset of the cut from the step start
     bool limited = false;  // !found: take the shorter step s, nothing fires
   };
   // Where fire() applies the actions: the integrator's state at the event.
@@ -112,8 +112,7 @@ class EventEngine {
   // KernelInfo is inconsistent); afterwards nothing allocates but the log.
   // `tolerance`: the integrator's (smallest) tolerance, for the accuracy of
   // the functions' polynomials (EventOptions::control_functions).
-  void prepare(const KernelInfo& info, int order, const EventOptions<T>& options,
-               T tolerance = math::epsilon<T>());
+  void prepare(const KernelInfo& info, int order, const EventOptions<T>& options, T tolerance = math::epsilon<T>());
 
   // Any live function to search in a step.
   bool has_functions() const { return !events_.empty() || (gstop_ && !switches_.empty()); }
@@ -209,8 +208,8 @@ class EventEngine {
   void set_region(Switch& sw, int region);
   void record_switch(const Switch& sw, int from, int crossing, T t);
   T convergence_limit(const T* row, int order, T H) const;
-  events::RootResult<T> search(events::FinderKind kind, std::span<const T> g, T h,
-                               events::Direction direction, T window);
+  events::RootResult<T> search(events::FinderKind kind, std::span<const T> g, T h, events::Direction direction,
+                               T window);
   T cooldown_at(const T* row, int order, T s);
   T window_from_start(const T* row, int order) const;
   void add_candidate(T s, int source, int side, events::Direction crossing);

@@ -64,7 +64,7 @@ template <class T>
 struct EventRecord {
   T t = T(0);
   EventKind kind = EventKind::user;
-  int index = -1;    // the event, piecewise definition or table
+  int index = -1;  // the event, piecewise definition or table
   // +1: g went up through zero as t increased, -1: down; 0: a G-stop entry
   // for an argument that jumped across points (an event's assignment).
   int crossing = 0;

@@ -27,8 +27,7 @@ T muller_step(T x0, T f0, T x1, T f1, T x2, T f2) {
 }  // namespace detail
 
 template <class T>
-RootResult<T> muller_root(std::span<const T> g, T h, Direction direction,
-                          const RootOptions<T>& options = {}) {
+RootResult<T> muller_root(std::span<const T> g, T h, Direction direction, const RootOptions<T>& options = {}) {
   EndPointBracket<T> e = end_point_bracket(g, h, direction);
   if (!e.search) return e.result;
   RootResult<T> r;

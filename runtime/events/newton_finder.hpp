@@ -9,13 +9,11 @@
 namespace taylorc::events {
 
 template <class T>
-RootResult<T> newton_root(std::span<const T> g, T h, Direction direction,
-                          const RootOptions<T>& options = {}) {
+RootResult<T> newton_root(std::span<const T> g, T h, Direction direction, const RootOptions<T>& options = {}) {
   EndPointBracket<T> e = end_point_bracket(g, h, direction);
   if (!e.search) return e.result;
   const PolishResult<T> p =
-      polish_bracketed(g, e.lo, e.hi, e.f_lo, e.f_hi, e.sign_lo, options.eps_abs,
-                       options.max_iterations);
+      polish_bracketed(g, e.lo, e.hi, e.f_lo, e.f_hi, e.sign_lo, options.eps_abs, options.max_iterations);
   RootResult<T> r;
   r.found = true;
   r.s = p.s;

@@ -73,12 +73,10 @@ template <class T>
 RootResult<T> poly_earliest_root(std::span<const T> g, T h, Direction direction);
 
 extern template PolyRoots<double> poly_roots<double>(std::span<const double>, double, Direction);
-extern template PolyRoots<long double> poly_roots<long double>(std::span<const long double>,
-                                                               long double, Direction);
-extern template RootResult<double> poly_earliest_root<double>(std::span<const double>, double,
-                                                              Direction);
-extern template RootResult<long double> poly_earliest_root<long double>(
-    std::span<const long double>, long double, Direction);
+extern template PolyRoots<long double> poly_roots<long double>(std::span<const long double>, long double, Direction);
+extern template RootResult<double> poly_earliest_root<double>(std::span<const double>, double, Direction);
+extern template RootResult<long double> poly_earliest_root<long double>(std::span<const long double>, long double,
+                                                                        Direction);
 
 }  // namespace taylorc::events
 

@@ -85,8 +85,7 @@ IsolationStats isolate(std::span<const T> g, T h, PolyRootScratch<T>& ws) {
     }
     ++stats.nodes;
     const std::span<T> q = slot(top);
-    if (node.depth >= max_depth ||
-        descartes_bound(std::span<const T>(q), std::span<T>(ws.counting)) < 2) {
+    if (node.depth >= max_depth || descartes_bound(std::span<const T>(q), std::span<T>(ws.counting)) < 2) {
       ws.leaves.push_back(node);
       ws.stack.pop_back();
       continue;
@@ -134,8 +133,8 @@ IsolationStats find_crossings(std::span<const T> g, T h, PolyRootScratch<T>& ws)
     if (in_a != 0 && in_b != 0 && in_a != in_b) {
       const T lo = forward ? s_a : s_b, hi = forward ? s_b : s_a;
       const int sign_lo = forward ? in_a : in_b;
-      const PolishResult<T> p = polish_bracketed(g, lo, hi, forward ? v_a : v_b,
-                                                 forward ? v_b : v_a, sign_lo, T(0), max_polish);
+      const PolishResult<T> p =
+          polish_bracketed(g, lo, hi, forward ? v_a : v_b, forward ? v_b : v_a, sign_lo, T(0), max_polish);
       if (!p.converged) stats.status = RootStatus::iteration_limit;
       ws.crossings.push_back({p.s, crossing_with_sign_after(-sign_lo)});
     }
@@ -169,8 +168,8 @@ bool screen(std::span<const T> g, T h, RootStatus& status) {
   status = RootStatus::ok;
   if (excludes_roots(g, h)) return false;
   if (g.empty() || all_zero(g)) {
-    status = (g.empty() || all_finite(g)) && math::isfinite(h) ? RootStatus::zero_polynomial
-                                                               : RootStatus::non_finite_input;
+    status =
+        (g.empty() || all_finite(g)) && math::isfinite(h) ? RootStatus::zero_polynomial : RootStatus::non_finite_input;
     return false;
   }
   if (!math::isfinite(h) || !all_finite(g)) {

@@ -71,8 +71,7 @@ inline void reflect(std::span<T> c) {
 // (the kernel's own recurrence, so it agrees with a kernel computing 1/g).
 template <class T>
 inline void reciprocal_series(std::span<const T> c, std::span<T> w) {
-  for (std::size_t k = 0; k < c.size(); ++k)
-    w[k] = rec::scalar_div(T(1), c.data(), w.data(), static_cast<int>(k));
+  for (std::size_t k = 0; k < c.size(); ++k) w[k] = rec::scalar_div(T(1), c.data(), w.data(), static_cast<int>(k));
 }
 
 // Sign changes in c, zeros skipped, counting stops at `cap`.
@@ -155,9 +154,7 @@ inline bool rescale_to_unit(std::span<const T> c, T h, std::span<T> q) {
     finite = finite && math::isfinite(q[k]);
     largest = math::fabs(q[k]) > largest ? math::fabs(q[k]) : largest;
   }
-  if (finite && largest > math::sqrt(math::min_normal<T>()) &&
-      largest < math::sqrt(math::max_value<T>()))
-    return true;
+  if (finite && largest > math::sqrt(math::min_normal<T>()) && largest < math::sqrt(math::max_value<T>())) return true;
   // Exact power-of-two bookkeeping instead.
   int eh = 0;
   const T mh = frexp_any(h, &eh);
@@ -181,9 +178,7 @@ inline bool rescale_to_unit(std::span<const T> c, T h, std::span<T> q) {
       any = true;
     }
   });
-  for_each_term([&](std::size_t k, T m, int e) {
-    q[k] = m == T(0) ? T(0) : ldexp_any(m, e - max_exp);
-  });
+  for_each_term([&](std::size_t k, T m, int e) { q[k] = m == T(0) ? T(0) : ldexp_any(m, e - max_exp); });
   return true;
 }
 

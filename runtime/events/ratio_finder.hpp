@@ -55,8 +55,8 @@ T ratio_estimate(std::span<const T> c, std::span<T> scaled, std::span<T> w) {
 }  // namespace detail
 
 template <class T, class Expand>
-RootResult<T> ratio_root(std::span<const T> g, T h, Direction direction,
-                         const RootOptions<T>& options, Expand&& expand) {
+RootResult<T> ratio_root(std::span<const T> g, T h, Direction direction, const RootOptions<T>& options,
+                         Expand&& expand) {
   EndPointBracket<T> e = end_point_bracket(g, h, direction);
   if (!e.search) return e.result;
   const bool forward = h > T(0);
@@ -88,8 +88,7 @@ RootResult<T> ratio_root(std::span<const T> g, T h, Direction direction,
   constexpr int kMaxShrinks = 64;
   for (r.iterations = 1; r.iterations <= options.max_iterations; ++r.iterations) {
     if (current[0] == T(0) || math::fabs(current[0]) <= options.eps_abs) break;
-    const T radius = detail::ratio_estimate(std::span<const T>(current), std::span<T>(scaled),
-                                            std::span<T>(w));
+    const T radius = detail::ratio_estimate(std::span<const T>(current), std::span<T>(scaled), std::span<T>(w));
     // The root is within a few ulps: further passes would only creep
     // towards the rounded root (which may test as already past).
     if (radius >= T(0) && radius <= resolution * (t + H * resolution)) break;
@@ -131,8 +130,7 @@ RootResult<T> ratio_root(std::span<const T> g, T h, Direction direction,
 }
 
 template <class T>
-RootResult<T> ratio_root(std::span<const T> g, T h, Direction direction,
-                         const RootOptions<T>& options = {}) {
+RootResult<T> ratio_root(std::span<const T> g, T h, Direction direction, const RootOptions<T>& options = {}) {
   return ratio_root(g, h, direction, options, TaylorShiftExpansion<T>{g});
 }
 

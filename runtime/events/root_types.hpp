@@ -32,28 +32,24 @@ enum class RootStatus {
 template <class T>
 struct RootResult {
   bool found = false;
-  T s = T(0);                          // time offset from the step start
+  T s = T(0);                           // time offset from the step start
   Direction crossing = Direction::any;  // up or down when found
-  int iterations = 0;                  // finder-specific work count
+  int iterations = 0;                   // finder-specific work count
   RootStatus status = RootStatus::ok;
 };
 
 // Tolerances of the iterative finders (the paper's eps_abs criterion).
 template <class T>
 struct RootOptions {
-  T eps_abs = T(0);         // converged when |g| <= eps_abs; 0: to rounding level
+  T eps_abs = T(0);          // converged when |g| <= eps_abs; 0: to rounding level
   int max_iterations = 100;  // per finder call
   T safety_distance = T(0);  // ratio finder: aim where g is this far past zero
 };
 
 // The crossing whose sign of g just after it (in time) is `sign_after`.
-inline Direction crossing_with_sign_after(int sign_after) {
-  return sign_after > 0 ? Direction::up : Direction::down;
-}
+inline Direction crossing_with_sign_after(int sign_after) { return sign_after > 0 ? Direction::up : Direction::down; }
 
-inline bool accepts(Direction wanted, Direction crossing) {
-  return wanted == Direction::any || wanted == crossing;
-}
+inline bool accepts(Direction wanted, Direction crossing) { return wanted == Direction::any || wanted == crossing; }
 
 inline const char* to_string(FinderKind kind) {
   switch (kind) {

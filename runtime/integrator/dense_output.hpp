@@ -100,7 +100,12 @@ class DenseHistory {
   StepPolynomial<T> step(std::size_t j) const {
     const int stride = order_ + 1;
     return {coeffs_.data() + j * static_cast<std::size_t>(n_states_ * stride),
-            stride, order_, n_states_, t0_[j], t0_lo_[j], h_[j]};
+            stride,
+            order_,
+            n_states_,
+            t0_[j],
+            t0_lo_[j],
+            h_[j]};
   }
 
   // Evaluates at t if a step covers it (false otherwise, out untouched).

@@ -46,8 +46,8 @@ int automatic_order(T eps) {
 
 template <class T>
 struct StepEstimate {
-  T h = T(0);           // > 0; +inf when the coefficients give no bound
-  bool finite = true;   // false: a state or last-two coefficient is inf/NaN
+  T h = T(0);          // > 0; +inf when the coefficients give no bound
+  bool finite = true;  // false: a state or last-two coefficient is inf/NaN
 };
 
 template <class T>

@@ -148,8 +148,7 @@ void TaylorIntegrator<T>::set_modes(const Vector<T>& m) {
 
 template <class T>
 void TaylorIntegrator<T>::set_modes(const std::vector<T>& m) {
-  assign_same_size(modes_, m.data(), static_cast<Eigen::Index>(m.size()),
-                   "modes size differs from the kernel's modes");
+  assign_same_size(modes_, m.data(), static_cast<Eigen::Index>(m.size()), "modes size differs from the kernel's modes");
   engine_.request_fresh();
 }
 
@@ -222,15 +221,15 @@ template <class T>
 void TaylorIntegrator<T>::compute_selected_jet(int direction) {
   compute_jet();
   if (!engine_.selecting()) return;
-  for (int pass = 0; pass <= engine_.n_switches() && engine_.select(tape_.data(), order_, direction, time_.hi()); ++pass)
+  for (int pass = 0; pass <= engine_.n_switches() && engine_.select(tape_.data(), order_, direction, time_.hi());
+       ++pass)
     compute_jet();
   engine_.end_selection();
 }
 
 template <class T>
 typename TaylorIntegrator<T>::Proposal TaylorIntegrator<T>::choose_step(int direction, T bound) const {
-  const StepEstimate<T> est =
-      controller_.estimate(tape_.data(), n_states_, abs_tol_.data(), rel_tol_.data());
+  const StepEstimate<T> est = controller_.estimate(tape_.data(), n_states_, abs_tol_.data(), rel_tol_.data());
   if (!est.finite) return {IntegratorStatus::NonFinite, T(0)};
   const T inf = math::infinity<T>();
   T h = est.h;

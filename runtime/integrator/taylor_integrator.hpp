@@ -125,7 +125,9 @@ class TaylorIntegrator {
   // status (to_string).
   std::string outcome(IntegratorStatus status, int stop_event) const;
   template <class Result>
-  std::string outcome(const Result& r) const { return outcome(r.status, r.stop_event); }
+  std::string outcome(const Result& r) const {
+    return outcome(r.status, r.stop_event);
+  }
   // The active branch of a piecewise definition and segment of a table.
   int branch(int piecewise) const { return engine_.branch(piecewise); }
   int segment(int table) const { return engine_.segment(table); }

@@ -28,10 +28,10 @@ enum class StepControl {
 
 enum class IntegratorStatus {
   Success,
-  MaxSteps,      // options.max_steps reached before the target time
-  NonFinite,     // a state or Taylor coefficient became inf/NaN
-  StepTooSmall,  // the controller's step no longer advances the time
-  InvalidInput,  // a target time or grid that cannot be integrated to
+  MaxSteps,       // options.max_steps reached before the target time
+  NonFinite,      // a state or Taylor coefficient became inf/NaN
+  StepTooSmall,   // the controller's step no longer advances the time
+  InvalidInput,   // a target time or grid that cannot be integrated to
   Stopped,        // a terminal event (`stop`) fired; the result names it
   TooManyEvents,  // options.events.max_events reached in one call
   Zeno,           // events accumulate: options.events.zeno_steps tiny event steps in a row
@@ -78,8 +78,8 @@ struct TaylorOptions {
 template <class T>
 struct StepResult {
   IntegratorStatus status = IntegratorStatus::Success;
-  T h = T(0);  // signed step taken; 0 when no step was taken
-  T t = T(0);  // time after the step
+  T h = T(0);           // signed step taken; 0 when no step was taken
+  T t = T(0);           // time after the step
   int n_events = 0;     // G-stops and events fired at the step's end
   int stop_event = -1;  // Stopped: the terminal event's index
 };

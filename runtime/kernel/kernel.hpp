@@ -28,9 +28,9 @@ namespace taylorc {
 template <class T>
 struct StepInputs {
   T t = T(0);
-  const T* params = nullptr;          // flattened runtime parameters
-  const T* modes = nullptr;           // one value per mode
-  const T* table_segments = nullptr;  // per table: x_i, c0, c1, c2, c3 of the active segment
+  const T* params = nullptr;               // flattened runtime parameters
+  const T* modes = nullptr;                // one value per mode
+  const T* table_segments = nullptr;       // per table: x_i, c0, c1, c2, c3 of the active segment
   const std::int32_t* branches = nullptr;  // per piecewise definition: the active branch
   // Non-zero: the kernel may leave the rows at and after
   // KernelInfo::n_step_vars (those only outputs need) unfilled. Integrators
@@ -86,7 +86,7 @@ struct EventInfo {
 struct KernelInfo {
   std::string model_name;
   int n_states = 0;
-  int n_vars = 0;  // rows of the tape
+  int n_vars = 0;       // rows of the tape
   int n_step_vars = 0;  // rows [0, n_step_vars) are all a step needs (see StepInputs::skip_outputs)
   std::vector<std::string> state_names;
   std::vector<int> der_var;  // tape row of each state's derivative

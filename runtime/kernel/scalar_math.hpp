@@ -14,8 +14,8 @@
 
 namespace taylorc::math {
 
-#define TAYLORC_UNARY(name)                                  \
-  inline double name(double x) { return std::name(x); }      \
+#define TAYLORC_UNARY(name)                             \
+  inline double name(double x) { return std::name(x); } \
   inline long double name(long double x) { return std::name(x); }
 
 TAYLORC_UNARY(sqrt)

@@ -44,7 +44,7 @@ struct SwitchSet {
   int index = 0;    // piecewise definition or table index in KernelInfo
   int arg_var = 0;  // tape row of the argument
   std::vector<T> points;
-  int region = 0;  // 0 .. points.size()
+  int region = 0;                        // 0 .. points.size()
   const tables::Table* table = nullptr;  // tables only
 };
 
@@ -100,9 +100,7 @@ class KernelRhs {
   // The last call's tape: row var's value and (order-1 calls) its first
   // derivative d/dt.
   T value(int var) const { return tape_[static_cast<std::size_t>(var * stride_)]; }
-  T derivative(int var) const {
-    return stride_ > 1 ? tape_[static_cast<std::size_t>(var * stride_ + 1)] : T(0);
-  }
+  T derivative(int var) const { return stride_ > 1 ? tape_[static_cast<std::size_t>(var * stride_ + 1)] : T(0); }
   // Inputs of a kernel call at time t (pointers into this object).
   StepInputs<T> inputs(T t) const;
 

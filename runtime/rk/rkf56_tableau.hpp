@@ -42,7 +42,7 @@ constexpr T value_of(Fraction f) {
 
 struct Rkf56 {
   static constexpr int stages = 8;
-  static constexpr int order = 5;           // of the propagated solution (b)
+  static constexpr int order = 5;            // of the propagated solution (b)
   static constexpr int estimator_order = 6;  // of the embedded solution (bhat)
 
   static constexpr Fraction c[stages] = {{0, 1}, {1, 6}, {4, 15}, {2, 3}, {4, 5}, {1, 1}, {0, 1}, {1, 1}};
@@ -59,10 +59,9 @@ struct Rkf56 {
       {{93, 640}, {-18, 5}, {803, 256}, {-11, 160}, {99, 256}, {0, 1}, {1, 1}},
   };
 
-  static constexpr Fraction b[stages] = {{31, 384}, {0, 1},   {1125, 2816}, {9, 32},
-                                         {125, 768}, {5, 66}, {0, 1},       {0, 1}};
-  static constexpr Fraction bhat[stages] = {{7, 1408}, {0, 1},   {1125, 2816}, {9, 32},
-                                            {125, 768}, {0, 1},  {5, 66},      {5, 66}};
+  static constexpr Fraction b[stages] = {{31, 384}, {0, 1}, {1125, 2816}, {9, 32}, {125, 768}, {5, 66}, {0, 1}, {0, 1}};
+  static constexpr Fraction bhat[stages] = {{7, 1408},  {0, 1}, {1125, 2816}, {9, 32},
+                                            {125, 768}, {0, 1}, {5, 66},      {5, 66}};
 };
 
 }  // namespace taylorc::rk

@@ -335,7 +335,8 @@ IntegratorStatus RkfIntegrator<T>::start_point(int direction, bool after_event) 
         const int crossing = jumped ? 0 : (to > from ? 1 : -1) * direction;
         ++counts_[static_cast<std::size_t>(s.kind)];
         if (options_.log)
-          log_.push_back(EventRecord<T>{time_.hi(), s.kind, s.index, crossing, rhs_.log_value(i, from), rhs_.log_value(i, to)});
+          log_.push_back(
+              EventRecord<T>{time_.hi(), s.kind, s.index, crossing, rhs_.log_value(i, from), rhs_.log_value(i, to)});
       }
     }
     if (!changed) break;
@@ -351,7 +352,8 @@ IntegratorStatus RkfIntegrator<T>::start_point(int direction, bool after_event) 
     const int motion = sign_of(rhs_.derivative(fn_var(fn)) * T(direction));
     int& sig = sig_[static_cast<std::size_t>(j)];
     char& held = hair_held_[static_cast<std::size_t>(j)];
-    if (after_event && just_fired_[static_cast<std::size_t>(fn)] && abs_value(g) <= hair_[static_cast<std::size_t>(fn)]) {
+    if (after_event && just_fired_[static_cast<std::size_t>(fn)] &&
+        abs_value(g) <= hair_[static_cast<std::size_t>(fn)]) {
       // On the root just fired: the sign is that of the motion (else the
       // post-crossing sign fire() set), held while g stays within the hair.
       if (motion != 0) sig = motion;
@@ -395,18 +397,16 @@ T RkfIntegrator<T>::attempt(T h, Slot& slot) {
   eval(t + (tl + C::c3 * h), y, k3);
   for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a41 * k1[i] + C::a42 * k2[i] + C::a43 * k3[i]);
   eval(t + (tl + C::c4 * h), y, k4);
-  for (int i = 0; i < n; ++i)
-    y[i] = x[i] + h * (C::a51 * k1[i] + C::a52 * k2[i] + C::a53 * k3[i] + C::a54 * k4[i]);
+  for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a51 * k1[i] + C::a52 * k2[i] + C::a53 * k3[i] + C::a54 * k4[i]);
   eval(t + (tl + C::c5 * h), y, k5);
   for (int i = 0; i < n; ++i)
     y[i] = x[i] + h * (C::a61 * k1[i] + C::a62 * k2[i] + C::a63 * k3[i] + C::a64 * k4[i] + C::a65 * k5[i]);
   eval(t + (tl + h), y, k6);
-  for (int i = 0; i < n; ++i)
-    y[i] = x[i] + h * (C::a71 * k1[i] + C::a73 * k3[i] + C::a74 * k4[i] + C::a75 * k5[i]);
+  for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a71 * k1[i] + C::a73 * k3[i] + C::a74 * k4[i] + C::a75 * k5[i]);
   eval(time_.value(), y, k7);  // c7 = 0
   for (int i = 0; i < n; ++i)
-    y[i] = x[i] + h * (C::a81 * k1[i] + C::a82 * k2[i] + C::a83 * k3[i] + C::a84 * k4[i] + C::a85 * k5[i] +
-                       C::a87 * k7[i]);
+    y[i] = x[i] +
+           h * (C::a81 * k1[i] + C::a82 * k2[i] + C::a83 * k3[i] + C::a84 * k4[i] + C::a85 * k5[i] + C::a87 * k7[i]);
   eval(t + (tl + h), y, k8);
 
   T err = T(0);
@@ -457,8 +457,7 @@ void RkfIntegrator<T>::trial(T s, Slot& slot) {
   eval(t + (tl + C::c3 * h), y, k3);
   for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a41 * k1[i] + C::a42 * k2[i] + C::a43 * k3[i]);
   eval(t + (tl + C::c4 * h), y, k4);
-  for (int i = 0; i < n; ++i)
-    y[i] = x[i] + h * (C::a51 * k1[i] + C::a52 * k2[i] + C::a53 * k3[i] + C::a54 * k4[i]);
+  for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a51 * k1[i] + C::a52 * k2[i] + C::a53 * k3[i] + C::a54 * k4[i]);
   eval(t + (tl + C::c5 * h), y, k5);
   for (int i = 0; i < n; ++i)
     y[i] = x[i] + h * (C::a61 * k1[i] + C::a62 * k2[i] + C::a63 * k3[i] + C::a64 * k4[i] + C::a65 * k5[i]);
@@ -519,7 +518,8 @@ bool RkfIntegrator<T>::event_crosses(int j, T v, int direction) const {
   if (s0 == 0 || !(v == v)) return false;
   if (sign_of(v) == s0) return false;
   // A function held on its root crosses only once clear of it.
-  if (hair_held_[static_cast<std::size_t>(j)] && abs_value(v) <= hair_[static_cast<std::size_t>(n_sw_ + j)]) return false;
+  if (hair_held_[static_cast<std::size_t>(j)] && abs_value(v) <= hair_[static_cast<std::size_t>(n_sw_ + j)])
+    return false;
   const bool up = (s0 < 0) == (direction > 0);
   return events::accepts(ev_dir_[static_cast<std::size_t>(j)], up ? events::Direction::up : events::Direction::down);
 }
@@ -754,7 +754,8 @@ int RkfIntegrator<T>::fire(int direction) {
     rhs_.set_region(f.fn, f.to);
     ++counts_[static_cast<std::size_t>(s.kind)];
     if (options_.log)
-      log_.push_back(EventRecord<T>{t, s.kind, s.index, f.crossing, rhs_.log_value(f.fn, from), rhs_.log_value(f.fn, f.to)});
+      log_.push_back(
+          EventRecord<T>{t, s.kind, s.index, f.crossing, rhs_.log_value(f.fn, from), rhs_.log_value(f.fn, f.to)});
   }
   // 2. Model events: every assignment value first, then the actions.
   if (assigns) {
@@ -810,7 +811,8 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
         const int s = sig_[static_cast<std::size_t>(j)];
         if (g0_[static_cast<std::size_t>(n_sw_ + j)] != T(0) || s == 0) continue;
         const bool up = (s > 0) == (direction > 0);
-        if (!events::accepts(ev_dir_[static_cast<std::size_t>(j)], up ? events::Direction::up : events::Direction::down))
+        if (!events::accepts(ev_dir_[static_cast<std::size_t>(j)],
+                             up ? events::Direction::up : events::Direction::down))
           continue;
         hair_[static_cast<std::size_t>(n_sw_ + j)] = T(0);
         firing_[static_cast<std::size_t>(n_firing_++)] = Firing{n_sw_ + j, up ? 1 : -1, 0};

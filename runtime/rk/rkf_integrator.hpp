@@ -245,13 +245,13 @@ class RkfIntegrator {
   Vector<T> scale_;   // eps_i of the current step
   Vector<T> err_;     // the last error estimate
   Slot slots_[3];
-  std::vector<T> g0_;     // functions at the step start
-  std::vector<int> sig_;  // events: effective sign at the step start
-  std::vector<char> hair_held_;  // events: sig_ from the motion, g still within hair_
-  std::vector<T> hair_;   // |g - p| within which a just-fired function is "on" its root
-  std::vector<T> fired_point_;  // switches: the point of the last switch
-  std::vector<char> sw_held_;   // switches: region set at fired_point_, argument still within hair_ of it
-  std::vector<char> just_fired_;  // fired at the current point
+  std::vector<T> g0_;                       // functions at the step start
+  std::vector<int> sig_;                    // events: effective sign at the step start
+  std::vector<char> hair_held_;             // events: sig_ from the motion, g still within hair_
+  std::vector<T> hair_;                     // |g - p| within which a just-fired function is "on" its root
+  std::vector<T> fired_point_;              // switches: the point of the last switch
+  std::vector<char> sw_held_;               // switches: region set at fired_point_, argument still within hair_ of it
+  std::vector<char> just_fired_;            // fired at the current point
   std::vector<char> at_bound_, candidate_;  // per step
   std::vector<int> cand_side_;
   // Per event: direction, stop / assignment actions.

@@ -12,8 +12,8 @@ namespace taylorc::rk {
 // x, f0 = f(t, x), scale_i = eps_i (Eq. 22), y: scratch (n), f1: scratch
 // (n); eval(t1, y, f1) evaluates f. Returns |h| <= 100 |h0|, |h0| <= bound.
 template <class T, class Eval>
-T starting_step(int n, const T* x, const T* f0, const T* scale, int order, int direction, T bound, T t, T* y,
-                T* f1, Eval&& eval) {
+T starting_step(int n, const T* x, const T* f0, const T* scale, int order, int direction, T bound, T t, T* y, T* f1,
+                Eval&& eval) {
   T d0 = T(0), d1 = T(0);
   for (int i = 0; i < n; ++i) {
     const T a = math::fabs(x[i]) / scale[i], b = math::fabs(f0[i]) / scale[i];

@@ -10,21 +10,17 @@ namespace taylorc::tables {
 Table::Table(Eigen::VectorXd knots, SegmentCoefficients coefficients)
     : knots_(std::move(knots)), coefficients_(std::move(coefficients)) {
   const Eigen::Index n_knots = knots_.size();
-  if (n_knots < 2)
-    throw std::invalid_argument("table: needs at least 2 knots, got " + std::to_string(n_knots));
+  if (n_knots < 2) throw std::invalid_argument("table: needs at least 2 knots, got " + std::to_string(n_knots));
   if (coefficients_.rows() != n_knots - 1)
-    throw std::invalid_argument("table: " + std::to_string(n_knots) + " knots need " +
-                                std::to_string(n_knots - 1) + " coefficient rows, got " +
-                                std::to_string(coefficients_.rows()));
+    throw std::invalid_argument("table: " + std::to_string(n_knots) + " knots need " + std::to_string(n_knots - 1) +
+                                " coefficient rows, got " + std::to_string(coefficients_.rows()));
   for (Eigen::Index i = 0; i < n_knots; ++i) {
-    if (!std::isfinite(knots_[i]))
-      throw std::invalid_argument("table: knot " + std::to_string(i) + " is not finite");
+    if (!std::isfinite(knots_[i])) throw std::invalid_argument("table: knot " + std::to_string(i) + " is not finite");
     if (i > 0 && !(knots_[i] > knots_[i - 1]))
-      throw std::invalid_argument("table: knots must increase strictly (x[" + std::to_string(i) +
-                                  "] <= x[" + std::to_string(i - 1) + "])");
+      throw std::invalid_argument("table: knots must increase strictly (x[" + std::to_string(i) + "] <= x[" +
+                                  std::to_string(i - 1) + "])");
   }
-  if (!coefficients_.allFinite())
-    throw std::invalid_argument("table: coefficients must be finite");
+  if (!coefficients_.allFinite()) throw std::invalid_argument("table: coefficients must be finite");
   back_value_ = value_in(segments() - 1, back());
 }
 
@@ -97,8 +93,7 @@ double Table::integral(double a, double b) const {
 SegmentRecord Table::segment_coefficients(int i) const {
   const int n = segments();
   if (i < -1 || i > n)
-    throw std::out_of_range("table: segment " + std::to_string(i) + " is not in [-1, " +
-                            std::to_string(n) + "]");
+    throw std::out_of_range("table: segment " + std::to_string(i) + " is not in [-1, " + std::to_string(n) + "]");
   if (i == -1) return {front(), coefficients_(0, 0), 0.0, 0.0, 0.0};
   if (i == n) return {back(), back_value_, 0.0, 0.0, 0.0};
   const auto c = coefficients_.row(i);

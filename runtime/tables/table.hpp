@@ -12,8 +12,8 @@
 // segments at knot crossings, which are G-stop events.
 #pragma once
 
-#include <array>
 #include <Eigen/Core>
+#include <array>
 
 #include "runtime/kernel/kernel.hpp"
 

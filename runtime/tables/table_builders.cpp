@@ -15,14 +15,13 @@ void check_points(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
   if (x.size() != y.size())
     throw std::invalid_argument("table points: " + std::to_string(x.size()) + " x values but " +
                                 std::to_string(y.size()) + " y values");
-  if (x.size() < 2)
-    throw std::invalid_argument("table points: need at least 2, got " + std::to_string(x.size()));
+  if (x.size() < 2) throw std::invalid_argument("table points: need at least 2, got " + std::to_string(x.size()));
   for (Eigen::Index i = 0; i < x.size(); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i]))
       throw std::invalid_argument("table points: point " + std::to_string(i) + " is not finite");
     if (i > 0 && !(x[i] > x[i - 1]))
-      throw std::invalid_argument("table points: x must increase strictly (x[" +
-                                  std::to_string(i) + "] <= x[" + std::to_string(i - 1) + "])");
+      throw std::invalid_argument("table points: x must increase strictly (x[" + std::to_string(i) + "] <= x[" +
+                                  std::to_string(i - 1) + "])");
   }
 }
 
@@ -91,8 +90,7 @@ Table natural_spline_table(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
     }
     Eigen::SparseMatrix<double> A(m, m);
     A.setFromTriplets(entries.begin(), entries.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower,
-                          Eigen::NaturalOrdering<int>> solver(A);
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> solver(A);
     if (solver.info() != Eigen::Success)
       throw std::invalid_argument("natural spline: the tridiagonal system could not be factorised");
     M.segment(1, m) = solver.solve(rhs);

@@ -37,8 +37,7 @@ std::vector<std::string_view> split_fields(std::string_view line) {
 // Reads the non-comment lines of a CSV with a fixed header.
 class CsvReader {
  public:
-  CsvReader(std::istream& in, std::string source, std::string_view header)
-      : in_(in), source_(std::move(source)) {
+  CsvReader(std::istream& in, std::string source, std::string_view header) : in_(in), source_(std::move(source)) {
     if (!next()) fail("empty file, expected the header '" + std::string(header) + "'");
     if (fields_[0].starts_with("\xEF\xBB\xBF")) fields_[0].remove_prefix(3);  // UTF-8 BOM
     std::string joined;
@@ -46,8 +45,7 @@ class CsvReader {
       if (i > 0) joined += ',';
       joined += fields_[i];
     }
-    if (joined != header)
-      fail("expected the header '" + std::string(header) + "', got '" + joined + "'");
+    if (joined != header) fail("expected the header '" + std::string(header) + "', got '" + joined + "'");
   }
 
   // Advances to the next data line; false at the end.
@@ -104,8 +102,7 @@ std::string to_text(double v) {
 
 void check_increasing(const CsvReader& csv, const std::vector<double>& x) {
   if (x.size() > 1 && !(x.back() > x[x.size() - 2]))
-    csv.fail("x must increase strictly (" + to_text(x.back()) + " after " +
-             to_text(x[x.size() - 2]) + ")");
+    csv.fail("x must increase strictly (" + to_text(x.back()) + " after " + to_text(x[x.size() - 2]) + ")");
 }
 
 Eigen::VectorXd to_vector(const std::vector<double>& v) {
@@ -118,14 +115,12 @@ TablePoints parse_points_csv(std::istream& in, const std::string& source) {
   CsvReader csv(in, source, "x,y");
   std::vector<double> x, y;
   while (csv.next()) {
-    if (csv.fields().size() != 2)
-      csv.fail("expected 2 fields 'x,y', got " + std::to_string(csv.fields().size()));
+    if (csv.fields().size() != 2) csv.fail("expected 2 fields 'x,y', got " + std::to_string(csv.fields().size()));
     x.push_back(csv.number(0, "x"));
     y.push_back(csv.number(1, "y"));
     check_increasing(csv, x);
   }
-  if (x.size() < 2)
-    csv.fail("needs at least 2 points, got " + std::to_string(x.size()));
+  if (x.size() < 2) csv.fail("needs at least 2 points, got " + std::to_string(x.size()));
   return {to_vector(x), to_vector(y)};
 }
 
@@ -139,12 +134,10 @@ Table parse_coeffs_csv(std::istream& in, const std::string& source) {
     const auto& f = csv.fields();
     if (ended) csv.fail("data after the final knot line");
     if (f.size() != 1 && f.size() != 5)
-      csv.fail("expected 5 fields 'x,c0,c1,c2,c3' (or the final knot alone), got " +
-               std::to_string(f.size()));
+      csv.fail("expected 5 fields 'x,c0,c1,c2,c3' (or the final knot alone), got " + std::to_string(f.size()));
     knots.push_back(csv.number(0, "x"));
     check_increasing(csv, knots);
-    const bool knot_only =
-        f.size() == 1 || (f[1].empty() && f[2].empty() && f[3].empty() && f[4].empty());
+    const bool knot_only = f.size() == 1 || (f[1].empty() && f[2].empty() && f[3].empty() && f[4].empty());
     if (knot_only) {
       ended = true;
       continue;

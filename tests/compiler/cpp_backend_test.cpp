@@ -65,7 +65,8 @@ std::vector<T> tape_of(const Kernel<T>& k, int order, T t, int branch) {
   std::vector<T> x(static_cast<std::size_t>(info.n_states));
   k.initial_state(params.data(), x.data());
   std::vector<T> tape(static_cast<std::size_t>(info.n_vars * (order + 1)), T(-1));
-  for (int i = 0; i < info.n_states; ++i) tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
+  for (int i = 0; i < info.n_states; ++i)
+    tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
   k.jet(tape.data(), order, inputs.at(t));
   return tape;
 }
@@ -85,7 +86,8 @@ void agree_bitwise() {
   for (const auto& [name, factory] : generated<T>()) {
     SCOPED_TRACE(name);
     const auto compiled = factory();
-    const auto interpreted = make_interpreter<T>(load_model_file(std::string(TAYLORC_MODELS_DIR) + "/" + name + ".ode"));
+    const auto interpreted =
+        make_interpreter<T>(load_model_file(std::string(TAYLORC_MODELS_DIR) + "/" + name + ".ode"));
     const KernelInfo& a = compiled->info();
     const KernelInfo& b = interpreted->info();
     EXPECT_EQ(a.state_names, b.state_names);
@@ -107,15 +109,15 @@ void agree_bitwise() {
     }
     EXPECT_TRUE(actions_of<T>(*compiled) == actions_of<T>(*interpreted));
     for (int branch : {0, 1})
-    for (int order : {0, 1, 5, 30}) {
-      const auto ta = tape_of<T>(*compiled, order, T(0.375), branch);
-      const auto tb = tape_of<T>(*interpreted, order, T(0.375), branch);
-      ASSERT_EQ(ta.size(), tb.size());
-      // Value equality (long double's padding bytes are not part of the value).
-      std::size_t mismatches = 0;
-      for (std::size_t i = 0; i < ta.size(); ++i) mismatches += ta[i] == tb[i] ? 0u : 1u;
-      EXPECT_EQ(mismatches, 0u) << "order " << order;
-    }
+      for (int order : {0, 1, 5, 30}) {
+        const auto ta = tape_of<T>(*compiled, order, T(0.375), branch);
+        const auto tb = tape_of<T>(*interpreted, order, T(0.375), branch);
+        ASSERT_EQ(ta.size(), tb.size());
+        // Value equality (long double's padding bytes are not part of the value).
+        std::size_t mismatches = 0;
+        for (std::size_t i = 0; i < ta.size(); ++i) mismatches += ta[i] == tb[i] ? 0u : 1u;
+        EXPECT_EQ(mismatches, 0u) << "order " << order;
+      }
   }
 }
 

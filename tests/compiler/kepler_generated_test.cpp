@@ -49,9 +49,7 @@ void check_orbits(const KeplerRun& run, T tol, int orbits, double energy_bound, 
 class KeplerGenerated : public ::testing::TestWithParam<KeplerRun> {};
 
 TEST_P(KeplerGenerated, HundredOrbitsDouble) { check_orbits<double>(GetParam(), 1e-15, 100, 1e-13, 1e-11); }
-TEST_P(KeplerGenerated, TenOrbitsLongDouble) {
-  check_orbits<long double>(GetParam(), 1e-18L, 10, 1e-16, 1e-14);
-}
+TEST_P(KeplerGenerated, TenOrbitsLongDouble) { check_orbits<long double>(GetParam(), 1e-18L, 10, 1e-16, 1e-14); }
 #ifdef TAYLORC_HAS_FLOAT128
 TEST_P(KeplerGenerated, TwoOrbitsFloat128) {
   KeplerRun run = GetParam();

@@ -15,12 +15,11 @@ using testing::exp_series;
 using testing::from_roots;
 using testing::sin_series;
 
-constexpr FinderKind kAll[] = {FinderKind::polynomial, FinderKind::ratio, FinderKind::muller,
-                               FinderKind::newton};
+constexpr FinderKind kAll[] = {FinderKind::polynomial, FinderKind::ratio, FinderKind::muller, FinderKind::newton};
 constexpr FinderKind kPaper[] = {FinderKind::ratio, FinderKind::muller, FinderKind::newton};
 
-RootResult<double> find(FinderKind kind, const std::vector<double>& g, double h,
-                        Direction d = Direction::any, const RootOptions<double>& o = {}) {
+RootResult<double> find(FinderKind kind, const std::vector<double>& g, double h, Direction d = Direction::any,
+                        const RootOptions<double>& o = {}) {
   return find_root(kind, std::span<const double>(g), h, d, o);
 }
 
@@ -63,8 +62,7 @@ TEST(FindRoot, AllFindersAgreeOnASingleCrossing) {
       // Few iterations: guards against creeping or bisecting near the root
       // when rounding puts an iterate on the wrong side (as with FMA).
       EXPECT_GT(r.iterations, 0) << c.name << " / " << to_string(kind);
-      EXPECT_LE(r.iterations, kind == FinderKind::ratio ? 14 : 8)
-          << c.name << " / " << to_string(kind);
+      EXPECT_LE(r.iterations, kind == FinderKind::ratio ? 14 : 8) << c.name << " / " << to_string(kind);
     }
   }
 }
@@ -89,8 +87,8 @@ TEST(FindRoot, EndPointFindersMissADipInsideOneStep) {
 }
 
 TEST(FindRoot, ExactEndPointRoots) {
-  const auto at_start = from_roots({0.0, 2.0});  // crosses down at 0
-  const auto at_end = from_roots({1.0, -2.0});   // crosses up at 1
+  const auto at_start = from_roots({0.0, 2.0});   // crosses down at 0
+  const auto at_end = from_roots({1.0, -2.0});    // crosses up at 1
   const auto touch_end = from_roots({1.0, 1.0});  // touches at 1
   for (FinderKind kind : kAll) {
     const auto a = find(kind, at_start, 1.0);
@@ -197,8 +195,7 @@ TEST(RatioFinder, UsesTheReexpansionCallback) {
 TEST(FindRoot, LongDoubleAgreement) {
   const auto g = from_roots<long double>({0.61L, 1.4L, -0.3L}, -2.0L);
   for (FinderKind kind : kAll) {
-    const auto r = find_root(kind, std::span<const long double>(g), 1.0L, Direction::any,
-                             RootOptions<long double>{});
+    const auto r = find_root(kind, std::span<const long double>(g), 1.0L, Direction::any, RootOptions<long double>{});
     ASSERT_TRUE(r.found) << to_string(kind);
     EXPECT_LT(std::fabs(static_cast<double>(r.s - 0.61L)), 1e-17) << to_string(kind);
   }
@@ -208,8 +205,8 @@ TEST(FindRoot, LongDoubleAgreement) {
 TEST(FindRoot, Float128Instantiates) {
   const std::vector<__float128> g{-0.3Q, 1.0Q, 0.5Q};  // one up-crossing in [0, 1]
   for (FinderKind kind : kAll) {
-    const auto r = find_root(kind, std::span<const __float128>(g), __float128(1), Direction::up,
-                             RootOptions<__float128>{});
+    const auto r =
+        find_root(kind, std::span<const __float128>(g), __float128(1), Direction::up, RootOptions<__float128>{});
     ASSERT_TRUE(r.found) << to_string(kind);
     const __float128 residual = poly_eval(std::span<const __float128>(g), r.s);
     EXPECT_LT(std::fabs(static_cast<double>(residual)), 1e-30) << to_string(kind);

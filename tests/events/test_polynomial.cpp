@@ -28,8 +28,7 @@ TEST(Polynomial, TaylorShiftRecentres) {
   const std::vector<double> original = c;
   taylor_shift(std::span<double>(c), 0.5);
   for (double y : {-1.0, 0.0, 0.25, 2.0})
-    EXPECT_NEAR(poly_eval(std::span<const double>(c), y),
-                poly_eval(std::span<const double>(original), y + 0.5), 1e-14);
+    EXPECT_NEAR(poly_eval(std::span<const double>(c), y), poly_eval(std::span<const double>(original), y + 0.5), 1e-14);
   std::vector<double> d = original;
   taylor_shift_by_one(std::span<double>(d));
   EXPECT_DOUBLE_EQ(poly_eval(std::span<const double>(d), 0.0), 0.0);  // c(1) = 0

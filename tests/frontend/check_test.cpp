@@ -46,8 +46,7 @@ TEST(Check, Kepler) {
   EXPECT_EQ(expr_text(m, m.states[1].initial), "0");
   EXPECT_EQ(expr_text(m, m.states[3].initial), "(sqrt (div (add 1 p0) (sub 1 p0)))");
   EXPECT_EQ(expr_text(m, m.states[0].der), "vx");
-  EXPECT_EQ(expr_text(m, m.states[2].der),
-            "(div (mul -1 x) (pow (sqrt (add (pow x 2) (pow y 2))) 3))");
+  EXPECT_EQ(expr_text(m, m.states[2].der), "(div (mul -1 x) (pow (sqrt (add (pow x 2) (pow y 2))) 3))");
   ASSERT_EQ(m.outputs.size(), 1u);
   EXPECT_EQ(m.outputs[0].name, "energy");
   EXPECT_EQ(expr_text(m, m.outputs[0].expr),
@@ -108,7 +107,7 @@ TEST(Check, Precedence) {
   EXPECT_EQ(der_text("der x = - -x"), "x");
   EXPECT_EQ(der_text("der x = +x"), "x");
   EXPECT_EQ(der_text("der x = x^-1"), "(pow x -1)");
-  EXPECT_EQ(der_text("der x = x^-2^2"), "(pow x -4)");   // x^(-(2^2))
+  EXPECT_EQ(der_text("der x = x^-2^2"), "(pow x -4)");  // x^(-(2^2))
   EXPECT_EQ(der_text("der x = (-x)^2"), "(pow (neg x) 2)");
   EXPECT_EQ(der_text("der x = x - -x"), "(sub x (neg x))");
   EXPECT_EQ(der_text("der x = x * x^0.5"), "(mul x (pow x 0.5))");
@@ -126,8 +125,7 @@ TEST(Check, ConstantsFold) {
 }
 
 TEST(Check, NumberFormats) {
-  EXPECT_EQ(der_text("der x = 1 + 1.5 + .5 + 1e-3 + 2.5E+10 + 0 * x"),
-            "(add 25000000003.001 (mul 0 x))");
+  EXPECT_EQ(der_text("der x = 1 + 1.5 + .5 + 1e-3 + 2.5E+10 + 0 * x"), "(add 25000000003.001 (mul 0 x))");
 }
 
 TEST(Check, LetsMayBeUsedBeforeTheyAreDefined) {
@@ -154,8 +152,8 @@ TEST(Check, KindOfEveryNode) {
   }
   terms.insert(terms.begin(), e);
   ASSERT_EQ(terms.size(), 10u);
-  const Kind kinds[] = {Kind::Time, Kind::State, Kind::Param, Kind::Param, Kind::Mode,
-                        Kind::Table, Kind::Call, Kind::Call, Kind::Const, Kind::Piecewise};
+  const Kind kinds[] = {Kind::Time,  Kind::State, Kind::Param, Kind::Param, Kind::Mode,
+                        Kind::Table, Kind::Call,  Kind::Call,  Kind::Const, Kind::Piecewise};
   for (int i = 0; i < 10; ++i) EXPECT_EQ(terms[i]->kind, kinds[i]) << i;
   EXPECT_EQ(terms[3]->index, 2);  // w[1]: offset 1 + 1
   EXPECT_EQ(terms[5]->index, 0);
@@ -196,8 +194,7 @@ TEST(Check, OutputsMayBeUsedLikeLets) {
 TEST(Check, DeepLetChainsDoNotRecurse) {
   // 20000 lets, each the previous one plus nothing: a chain of shared nodes.
   std::string body = "state x = 1\nlet l0 = x\n";
-  for (int i = 1; i < 20000; ++i)
-    body += "let l" + std::to_string(i) + " = l" + std::to_string(i - 1) + "\n";
+  for (int i = 1; i < 20000; ++i) body += "let l" + std::to_string(i) + " = l" + std::to_string(i - 1) + "\n";
   body += "der x = -l19999";
   const auto m = load(body);
   EXPECT_EQ(expr_text(m, m.states[0].der), "(neg x)");

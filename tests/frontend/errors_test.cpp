@@ -24,8 +24,7 @@ const fs::path kErrorsDir = TAYLORC_FRONTEND_ERRORS_DIR;
 std::vector<std::string> error_cases() {
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(kErrorsDir))
-    if (entry.is_regular_file() && entry.path().extension() == ".ode")
-      names.push_back(entry.path().stem().string());
+    if (entry.is_regular_file() && entry.path().extension() == ".ode") names.push_back(entry.path().stem().string());
   std::sort(names.begin(), names.end());
   return names;
 }
@@ -39,8 +38,7 @@ std::string read(const fs::path& path) {
 
 std::string relative_paths(std::string message) {
   const std::string prefix = kErrorsDir.string() + "/";
-  for (std::size_t at; (at = message.find(prefix)) != std::string::npos;)
-    message.erase(at, prefix.size());
+  for (std::size_t at; (at = message.find(prefix)) != std::string::npos;) message.erase(at, prefix.size());
   return message;
 }
 

@@ -80,9 +80,7 @@ TEST(Ball, Events) {
   EXPECT_EQ(m.events[2].actions[0].kind, model::Action::Kind::Stop);
 }
 
-model::Model load(const std::string& body) {
-  return load_model_string("model m\nstate x = 1\n" + body);
-}
+model::Model load(const std::string& body) { return load_model_string("model m\nstate x = 1\n" + body); }
 
 TEST(Events, DirectionsAndRootFinders) {
   const auto m = load(
@@ -92,12 +90,10 @@ TEST(Events, DirectionsAndRootFinders) {
       "event c: x up -> stop using ratio\n"
       "event d: x down -> stop using muller\n"
       "event e: x - 1 -> record using newton\n");
-  const model::Direction dirs[] = {model::Direction::Any, model::Direction::Any,
-                                   model::Direction::Up, model::Direction::Down,
-                                   model::Direction::Any};
-  const model::RootFinder finders[] = {model::RootFinder::Default, model::RootFinder::Poly,
-                                       model::RootFinder::Ratio, model::RootFinder::Muller,
-                                       model::RootFinder::Newton};
+  const model::Direction dirs[] = {model::Direction::Any, model::Direction::Any, model::Direction::Up,
+                                   model::Direction::Down, model::Direction::Any};
+  const model::RootFinder finders[] = {model::RootFinder::Default, model::RootFinder::Poly, model::RootFinder::Ratio,
+                                       model::RootFinder::Muller, model::RootFinder::Newton};
   ASSERT_EQ(m.events.size(), 5u);
   for (int i = 0; i < 5; ++i) {
     EXPECT_EQ(m.events[i].direction, dirs[i]) << i;
@@ -106,8 +102,9 @@ TEST(Events, DirectionsAndRootFinders) {
 }
 
 TEST(Events, ModeAssignmentsMayUseModesStatesAndParams) {
-  const auto m = load("param s = -1\nmode bank = 1\nder x = bank * x\n"
-                      "event flip: x - 2 up -> bank = -bank * s + x\n");
+  const auto m = load(
+      "param s = -1\nmode bank = 1\nder x = bank * x\n"
+      "event flip: x - 2 up -> bank = -bank * s + x\n");
   const auto& a = m.events[0].actions[0];
   EXPECT_EQ(a.kind, model::Action::Kind::AssignMode);
   EXPECT_EQ(expr_text(m, a.value), "(add (mul (neg bank) p0) x)");
@@ -157,8 +154,7 @@ TEST(Piecewise, UnusedOnesLeaveNoEntry) {
 }
 
 TEST(Piecewise, Nested) {
-  const auto m = load(
-      "der x = piecewise(x) { < 0 : piecewise(t) { < 1 : 1 else : 2 } else : 3 }");
+  const auto m = load("der x = piecewise(x) { < 0 : piecewise(t) { < 1 : 1 else : 2 } else : 3 }");
   ASSERT_EQ(m.piecewise.size(), 2u);
   EXPECT_EQ(m.states[0].der->kind, Kind::Piecewise);
   const auto& outer = m.piecewise[m.states[0].der->index];

@@ -8,9 +8,7 @@ namespace {
 
 namespace x3 = boost::spirit::x3;
 
-ast::Module parse_text(const std::string& text) {
-  return parse::parse(std::make_shared<SourceFile>("t.ode", text));
-}
+ast::Module parse_text(const std::string& text) { return parse::parse(std::make_shared<SourceFile>("t.ode", text)); }
 
 template <typename T>
 const T& decl(const ast::Module& m, std::size_t i) {
@@ -30,8 +28,8 @@ TEST(Parse, DeclarationKinds) {
   ASSERT_EQ(m.declarations.size(), 12u);
   EXPECT_EQ(decl<ast::ModelDecl>(m, 0).name.text, "m");
   EXPECT_EQ(decl<ast::ImportDecl>(m, 1).path, "x.ode");
-  const ast::DefKind kinds[] = {ast::DefKind::Const, ast::DefKind::State, ast::DefKind::Let,
-                                ast::DefKind::Der, ast::DefKind::Output, ast::DefKind::Mode};
+  const ast::DefKind kinds[] = {ast::DefKind::Const, ast::DefKind::State,  ast::DefKind::Let,
+                                ast::DefKind::Der,   ast::DefKind::Output, ast::DefKind::Mode};
   const std::size_t at[] = {2, 5, 6, 7, 8, 9};
   for (int i = 0; i < 6; ++i) EXPECT_EQ(decl<ast::Definition>(m, at[i]).kind, kinds[i]);
   EXPECT_FALSE(decl<ast::ParamDecl>(m, 3).size);
@@ -57,9 +55,9 @@ TEST(Parse, NamesThatStartLikeKeywordsOrInfinity) {
 TEST(Parse, NodesCarryByteOffsets) {
   const auto m = parse_text("model m\nder x = a + b");
   const auto& d = decl<ast::Definition>(m, 1);
-  EXPECT_EQ(d.id_first, 8);           // at 'der'
-  EXPECT_EQ(d.name.id_first, 12);     // at 'x'
-  EXPECT_EQ(d.value.id_first, 16);    // at 'a'
+  EXPECT_EQ(d.id_first, 8);                 // at 'der'
+  EXPECT_EQ(d.name.id_first, 12);           // at 'x'
+  EXPECT_EQ(d.value.id_first, 16);          // at 'a'
   EXPECT_EQ(d.value.rest[0].id_first, 18);  // at '+'
   EXPECT_EQ(d.value.id_last, 21);
 }
@@ -99,8 +97,7 @@ TEST(Parse, ArrowDirectlyAfterTheFunction) {
 }
 
 TEST(Parse, CommentsAndWhitespaceAnywhere) {
-  const auto m = parse_text(
-      "# head\nmodel m # after\n\n\tder x = (a # inside\n + b)\r\n# tail with \xc3\xa9 utf-8");
+  const auto m = parse_text("# head\nmodel m # after\n\n\tder x = (a # inside\n + b)\r\n# tail with \xc3\xa9 utf-8");
   EXPECT_EQ(m.declarations.size(), 2u);
 }
 
@@ -127,15 +124,12 @@ TEST(Parse, SyntaxErrorsSayWhatWasExpected) {
   EXPECT_EQ(message("param w[2] = [1 2]"), "t.ode:1:17: error: expecting ',' or ']'");
   EXPECT_EQ(message("table f x"), "t.ode:1:9: error: expecting '('");
   EXPECT_EQ(message("event e x -> stop"), "t.ode:1:9: error: expecting ':'");
-  EXPECT_EQ(message("event e: x sideways -> stop"),
-            "t.ode:1:12: error: expecting 'up', 'down', 'any' or '->'");
-  EXPECT_EQ(message("let k = piecewise(h) { < 1 : 2 }"),
-            "t.ode:1:32: error: expecting '<' or 'else'");
-  EXPECT_EQ(message("der x = y $"), "t.ode:1:11: error: expecting " +
-                                         std::string(
-                                             "a declaration ('model', 'import', 'const', "
-                                             "'param', 'state', 'let', 'der', 'output', 'mode', "
-                                             "'table' or 'event')"));
+  EXPECT_EQ(message("event e: x sideways -> stop"), "t.ode:1:12: error: expecting 'up', 'down', 'any' or '->'");
+  EXPECT_EQ(message("let k = piecewise(h) { < 1 : 2 }"), "t.ode:1:32: error: expecting '<' or 'else'");
+  EXPECT_EQ(message("der x = y $"),
+            "t.ode:1:11: error: expecting " + std::string("a declaration ('model', 'import', 'const', "
+                                                          "'param', 'state', 'let', 'der', 'output', 'mode', "
+                                                          "'table' or 'event')"));
 }
 
 }  // namespace

@@ -35,9 +35,7 @@ TEST(Robustness, DeeplyNestedParentheses) {
 
 TEST(Robustness, DeeplyNestedCallsAndPiecewise) {
   EXPECT_NE(outcome(kHead + "der x = " + repeat("sin(", 5000) + "x" + repeat(")", 5000)), "");
-  EXPECT_NE(outcome(kHead + "der x = " + repeat("piecewise(x) { < 0 : 1 else : ", 5000) + "x" +
-                    repeat("}", 5000)),
-            "");
+  EXPECT_NE(outcome(kHead + "der x = " + repeat("piecewise(x) { < 0 : 1 else : ", 5000) + "x" + repeat("}", 5000)), "");
 }
 
 TEST(Robustness, NestingUpToTheLimitIsAccepted) {
@@ -58,8 +56,7 @@ TEST(Robustness, LongOperatorChains) {
 TEST(Robustness, DeepTreesThroughLets) {
   // Each let doubles nothing but adds one level: depth grows past the limit.
   std::string body = kHead + "let l0 = x\n";
-  for (int i = 1; i <= 6000; ++i)
-    body += "let l" + std::to_string(i) + " = l" + std::to_string(i - 1) + " + x\n";
+  for (int i = 1; i <= 6000; ++i) body += "let l" + std::to_string(i) + " = l" + std::to_string(i - 1) + " + x\n";
   body += "der x = l6000";
   EXPECT_NE(outcome(body).find("expression is too deep"), std::string::npos);
 }
@@ -68,8 +65,7 @@ TEST(Robustness, ExponentialTreesStayShared) {
   // 2^60 nodes as a tree, 60 as a DAG: must check in no time.
   std::string body = kHead + "let l0 = x\n";
   for (int i = 1; i <= 60; ++i)
-    body += "let l" + std::to_string(i) + " = l" + std::to_string(i - 1) + " * l" +
-            std::to_string(i - 1) + "\n";
+    body += "let l" + std::to_string(i) + " = l" + std::to_string(i - 1) + " * l" + std::to_string(i - 1) + "\n";
   body += "der x = l60";
   EXPECT_EQ(outcome(body), "");
 }

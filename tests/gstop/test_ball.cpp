@@ -184,8 +184,7 @@ TEST(BouncingBall, IssueModelStopsOnTimeoutWithConsistentLog) {
   }
   EXPECT_EQ(branch, ti.branch(0));
   EXPECT_EQ(segment, ti.segment(0));
-  for (std::size_t i = 1; i < ti.event_log().size(); ++i)
-    EXPECT_LE(ti.event_log()[i - 1].t, ti.event_log()[i].t);
+  for (std::size_t i = 1; i < ti.event_log().size(); ++i) EXPECT_LE(ti.event_log()[i - 1].t, ti.event_log()[i].t);
 }
 
 TEST(BouncingBall, MissingTableDataIsAnErrorNamingTheTable) {

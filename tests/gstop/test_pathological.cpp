@@ -73,8 +73,8 @@ TEST(Pathological, TerminalEventAtTheTargetTime) {
 
 TEST(Pathological, TwoEventsInOneStepTheEarlierFirst) {
   // x' = 1: one step would cover [0, 1]; it is cut at 0.3, then at 0.6.
-  const auto k = kernel_from(
-      model("state x = 0\nder x = 1\nevent b: x - 0.6 up -> record\nevent a: x - 0.3 up -> record\n"));
+  const auto k =
+      kernel_from(model("state x = 0\nder x = 1\nevent b: x - 0.6 up -> record\nevent a: x - 0.3 up -> record\n"));
   TaylorIntegrator<double> ti(*k, tolerance(1e-15));
   const auto r = ti.propagate_until(1.0);
   ASSERT_EQ(r.status, IntegratorStatus::Success);
@@ -214,8 +214,8 @@ der x = piecewise(x) {
 
 TEST(Pathological, BackwardEventsKeepTheirDirectionInTime) {
   // x = t; integrated from 1 back to 0, x - 0.5 still goes *up* in time.
-  const auto k =
-      kernel_from(model("state x = 1\nder x = 1\nevent rise: x - 0.5 up -> record\nevent fall: x - 0.5 down -> record\n"));
+  const auto k = kernel_from(
+      model("state x = 1\nder x = 1\nevent rise: x - 0.5 up -> record\nevent fall: x - 0.5 down -> record\n"));
   TaylorIntegrator<double> ti(*k, tolerance(1e-15));
   ti.set_time(1.0);
   ASSERT_EQ(ti.propagate_until(0.0).status, IntegratorStatus::Success);

@@ -141,7 +141,8 @@ TEST(Tables, KnotsCrossedBothWaysMatchAnIndependentReference) {
   ASSERT_EQ(r.status, IntegratorStatus::Success);
   int crossings = 0;
   const long double ref = reference_integral(s, T, &crossings);
-  EXPECT_LT(std::abs(static_cast<long double>(ti.state()[2]) - ref), 1e-13L) << ti.state()[2] << " vs " << static_cast<double>(ref);
+  EXPECT_LT(std::abs(static_cast<long double>(ti.state()[2]) - ref), 1e-13L)
+      << ti.state()[2] << " vs " << static_cast<double>(ref);
   EXPECT_EQ(ti.gstop_count(EventKind::table), crossings);
   int up = 0, down = 0;
   for (const auto& e : ti.event_log()) {

@@ -97,8 +97,7 @@ class Evaluator {
   }
   std::vector<double> param_array(const std::string& name) const {
     for (const auto& p : info().params)
-      if (p.name == name)
-        return std::vector<double>(params_.begin() + p.offset, params_.begin() + p.offset + p.size);
+      if (p.name == name) return std::vector<double>(params_.begin() + p.offset, params_.begin() + p.offset + p.size);
     throw std::invalid_argument("no param " + name);
   }
   void set_mode(const std::string& name, double v) {
@@ -226,7 +225,8 @@ class Evaluator {
     order_ = order;
     const int s = order + 1;
     tape_.assign(static_cast<std::size_t>(info().n_vars * s), 0.0);
-    for (int i = 0; i < info().n_states; ++i) tape_[static_cast<std::size_t>(i * s)] = state_[static_cast<std::size_t>(i)];
+    for (int i = 0; i < info().n_states; ++i)
+      tape_[static_cast<std::size_t>(i * s)] = state_[static_cast<std::size_t>(i)];
     kernel_->jet(tape_.data(), order, inputs());
   }
 

@@ -16,9 +16,9 @@ constexpr double kRstar = 8314.32, kM0 = 28.9644, kG0p = 9.80665, kR0 = 6356766.
 struct Layer {
   double h, L, T, P;  // base geopotential [m], lapse [K/m], T_b [K], P_b [Pa]
 };
-const std::vector<Layer> kLayers = {{0, -0.0065, 288.15, 101325},      {11000, 0, 216.65, 22632.06},
-                                    {20000, 0.001, 216.65, 5474.889},  {32000, 0.0028, 228.65, 868.0187},
-                                    {47000, 0, 270.65, 110.9063},      {51000, -0.0028, 270.65, 66.93887},
+const std::vector<Layer> kLayers = {{0, -0.0065, 288.15, 101325},     {11000, 0, 216.65, 22632.06},
+                                    {20000, 0.001, 216.65, 5474.889}, {32000, 0.0028, 228.65, 868.0187},
+                                    {47000, 0, 270.65, 110.9063},     {51000, -0.0028, 270.65, 66.93887},
                                     {71000, -0.002, 214.65, 3.956420}};
 
 double geometric_base(int b) { return kR0 * kLayers[b].h / (kR0 - kLayers[b].h); }
@@ -51,12 +51,18 @@ struct Fit {
 const std::vector<Fit> kFits = {
     {86, 91, 2.5e-5, {-11.875659786437637, -0.8893586697470903, 0.00027763102700426517}},
     {91, 100, 5.0e-5, {-12.764816678909126, -1.5993375178183988, -0.049975339825286645, 0.019488746253058783}},
-    {100, 110, 1.6e-4,
+    {100,
+     110,
+     1.6e-4,
      {-14.39464526314018, -1.765580869140541, -0.05680592284946275, 0.3590585804822807, -0.767334516265569,
       0.820912540944883, -0.343320565751299}},
-    {110, 120, 1.3e-5,
+    {110,
+     120,
+     1.3e-5,
      {-16.14780224560014, -1.8431777842778025, 0.48087709047293514, -0.13673863556992913, 0.024626838287009796}},
-    {120, 150, 1.4e-4,
+    {120,
+     150,
+     1.4e-4,
      {-17.622370197768042, -3.573528646178982, 2.122655418893294, -1.5242002824075376, 0.8083560962880825,
       -0.20402748949018534}}};
 
@@ -127,7 +133,7 @@ TEST_F(Atmosphere, LowerTableToItsPrintedDigits) {
       EXPECT_EQ(ev.branch(atm[0]), b);  // the state selects the layer containing z
     } else {
       EXPECT_EQ(ev.branch(atm[0]), 7);  // 86 km itself belongs to the fits
-      at(z, 6);                          // the top layer's value at its end
+      at(z, 6);                         // the top layer's value at its end
     }
     EXPECT_NEAR(T(), t.value(i, "T_M_K"), 6e-5);
     EXPECT_LT(rel(P(), t.value(i, "P_Pa")), 1e-6);
@@ -243,7 +249,8 @@ TEST_F(Atmosphere, EntryAltitudeIsFinite) {
   at(122000);
   for (const char* name : {"T_atm", "rho", "P_atm", "a_sound", "M_mol", "Mach", "q_c", "n_g", "q_bar"})
     EXPECT_TRUE(std::isfinite(ev.output(name))) << name;
-  for (const char* s : {"r", "tau", "delta", "V", "gamma", "chi", "Q"}) EXPECT_TRUE(std::isfinite(ev.derivative(s))) << s;
+  for (const char* s : {"r", "tau", "delta", "V", "gamma", "chi", "Q"})
+    EXPECT_TRUE(std::isfinite(ev.derivative(s))) << s;
 }
 
 }  // namespace

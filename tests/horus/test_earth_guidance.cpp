@@ -69,9 +69,11 @@ TEST_F(Guidance, EquationsOfMotion) {
     EXPECT_LT(rel(ev.derivative("delta"), V * cc * cg / r), 1e-15);
     const double Vdot = fd - gd * sg + gn * cg * cc + w * w * r * cd * (sg * cd - cg * sd * cc);
     const double gdot = (-fl - gd * cg - gn * sg * cc + 2 * w * V * cd * sc + V * V / r * cg +
-                         w * w * r * cd * (cd * cg + sg * sd * cc)) / V;
-    const double cdot = (fs - gn * sc + 2 * w * V * (sd * cg - cd * sg * cc) + V * V / r * cg * cg * std::tan(x.delta) * sc +
-                         w * w * r * cd * sd * sc) / (V * cg);
+                         w * w * r * cd * (cd * cg + sg * sd * cc)) /
+                        V;
+    const double cdot = (fs - gn * sc + 2 * w * V * (sd * cg - cd * sg * cc) +
+                         V * V / r * cg * cg * std::tan(x.delta) * sc + w * w * r * cd * sd * sc) /
+                        (V * cg);
     EXPECT_NEAR(ev.derivative("V"), Vdot, 1e-13 * std::abs(gd));
     EXPECT_NEAR(ev.derivative("gamma"), gdot, 1e-13 * std::abs(gd) / V);
     EXPECT_NEAR(ev.derivative("chi"), cdot, 1e-13 * std::abs(gd) / V);
@@ -106,7 +108,8 @@ TEST_F(Guidance, DistanceRateIsTheTimeDerivativeOfDistance) {
     // And a central difference of the haversine distance along the kinematics.
     const double h = 0.01, tdot = ev.derivative("tau"), ddot = ev.derivative("delta");
     const double fd = (haversine(x.delta + h * ddot, x.tau + h * tdot, kDeltaT, kTauT) -
-                       haversine(x.delta - h * ddot, x.tau - h * tdot, kDeltaT, kTauT)) / (2 * h);
+                       haversine(x.delta - h * ddot, x.tau - h * tdot, kDeltaT, kTauT)) /
+                      (2 * h);
     EXPECT_NEAR(dd, fd, 1e-7 * std::abs(dd));
     EXPECT_EQ(ev.event("miss"), dd);
   }

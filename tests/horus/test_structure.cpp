@@ -22,9 +22,10 @@ void expect_interface(const Evaluator& ev, bool with_wind) {
   EXPECT_EQ(in.mode_names, std::vector<std::string>{"bank_flip"});
   EXPECT_EQ(in.default_modes, std::vector<double>{1.0});
   const std::set<std::string> outputs(in.output_names.begin(), in.output_names.end());
-  for (const char* o : {"H", "Mach", "alpha", "sigma", "q_c", "n_g", "q_bar", "d", "E", "d_dot", "chi_e", "chi_T",
-                        "chi_db", "bank_sign", "rho", "T_atm", "P_atm", "a_sound", "M_mol", "V_A", "C_D", "C_L",
-                        "f_D", "f_L", "f_D_TG", "f_S_TG", "f_L_TG", "g_down", "g_north"})
+  for (const char* o :
+       {"H",     "Mach",  "alpha",  "sigma",     "q_c",    "n_g",    "q_bar",  "d",       "E",      "d_dot",
+        "chi_e", "chi_T", "chi_db", "bank_sign", "rho",    "T_atm",  "P_atm",  "a_sound", "M_mol",  "V_A",
+        "C_D",   "C_L",   "f_D",    "f_L",       "f_D_TG", "f_S_TG", "f_L_TG", "g_down",  "g_north"})
     EXPECT_TRUE(outputs.count(o)) << o;
   if (with_wind) {
     for (const char* o : {"alpha_A", "beta_A", "sigma_A", "gamma_A", "chi_A"}) EXPECT_TRUE(outputs.count(o)) << o;
@@ -38,9 +39,12 @@ void expect_interface(const Evaluator& ev, bool with_wind) {
   const Want want[] = {{"reversal_minus", Dir::up, Kind::AssignMode},
                        {"reversal_plus", Dir::up, Kind::AssignMode},
                        {"taem", Dir::down, Kind::Stop},
-                       {"miss", Dir::up, Kind::Stop},               {"low_mach", Dir::down, Kind::Stop},
-                       {"skip_out", Dir::up, Kind::Stop},           {"ground", Dir::down, Kind::Stop},
-                       {"heat_flux_limit", Dir::any, Kind::Record}, {"load_limit", Dir::any, Kind::Record},
+                       {"miss", Dir::up, Kind::Stop},
+                       {"low_mach", Dir::down, Kind::Stop},
+                       {"skip_out", Dir::up, Kind::Stop},
+                       {"ground", Dir::down, Kind::Stop},
+                       {"heat_flux_limit", Dir::any, Kind::Record},
+                       {"load_limit", Dir::any, Kind::Record},
                        {"dynamic_pressure_limit", Dir::any, Kind::Record}};
   ASSERT_EQ(in.events.size(), std::size(want));
   for (const Want& w : want) {

@@ -57,8 +57,8 @@ Flight fly(const std::string& file) {
   out.segment_switches.assign(info.tables.size(), 0);
   const auto segments = [&] {
     std::vector<int> seg;
-    for (const auto& t : info.tables) seg.push_back(static_cast<int>(std::lower_bound(E.begin(), E.end(),
-                                                                                      ev.row(t.arg_var, 0)) - E.begin()));
+    for (const auto& t : info.tables)
+      seg.push_back(static_cast<int>(std::lower_bound(E.begin(), E.end(), ev.row(t.arg_var, 0)) - E.begin()));
     return seg;
   };
   ev.evaluate(state(x));
@@ -126,9 +126,10 @@ Flight fly(const std::string& file) {
 }
 
 void expect_reference_flight(const Flight& f) {
-  std::printf("%s at t = %.1f s: H = %.0f m, Mach %.3f, d = %.3f deg; max q_c %.1f kW/m^2, n_g %.3f, q_bar %.1f Pa; "
-              "%d reversals\n",
-              f.outcome.c_str(), f.t, f.H, f.Mach, f.d / kDeg, f.qc_max / 1e3, f.ng_max, f.qbar_max, f.reversals);
+  std::printf(
+      "%s at t = %.1f s: H = %.0f m, Mach %.3f, d = %.3f deg; max q_c %.1f kW/m^2, n_g %.3f, q_bar %.1f Pa; "
+      "%d reversals\n",
+      f.outcome.c_str(), f.t, f.H, f.Mach, f.d / kDeg, f.qc_max / 1e3, f.ng_max, f.qbar_max, f.reversals);
   EXPECT_EQ(f.outcome, "taem");
   EXPECT_NEAR(f.H, 27000, 100);
   EXPECT_NEAR(f.Mach, 2.61, 0.01);
@@ -190,8 +191,9 @@ TEST(Trajectory, TaylorIntegratorWithGStopFliesTheSame) {
   for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(a.x[i], b.x[i], 1e-9 * std::abs(b.x[i]) + 1e-12) << i;
   Evaluator ev("horus.ode");
   ev.evaluate(State{b.x[0], b.x[1], b.x[2], b.x[3], b.x[4], b.x[5], b.x[6]});
-  std::printf("Taylor (tol 1e-13): taem at t = %.6f s: H = %.3f m, Mach %.5f, d = %.6f deg, V = %.6f m/s, Q = %.8e J/m^2\n",
-              b.t, ev.output("H"), ev.output("Mach"), ev.output("d") / kDeg, b.x[3], b.x[6]);
+  std::printf(
+      "Taylor (tol 1e-13): taem at t = %.6f s: H = %.3f m, Mach %.5f, d = %.6f deg, V = %.6f m/s, Q = %.8e J/m^2\n",
+      b.t, ev.output("H"), ev.output("Mach"), ev.output("d") / kDeg, b.x[3], b.x[6]);
   EXPECT_NEAR(ev.output("d"), 0.75 * kDeg, 1e-12);
   EXPECT_NEAR(ev.output("H"), 27000, 100);
   EXPECT_NEAR(ev.output("Mach"), 2.61, 0.01);

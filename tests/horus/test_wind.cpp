@@ -161,7 +161,8 @@ TEST_F(Wind, ZeroWindReproducesTheModelWithoutWind) {
       EXPECT_NEAR(wind.output("alpha_A"), plain.output("alpha"), 1e-14);
       EXPECT_NEAR(wind.output("sigma_A"), plain.output("sigma"), 1e-14);
       EXPECT_NEAR(wind.output("beta_A"), 0.0, 1e-15);
-      for (const auto& e : plain.info().events) EXPECT_NEAR(wind.event(e.name), plain.event(e.name), 1e-12 * (1 + std::abs(plain.event(e.name)))) << e.name;
+      for (const auto& e : plain.info().events)
+        EXPECT_NEAR(wind.event(e.name), plain.event(e.name), 1e-12 * (1 + std::abs(plain.event(e.name)))) << e.name;
     }
 }
 

@@ -75,11 +75,15 @@ TEST(JitApi, CompilesFromSourceText) {
 }
 
 TEST(JitApi, BadOptionsAreCompileErrors) {
-  EXPECT_NE(message_of([] { jit_compile(kepler(), test::memory_only(JitShape::Unrolled, 0)); }).find("needs JitOptions::order"),
+  EXPECT_NE(message_of([] {
+              jit_compile(kepler(), test::memory_only(JitShape::Unrolled, 0));
+            }).find("needs JitOptions::order"),
             std::string::npos);
   EXPECT_NE(message_of([] { jit_compile(kepler(), test::memory_only(JitShape::Compact, -3)); }).find("out of range"),
             std::string::npos);
-  EXPECT_NE(message_of([] { jit_compile(kepler(), test::memory_only(JitShape::Unrolled, 5000)); }).find("use the Compact shape"),
+  EXPECT_NE(message_of([] {
+              jit_compile(kepler(), test::memory_only(JitShape::Unrolled, 5000));
+            }).find("use the Compact shape"),
             std::string::npos);
 }
 

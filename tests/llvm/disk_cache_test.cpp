@@ -26,8 +26,7 @@ class JitDiskCache : public ::testing::Test {
   void SetUp() override {
     ::unsetenv("TAYLORC_CACHE");  // "off" there would disable what is tested
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(::testing::TempDir()) /
-           ("taylorc-jit-cache-" + std::to_string(::getpid()) + "-" + info->name());
+    dir_ = fs::path(::testing::TempDir()) / ("taylorc-jit-cache-" + std::to_string(::getpid()) + "-" + info->name());
     fs::remove_all(dir_);
     model_ = load_model_file(test::model_path("kepler"));
   }
@@ -57,8 +56,8 @@ class JitDiskCache : public ::testing::Test {
   }
   void expect_correct(const Kernel<double>& k) const {
     const auto ref = make_interpreter<double>(model_);
-    const auto c = test::compare_tapes(test::tape_of<double>(k, 11), test::tape_of<double>(*ref, 11),
-                                       ref->info().n_vars, 11);
+    const auto c =
+        test::compare_tapes(test::tape_of<double>(k, 11), test::tape_of<double>(*ref, 11), ref->info().n_vars, 11);
     EXPECT_EQ(c.bitwise_equal, c.coefficients);
   }
   // Damages the single entry, then expects the warning, a rebuild with

@@ -66,7 +66,8 @@ std::vector<T> tape_of(const Kernel<T>& k, int order, T t, const Inputs<T>& inpu
   std::vector<T> x(static_cast<std::size_t>(info.n_states));
   k.initial_state(inputs.params.data(), x.data());
   std::vector<T> tape(static_cast<std::size_t>(info.n_vars * (order + 1)), T(-1));
-  for (int i = 0; i < info.n_states; ++i) tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
+  for (int i = 0; i < info.n_states; ++i)
+    tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
   k.jet(tape.data(), order, inputs.step(t));
   return tape;
 }
@@ -119,7 +120,8 @@ TapeComparison compare_tapes(const std::vector<T>& a, const std::vector<T>& b, i
     for (std::size_t k = 0; k < stride; ++k) untouched = untouched && b[v * stride + k] == T(-1);
     if (untouched) continue;
     long double row_max = 0;
-    for (std::size_t k = 0; k < stride; ++k) row_max = std::max(row_max, std::fabs(static_cast<long double>(b[v * stride + k])));
+    for (std::size_t k = 0; k < stride; ++k)
+      row_max = std::max(row_max, std::fabs(static_cast<long double>(b[v * stride + k])));
     for (std::size_t k = 0; k < stride; ++k) {
       const std::size_t i = v * stride + k;
       ++c.coefficients;
@@ -130,8 +132,8 @@ TapeComparison compare_tapes(const std::vector<T>& a, const std::vector<T>& b, i
         continue;
       }
       const long double err = std::fabs(static_cast<long double>(a[i]) - static_cast<long double>(b[i]));
-      const double rel = (row_max > 0 && std::isfinite(static_cast<double>(err))) ? static_cast<double>(err / row_max)
-                                                                                   : INFINITY;
+      const double rel =
+          (row_max > 0 && std::isfinite(static_cast<double>(err))) ? static_cast<double>(err / row_max) : INFINITY;
       c.worst = std::max(c.worst, rel);
     }
   }

@@ -110,7 +110,8 @@ TEST(JitSkipOutputs, FillsOnlyTheStepRows) {
     const auto full = tape_of<double>(*ref, order);
     test::Inputs<double> inputs(info);
     std::vector<double> tape(full.size(), -1.0);
-    for (int i = 0; i < info.n_states; ++i) tape[static_cast<std::size_t>(i * (order + 1))] = full[static_cast<std::size_t>(i * (order + 1))];
+    for (int i = 0; i < info.n_states; ++i)
+      tape[static_cast<std::size_t>(i * (order + 1))] = full[static_cast<std::size_t>(i * (order + 1))];
     StepInputs<double> in = inputs.step(0.375);
     in.skip_outputs = 1;
     jit->jet(tape.data(), order, in);
@@ -131,8 +132,8 @@ TEST_P(JitLongDouble, CoefficientsAgree) {
   const model::Model m = load_model_file(test::model_path(stem));
   const auto jit = jit_compile_long_double(m, memory_only(shape, order));
   const auto ref = make_interpreter<long double>(m);
-  const auto c = compare_tapes(tape_of<long double>(*jit, order), tape_of<long double>(*ref, order),
-                               ref->info().n_vars, order);
+  const auto c =
+      compare_tapes(tape_of<long double>(*jit, order), tape_of<long double>(*ref, order), ref->info().n_vars, order);
   EXPECT_EQ(c.bitwise_equal, c.coefficients) << "worst relative difference " << c.worst;
 }
 

@@ -18,7 +18,8 @@ namespace {
 std::string oscillators(int n) {
   std::ostringstream s;
   s << "model oscillators" << n << "\nparam k = 1.0\nparam c = 0.25\n";
-  for (int i = 0; i < n; ++i) s << "state x_" << i << " = " << 0.1 * ((i * 7) % 11 - 5) << "\nstate v_" << i << " = 0\n";
+  for (int i = 0; i < n; ++i)
+    s << "state x_" << i << " = " << 0.1 * ((i * 7) % 11 - 5) << "\nstate v_" << i << " = 0\n";
   for (int i = 0; i < n; ++i) {
     const int next = (i + 1) % n, prev = (i + n - 1) % n;
     s << "der x_" << i << " = v_" << i << "\n";
@@ -35,10 +36,10 @@ TEST(LargeModel, ThirtyOscillatorsCompactAtOrder25) {
   const auto jit = jit_compile(m, o);
   const JitStats& s = *jit_stats(*jit);
   EXPECT_EQ(s.shape, JitShape::Compact) << "Auto should not unroll 60 states at order 25";
-  std::printf("[ info ] 30 oscillators, compact, order %d: %.1f ms (emit %.1f, optimise %.1f, codegen %.1f, link %.1f), "
-              "%zu IR instructions, %zu-byte object\n",
-              order, s.compile_ms, s.emit_ms, s.optimise_ms, s.codegen_ms, s.link_ms, s.ir_instructions,
-              s.object_bytes);
+  std::printf(
+      "[ info ] 30 oscillators, compact, order %d: %.1f ms (emit %.1f, optimise %.1f, codegen %.1f, link %.1f), "
+      "%zu IR instructions, %zu-byte object\n",
+      order, s.compile_ms, s.emit_ms, s.optimise_ms, s.codegen_ms, s.link_ms, s.ir_instructions, s.object_bytes);
 
   const auto ref = make_interpreter<double>(m);
   const auto c = test::compare_tapes(test::tape_of<double>(*jit, order), test::tape_of<double>(*ref, order),

@@ -25,11 +25,13 @@ TEST(JitThreads, OneKernelFromFourThreadsGivesIdenticalResults) {
       for (int rep = 0; rep < 200; ++rep) out = test::tape_of<double>(*kernel, 18, 0.01 * thread);
     };
     std::vector<std::vector<double>> expected(kThreads), got(kThreads);
-    for (int i = 0; i < kThreads; ++i) expected[static_cast<std::size_t>(i)] = test::tape_of<double>(*kernel, 18, 0.01 * i);
+    for (int i = 0; i < kThreads; ++i)
+      expected[static_cast<std::size_t>(i)] = test::tape_of<double>(*kernel, 18, 0.01 * i);
     std::vector<std::thread> threads;
     for (int i = 0; i < kThreads; ++i) threads.emplace_back(run, i, std::ref(got[static_cast<std::size_t>(i)]));
     for (auto& t : threads) t.join();
-    for (int i = 0; i < kThreads; ++i) EXPECT_EQ(got[static_cast<std::size_t>(i)], expected[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < kThreads; ++i)
+      EXPECT_EQ(got[static_cast<std::size_t>(i)], expected[static_cast<std::size_t>(i)]);
   }
 }
 
@@ -39,7 +41,9 @@ TEST(JitThreads, ConcurrentRequestsCompileOnce) {
   std::vector<std::shared_ptr<const JitKernel<double>>> kernels(kThreads);
   std::vector<std::thread> threads;
   for (int i = 0; i < kThreads; ++i)
-    threads.emplace_back([&, i] { kernels[static_cast<std::size_t>(i)] = compiler.get<double>(m, test::memory_only(JitShape::Compact, 0)); });
+    threads.emplace_back([&, i] {
+      kernels[static_cast<std::size_t>(i)] = compiler.get<double>(m, test::memory_only(JitShape::Compact, 0));
+    });
   for (auto& t : threads) t.join();
   int cold = 0;
   for (const auto& k : kernels) cold += k->stats().cache == JitCacheHit::None ? 1 : 0;

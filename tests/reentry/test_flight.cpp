@@ -46,8 +46,9 @@ RunContext context(const FlightResult&, const Simulator& sim, const Profile& p) 
 
 TEST(Reference, EndsAtTaemWithinTheConstraints) {
   const FlightResult r = fly(Backend::cpp, 1e-10);
-  std::printf("reference: %s at t = %.4f s, H = %.3f m, Mach %.5f, Q = %.6e; q_c %.1f, n_g %.4f, q_bar %.1f; %zu reversals\n",
-              r.outcome.c_str(), r.t, r.H, r.mach, r.state[6], r.q_c.value, r.n_g.value, r.q_bar.value, r.reversals.size());
+  std::printf(
+      "reference: %s at t = %.4f s, H = %.3f m, Mach %.5f, Q = %.6e; q_c %.1f, n_g %.4f, q_bar %.1f; %zu reversals\n",
+      r.outcome.c_str(), r.t, r.H, r.mach, r.state[6], r.q_c.value, r.n_g.value, r.q_bar.value, r.reversals.size());
   EXPECT_EQ(r.outcome, "taem");
   EXPECT_TRUE(r.terminal);
   EXPECT_TRUE(r.violations.empty());
@@ -191,7 +192,8 @@ TEST(Violations, IntervalsMatchTheDenseSamples) {
         if (v.constraint == name && s.t > v.t_start + 1e-6 && s.t < v.t_end - 1e-6) inside = true;
       bool near_edge = false;
       for (const auto& v : r.violations)
-        if (v.constraint == name && (std::fabs(s.t - v.t_start) < 1e-6 || std::fabs(s.t - v.t_end) < 1e-6)) near_edge = true;
+        if (v.constraint == name && (std::fabs(s.t - v.t_start) < 1e-6 || std::fabs(s.t - v.t_end) < 1e-6))
+          near_edge = true;
       if (near_edge) continue;
       EXPECT_EQ(inside, value > limit[name]) << name << " at t = " << s.t << ": " << value;
     }

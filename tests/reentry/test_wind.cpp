@@ -16,13 +16,9 @@ namespace {
 
 const std::string kStats = std::string(TAYLORC_MODELS_DIR) + "/data/wind_statistics_summary.csv";
 
-std::string temp_path(const std::string& name) {
-  return (std::string(::testing::TempDir()) + "/reentry_test_" + name);
-}
+std::string temp_path(const std::string& name) { return (std::string(::testing::TempDir()) + "/reentry_test_" + name); }
 
-void write_file(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
-}
+void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
 TEST(PortableMath, LogMatchesLibmToAnUlp) {
   PortableNormal rng(5);
@@ -37,8 +33,7 @@ TEST(PortableMath, LogMatchesLibmToAnUlp) {
 }
 
 TEST(PortableMath, ExpMatchesLibm) {
-  for (double x = -20; x <= 20; x += 0.0137)
-    EXPECT_NEAR(portable_exp(x), std::exp(x), 1e-14 * std::exp(x)) << x;
+  for (double x = -20; x <= 20; x += 0.0137) EXPECT_NEAR(portable_exp(x), std::exp(x), 1e-14 * std::exp(x)) << x;
 }
 
 TEST(PortableMath, NormalsHaveUnitVariance) {
@@ -104,7 +99,7 @@ TEST(WindGenerator, SamplesFollowTheStatistics) {
   }
   EXPECT_NEAR(plus / double(n), 0.5, 0.05);
   EXPECT_NEAR(mean_e / n, 23.2, 0.1 * 13.6);
-  EXPECT_NEAR(std::sqrt(var_n / n), 6.3, 0.1 * 6.3);   // gram_v_sd at 40 km
+  EXPECT_NEAR(std::sqrt(var_n / n), 6.3, 0.1 * 6.3);    // gram_v_sd at 40 km
   EXPECT_NEAR(std::sqrt(var_e / n), 13.6, 0.1 * 13.6);  // gram_u_sd
   EXPECT_NEAR(std::sqrt(var_d / n), 0.75, 0.1 * 0.75);  // gram_w_sd
   EXPECT_NEAR(cov / n, std::exp(-2.0 / 8.0), 0.06);     // AR(1), L = 8 km
@@ -140,7 +135,7 @@ TEST(WindGenerator, NaturalSplinesThroughTheSmoothedSamples) {
     for (std::size_t i = 0; i < g.smoothed.size(); ++i)
       EXPECT_NEAR(t[c].evaluate(g.smoothed.alt_m[i]), g.smoothed.v[c][i], 1e-12 * (1 + std::fabs(g.smoothed.v[c][i])));
     EXPECT_NEAR(t[c].coefficients()(0, 2), 0.0, 1e-18);  // f'' = 0 at 0 km
-    const double h = 2000.0;  // f'' at 150 km from the last segment
+    const double h = 2000.0;                             // f'' at 150 km from the last segment
     const auto last = t[c].coefficients().row(74);
     EXPECT_NEAR(2 * last[2] + 6 * last[3] * h, 0.0, 1e-15);
     EXPECT_EQ(t[c].evaluate(200000.0), t[c].evaluate(150000.0));  // end values held

@@ -42,7 +42,8 @@ TEST(RkfBasics, GridByStepsAndByHermite) {
     ASSERT_EQ(r.states.rows(), 41);
     EXPECT_EQ(rkf.time(), 4.0);
     double worst = 0;
-    for (int j = 0; j <= 40; ++j) worst = std::max(worst, std::abs(r.states(j, 0) - std::exp(-grid[static_cast<std::size_t>(j)])));
+    for (int j = 0; j <= 40; ++j)
+      worst = std::max(worst, std::abs(r.states(j, 0) - std::exp(-grid[static_cast<std::size_t>(j)])));
     std::printf("  grid %s: %lld steps, worst error %.2e\n", mode == GridMode::hermite ? "hermite" : "steps",
                 static_cast<long long>(r.n_steps), worst);
     // Steps onto the points: tolerance level; Hermite: O(h^4) between them.

@@ -49,7 +49,7 @@ struct Outcome {
 };
 
 Outcome run(const Kernel<double>& k, double tol, bool gstop, double t_end, double exact,
-        const std::shared_ptr<const tables::Table>& table = nullptr) {
+            const std::shared_ptr<const tables::Table>& table = nullptr) {
   RkfIntegrator<double> rkf(k, rk_test::tolerance(tol, gstop));
   if (table) rkf.set_table(0, table);
   Outcome out;
@@ -61,13 +61,14 @@ Outcome run(const Kernel<double>& k, double tol, bool gstop, double t_end, doubl
 }
 
 void report(const char* name, double tol, const Outcome& with, const Outcome& without) {
-  std::printf("  %s tol %.0e: G-stop error %.2e (%lld steps, %lld rejected, %lld RHS, %lld of them locating, %lld G-stops)\n"
-              "  %*s without     error %.2e (%lld steps, %lld rejected, %lld RHS)\n",
-              name, tol, with.error, static_cast<long long>(with.r.n_steps), static_cast<long long>(with.r.n_rejected),
-              static_cast<long long>(with.r.n_rhs), static_cast<long long>(with.r.n_locate_rhs),
-              static_cast<long long>(with.gstops), static_cast<int>(std::string(name).size()), "", without.error,
-              static_cast<long long>(without.r.n_steps), static_cast<long long>(without.r.n_rejected),
-              static_cast<long long>(without.r.n_rhs));
+  std::printf(
+      "  %s tol %.0e: G-stop error %.2e (%lld steps, %lld rejected, %lld RHS, %lld of them locating, %lld G-stops)\n"
+      "  %*s without     error %.2e (%lld steps, %lld rejected, %lld RHS)\n",
+      name, tol, with.error, static_cast<long long>(with.r.n_steps), static_cast<long long>(with.r.n_rejected),
+      static_cast<long long>(with.r.n_rhs), static_cast<long long>(with.r.n_locate_rhs),
+      static_cast<long long>(with.gstops), static_cast<int>(std::string(name).size()), "", without.error,
+      static_cast<long long>(without.r.n_steps), static_cast<long long>(without.r.n_rejected),
+      static_cast<long long>(without.r.n_rhs));
 }
 
 TEST(RkfDiscontinuous, TimeSwitchGstopAtToleranceWithoutLimitedByTheJumps) {
@@ -218,7 +219,7 @@ TEST(RkfDiscontinuous, LinearTableOfTimeIntegratesExactly) {
   const Outcome with = run(*k, 1e-12, true, 4.0, exact, s);
   const Outcome without = run(*k, 1e-12, false, 4.0, exact, s);
   report("linear table of t", 1e-12, with, without);
-  EXPECT_EQ(with.gstops, 5);  // t = 0 starts on the first knot, moving up: segment 0
+  EXPECT_EQ(with.gstops, 5);     // t = 0 starts on the first knot, moving up: segment 0
   EXPECT_LT(with.error, 1e-13);  // polynomial between the knots: exact to rounding
   EXPECT_GT(without.error, 100 * std::max(with.error, 1e-16));
 }

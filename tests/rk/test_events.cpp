@@ -263,8 +263,11 @@ event flip: x - 1 up -> m = 2
     EXPECT_EQ(rkf.modes()[0], 2.0);
     err[variant] = std::abs(rkf.state()[0] - exact);
     std::printf("  mode flip, %s: error %.2e, event logged at %.6f, %lld steps, %lld rejected\n",
-                variant == 0 ? "no G-stop, modes at step ends" : variant == 1 ? "no G-stop, modes per stage  " : "G-stop                       ",
-                err[variant], rkf.event_log()[0].t, static_cast<long long>(r.n_steps), static_cast<long long>(r.n_rejected));
+                variant == 0   ? "no G-stop, modes at step ends"
+                : variant == 1 ? "no G-stop, modes per stage  "
+                               : "G-stop                       ",
+                err[variant], rkf.event_log()[0].t, static_cast<long long>(r.n_steps),
+                static_cast<long long>(r.n_rejected));
     if (variant < 2) {
       EXPECT_GE(rkf.event_log()[0].t, 1.0);  // fires at the end of the step that crossed
     }
@@ -291,7 +294,7 @@ TEST(RkfEvents, DirectionsForwardAndBackward) {
   RkfIntegrator<double> rkf(*k, rk_test::tolerance(1e-12));
   ASSERT_EQ(rkf.propagate_until(10.0).status, IntegratorStatus::Success);
   const auto up = times_of(rkf, "rise"), down = times_of(rkf, "fall"), any = times_of(rkf, "turn");
-  ASSERT_EQ(up.size(), 1u);  // 3pi/2 = 4.71 (7pi/2 = 11.0 > 10)
+  ASSERT_EQ(up.size(), 1u);    // 3pi/2 = 4.71 (7pi/2 = 11.0 > 10)
   ASSERT_EQ(down.size(), 2u);  // pi/2, 5pi/2
   // v = -sin t: 0 (v = 0 at the start, moving down: a crossing at the
   // start fires), pi, 2pi, 3pi.

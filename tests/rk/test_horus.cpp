@@ -39,11 +39,12 @@ TEST(RkfHorus, GstopAgreesWithTheTaylorIntegratorWithoutGstopItDoesNot) {
     const auto r = rkf.propagate_until(1e4);
     ASSERT_EQ(r.status, IntegratorStatus::Stopped) << gstop;
     diff[gstop] = max_relative_difference(rkf.state(), ti.state());
-    std::printf("  HORUS RKF5(6) tol 1e-12 %s: %s at t = %.9f (Taylor 1e-14: %.9f), %lld steps, %lld rejected, %lld RHS "
-                "(%lld locating), %zu log entries (Taylor %zu); max relative state difference %.2e\n",
-                gstop ? "G-stop   " : "no G-stop", rkf.outcome(r).c_str(), r.t, rt.t, static_cast<long long>(r.n_steps),
-                static_cast<long long>(r.n_rejected), static_cast<long long>(r.n_rhs),
-                static_cast<long long>(r.n_locate_rhs), rkf.event_log().size(), ti.event_log().size(), diff[gstop]);
+    std::printf(
+        "  HORUS RKF5(6) tol 1e-12 %s: %s at t = %.9f (Taylor 1e-14: %.9f), %lld steps, %lld rejected, %lld RHS "
+        "(%lld locating), %zu log entries (Taylor %zu); max relative state difference %.2e\n",
+        gstop ? "G-stop   " : "no G-stop", rkf.outcome(r).c_str(), r.t, rt.t, static_cast<long long>(r.n_steps),
+        static_cast<long long>(r.n_rejected), static_cast<long long>(r.n_rhs), static_cast<long long>(r.n_locate_rhs),
+        rkf.event_log().size(), ti.event_log().size(), diff[gstop]);
     if (!gstop) continue;
     EXPECT_EQ(rkf.outcome(r), "taem");
     EXPECT_NEAR(r.t, rt.t, 1e-6);

@@ -45,10 +45,18 @@ class KeplerEvents final : public Kernel<double> {
  public:
   explicit KeplerEvents(bool modes = false, bool stop = false) : info_(kepler_.info()) {
     for (int i = 0; i < 4; ++i)
-      info_.events.push_back({"far" + std::to_string(i), 7, events::Direction::any, false,
-                              events::FinderKind::polynomial, {{ActionInfo::Kind::Record, -1, -1}}});
-    info_.events.push_back(
-        {"y_up", 1, events::Direction::up, false, events::FinderKind::polynomial, {{ActionInfo::Kind::Record, -1, -1}}});
+      info_.events.push_back({"far" + std::to_string(i),
+                              7,
+                              events::Direction::any,
+                              false,
+                              events::FinderKind::polynomial,
+                              {{ActionInfo::Kind::Record, -1, -1}}});
+    info_.events.push_back({"y_up",
+                            1,
+                            events::Direction::up,
+                            false,
+                            events::FinderKind::polynomial,
+                            {{ActionInfo::Kind::Record, -1, -1}}});
     for (int i = 0; i < 3; ++i) info_.piecewise.push_back({7, {0.1, 1.0 + 0.05 * i, 10.0}});
     info_.n_piecewise = 3;
     info_.tables.push_back({"w", 7});

@@ -39,8 +39,7 @@ TEST(Horner, EvaluatesThePolynomial) {
 
 class DenseByController : public ::testing::TestWithParam<StepControl> {};
 
-INSTANTIATE_TEST_SUITE_P(Controllers, DenseByController,
-                         ::testing::Values(StepControl::JorbaZou, StepControl::Paper),
+INSTANTIATE_TEST_SUITE_P(Controllers, DenseByController, ::testing::Values(StepControl::JorbaZou, StepControl::Paper),
                          testing::controller_test_name);
 
 TEST_P(DenseByController, GridMatchesAnalyticSolution) {
@@ -97,8 +96,8 @@ TEST(Dense, InvalidGridsAreStatuses) {
   TaylorIntegrator<double> ti(k);
   ti.set_time(1.0);
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (const std::vector<double>& bad : std::vector<std::vector<double>>{
-           {}, {0.5, 2.0}, {1.0, 3.0, 2.0}, {1.5, nan, 2.0}, {2.0, 0.0}}) {
+  for (const std::vector<double>& bad :
+       std::vector<std::vector<double>>{{}, {0.5, 2.0}, {1.0, 3.0, 2.0}, {1.5, nan, 2.0}, {2.0, 0.0}}) {
     const GridResult<double> r = ti.propagate_grid(bad);
     EXPECT_EQ(r.status, IntegratorStatus::InvalidInput);
     EXPECT_EQ(r.states.rows(), 0);

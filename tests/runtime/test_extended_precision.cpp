@@ -51,8 +51,7 @@ void kepler_accuracy(StepControl control, const Accuracy<T>& a) {
 class ExtendedByController : public ::testing::TestWithParam<StepControl> {};
 
 INSTANTIATE_TEST_SUITE_P(Controllers, ExtendedByController,
-                         ::testing::Values(StepControl::JorbaZou, StepControl::Paper),
-                         testing::controller_test_name);
+                         ::testing::Values(StepControl::JorbaZou, StepControl::Paper), testing::controller_test_name);
 
 // 100 orbits at 1e-18: a thousand times tighter than the double acceptance.
 TEST_P(ExtendedByController, LongDoubleKepler) {
@@ -60,9 +59,7 @@ TEST_P(ExtendedByController, LongDoubleKepler) {
 }
 
 // 10 orbits at 1e-28 (order 34; software arithmetic, so fewer orbits).
-TEST_P(ExtendedByController, Float128Kepler) {
-  kepler_accuracy<f128>(GetParam(), {f128(1e-28), 10, 1e-28, 1e-27});
-}
+TEST_P(ExtendedByController, Float128Kepler) { kepler_accuracy<f128>(GetParam(), {f128(1e-28), 10, 1e-28, 1e-27}); }
 
 TEST(Float128, DecayToFullPrecision) {
   testing::DecayKernel<f128> k;

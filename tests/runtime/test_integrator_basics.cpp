@@ -35,8 +35,7 @@ class BothControllers : public ::testing::TestWithParam<StepControl> {
   }
 };
 
-INSTANTIATE_TEST_SUITE_P(Controllers, BothControllers,
-                         ::testing::Values(StepControl::JorbaZou, StepControl::Paper),
+INSTANTIATE_TEST_SUITE_P(Controllers, BothControllers, ::testing::Values(StepControl::JorbaZou, StepControl::Paper),
                          testing::controller_test_name);
 
 TEST_P(BothControllers, PolynomialSolutionTakesTheWholeDistance) {

@@ -61,8 +61,7 @@ INSTANTIATE_TEST_SUITE_P(ControllersAndOrders, KeplerAcceptance,
 
 class KeplerByController : public ::testing::TestWithParam<StepControl> {};
 
-INSTANTIATE_TEST_SUITE_P(Controllers, KeplerByController,
-                         ::testing::Values(StepControl::JorbaZou, StepControl::Paper),
+INSTANTIATE_TEST_SUITE_P(Controllers, KeplerByController, ::testing::Values(StepControl::JorbaZou, StepControl::Paper),
                          testing::controller_test_name);
 
 std::int64_t steps_for(const TaylorOptions<double>& o, double e, double t_end, double* pos_err = nullptr) {

@@ -22,8 +22,8 @@ struct Tape {
 
 Tape example_tape() {
   Tape t;
-  t.at(0, 0) = 2.0;  // x_0 = 2: relative tolerance dominates for state 0
-  t.at(1, 0) = 1e-3; // small: absolute tolerance dominates for state 1
+  t.at(0, 0) = 2.0;   // x_0 = 2: relative tolerance dominates for state 0
+  t.at(1, 0) = 1e-3;  // small: absolute tolerance dominates for state 1
   for (int k = 1; k <= Tape::kOrder; ++k) {
     t.at(0, k) = std::pow(0.5, k);
     t.at(1, k) = -std::pow(0.8, k);
@@ -32,10 +32,10 @@ Tape example_tape() {
 }
 
 TEST(AutomaticOrder, JorbaZouFormula) {
-  EXPECT_EQ(automatic_order(1e-15), 19);               // ceil(34.54/2 + 1) = ceil(18.27)
+  EXPECT_EQ(automatic_order(1e-15), 19);                  // ceil(34.54/2 + 1) = ceil(18.27)
   EXPECT_EQ(automatic_order(2.220446049250313e-16), 20);  // heyoka's order for double
   EXPECT_EQ(automatic_order(1e-3), 5);
-  EXPECT_EQ(automatic_order(1.0), 2);                  // clamped
+  EXPECT_EQ(automatic_order(1.0), 2);  // clamped
   EXPECT_EQ(automatic_order(1e-18L), 22);
 }
 
@@ -85,8 +85,7 @@ TEST(StepController, PaperMatchesEq26And27) {
   for (int i = 0; i < 2; ++i) h0_arg = std::min(h0_arg, eps[i] / std::abs(t.at(i, K - 1)));
   const double h0 = std::pow(h0_arg, 1.0 / (K - 1));
   double arg = kInf;
-  for (int i = 0; i < 2; ++i)
-    arg = std::min(arg, eps[i] / (std::abs(t.at(i, K - 1)) + K * std::abs(t.at(i, K)) * h0));
+  for (int i = 0; i < 2; ++i) arg = std::min(arg, eps[i] / (std::abs(t.at(i, K - 1)) + K * std::abs(t.at(i, K)) * h0));
   const double expected = 0.95 * std::exp(std::log(arg) / (K - 1));
   EXPECT_NEAR(est.h, expected, 1e-13 * expected);
 }
@@ -120,8 +119,8 @@ TEST(StepController, FallsBackToTheOtherOrder) {
   // Only the order K-1 coefficient: JorbaZou uses rho_{K-1}.
   Tape u;
   u.at(1, K - 1) = 4.0;
-  EXPECT_NEAR(jz.estimate(u.c.data(), 2, tol, tol).h,
-              std::exp(-0.7 / (K - 1)) * std::pow(1e-6 / 4.0, 1.0 / (K - 1)), 1e-13);
+  EXPECT_NEAR(jz.estimate(u.c.data(), 2, tol, tol).h, std::exp(-0.7 / (K - 1)) * std::pow(1e-6 / 4.0, 1.0 / (K - 1)),
+              1e-13);
 }
 
 TEST(StepController, NonFiniteCoefficientsAreReported) {

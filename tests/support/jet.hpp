@@ -16,20 +16,46 @@
 #include <functional>
 #include <vector>
 
-
 namespace taylorc::testing {
 
 namespace jet_detail {
 using std::acos, std::asin, std::atan, std::atan2, std::cos, std::exp, std::log, std::pow, std::sin;
-template <class T> T fn_pow(T x, T a) { return pow(x, a); }
-template <class T> T fn_exp(T x) { return exp(x); }
-template <class T> T fn_log(T x) { return log(x); }
-template <class T> T fn_sin(T x) { return sin(x); }
-template <class T> T fn_cos(T x) { return cos(x); }
-template <class T> T fn_asin(T x) { return asin(x); }
-template <class T> T fn_acos(T x) { return acos(x); }
-template <class T> T fn_atan(T x) { return atan(x); }
-template <class T> T fn_atan2(T y, T x) { return atan2(y, x); }
+template <class T>
+T fn_pow(T x, T a) {
+  return pow(x, a);
+}
+template <class T>
+T fn_exp(T x) {
+  return exp(x);
+}
+template <class T>
+T fn_log(T x) {
+  return log(x);
+}
+template <class T>
+T fn_sin(T x) {
+  return sin(x);
+}
+template <class T>
+T fn_cos(T x) {
+  return cos(x);
+}
+template <class T>
+T fn_asin(T x) {
+  return asin(x);
+}
+template <class T>
+T fn_acos(T x) {
+  return acos(x);
+}
+template <class T>
+T fn_atan(T x) {
+  return atan(x);
+}
+template <class T>
+T fn_atan2(T y, T x) {
+  return atan2(y, x);
+}
 }  // namespace jet_detail
 
 template <class T>
@@ -79,13 +105,28 @@ class Jet {
   }
   friend Jet operator/(const Jet& a, const Jet& b) { return a * reciprocal(b); }
 
-  friend Jet operator+(Jet a, T s) { a.c_[0] += s; return a; }
-  friend Jet operator+(T s, Jet a) { a.c_[0] += s; return a; }
-  friend Jet operator-(Jet a, T s) { a.c_[0] -= s; return a; }
+  friend Jet operator+(Jet a, T s) {
+    a.c_[0] += s;
+    return a;
+  }
+  friend Jet operator+(T s, Jet a) {
+    a.c_[0] += s;
+    return a;
+  }
+  friend Jet operator-(Jet a, T s) {
+    a.c_[0] -= s;
+    return a;
+  }
   friend Jet operator-(T s, const Jet& a) { return -a + s; }
-  friend Jet operator*(Jet a, T s) { for (auto& c : a.c_) c *= s; return a; }
+  friend Jet operator*(Jet a, T s) {
+    for (auto& c : a.c_) c *= s;
+    return a;
+  }
   friend Jet operator*(T s, Jet a) { return a * s; }
-  friend Jet operator/(Jet a, T s) { for (auto& c : a.c_) c /= s; return a; }
+  friend Jet operator/(Jet a, T s) {
+    for (auto& c : a.c_) c /= s;
+    return a;
+  }
   friend Jet operator/(T s, const Jet& a) { return reciprocal(a) * s; }
 
   // d/dt and the integral with zero constant.
@@ -160,12 +201,8 @@ class Jet {
   friend Jet sinh(const Jet& y) { return (exp(y) - exp(-y)) * T(0.5); }
   friend Jet cosh(const Jet& y) { return (exp(y) + exp(-y)) * T(0.5); }
   friend Jet tanh(const Jet& y) { return sinh(y) / cosh(y); }
-  friend Jet asin(const Jet& y) {
-    return (y.derivative() / sqrt(T(1) - y * y)).integral() + fn_asin(y.c_[0]);
-  }
-  friend Jet acos(const Jet& y) {
-    return (-y.derivative() / sqrt(T(1) - y * y)).integral() + fn_acos(y.c_[0]);
-  }
+  friend Jet asin(const Jet& y) { return (y.derivative() / sqrt(T(1) - y * y)).integral() + fn_asin(y.c_[0]); }
+  friend Jet acos(const Jet& y) { return (-y.derivative() / sqrt(T(1) - y * y)).integral() + fn_acos(y.c_[0]); }
   friend Jet atan(const Jet& y) { return (y.derivative() / (T(1) + y * y)).integral() + fn_atan(y.c_[0]); }
   friend Jet atan2(const Jet& y, const Jet& x) {
     return ((x * y.derivative() - y * x.derivative()) / (x * x + y * y)).integral() + fn_atan2(y.c_[0], x.c_[0]);
@@ -178,9 +215,8 @@ class Jet {
 // The solution series of x' = f(t, x) at (t0, x0) by Picard iteration:
 // x_{m+1} = x0 + int f(t, x_m); each pass fixes one more coefficient.
 template <class T>
-std::vector<Jet<T>> picard(
-    std::size_t order, T t0, const std::vector<T>& x0,
-    const std::function<std::vector<Jet<T>>(const Jet<T>& t, const std::vector<Jet<T>>& x)>& f) {
+std::vector<Jet<T>> picard(std::size_t order, T t0, const std::vector<T>& x0,
+                           const std::function<std::vector<Jet<T>>(const Jet<T>& t, const std::vector<Jet<T>>& x)>& f) {
   const Jet<T> t = Jet<T>::variable(order, t0);
   std::vector<Jet<T>> x;
   for (T v : x0) x.emplace_back(order, v);

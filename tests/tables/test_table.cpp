@@ -91,8 +91,7 @@ TEST(Table, IntegralIsExact) {
   EXPECT_NEAR(t.integral(-3, -1), 2.0, 1e-15);
   EXPECT_EQ(t.integral(1.5, 1.5), 0.0);
   // Additivity.
-  EXPECT_NEAR(t.integral(-1, 0.3) + t.integral(0.3, 2.2) + t.integral(2.2, 4),
-              t.integral(-1, 4), 1e-14);
+  EXPECT_NEAR(t.integral(-1, 0.3) + t.integral(0.3, 2.2) + t.integral(2.2, 4), t.integral(-1, 4), 1e-14);
 }
 
 TEST(Table, RejectsBadInput) {

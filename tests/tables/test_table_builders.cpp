@@ -24,8 +24,7 @@ struct Ends {
 Ends right_end(const Table& t, int i) {
   const auto c = t.coefficients().row(i);
   const double h = t.knots()[i + 1] - t.knots()[i];
-  return {c[0] + h * (c[1] + h * (c[2] + h * c[3])), c[1] + h * (2 * c[2] + 3 * h * c[3]),
-          2 * c[2] + 6 * h * c[3]};
+  return {c[0] + h * (c[1] + h * (c[2] + h * c[3])), c[1] + h * (2 * c[2] + 3 * h * c[3]), 2 * c[2] + 6 * h * c[3]};
 }
 
 TEST(LinearTable, InterpolatesStraightLines) {
@@ -212,8 +211,7 @@ TEST(Pchip, IsC1) {
 }
 
 TEST(TableBuilders, RejectBadPoints) {
-  for (Interpolation kind : {Interpolation::linear, Interpolation::natural_spline,
-                             Interpolation::pchip}) {
+  for (Interpolation kind : {Interpolation::linear, Interpolation::natural_spline, Interpolation::pchip}) {
     EXPECT_THROW(make_table(kind, vec({1}), vec({1})), std::invalid_argument);
     EXPECT_THROW(make_table(kind, vec({1, 2}), vec({1})), std::invalid_argument);
     EXPECT_THROW(make_table(kind, vec({1, 1}), vec({1, 2})), std::invalid_argument);

@@ -20,9 +20,8 @@ namespace fs = std::filesystem;
 class TableCsv : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("taylorc_table_csv_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("taylorc_table_csv_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -90,11 +89,10 @@ TEST_F(TableCsv, BadPointFilesNameTheLine) {
 
 TEST_F(TableCsv, ReadsCoefficientsWithEitherFinalLine) {
   for (const char* last : {"4\n", "4,,,,\n", "4", " 4 , , , , \r\n"}) {
-    const std::string path = write("coeffs.csv",
-                                   std::string("x,c0,c1,c2,c3\n"
-                                               "0,1,0.5,0,0\n"
-                                               "2,2,0.5,0.25,-0.125\n") +
-                                       last);
+    const std::string path = write("coeffs.csv", std::string("x,c0,c1,c2,c3\n"
+                                                             "0,1,0.5,0,0\n"
+                                                             "2,2,0.5,0.25,-0.125\n") +
+                                                     last);
     const Table t = read_coeffs_csv(path);
     ASSERT_EQ(t.segments(), 2);
     EXPECT_EQ(t.back(), 4.0);
@@ -106,15 +104,12 @@ TEST_F(TableCsv, ReadsCoefficientsWithEitherFinalLine) {
 TEST_F(TableCsv, BadCoefficientFilesNameTheLine) {
   const std::string header = "x,c0,c1,c2,c3\n";
   EXPECT_EQ(coeffs_error("x,y\n"), ":1: expected the header 'x,c0,c1,c2,c3', got 'x,y'");
-  EXPECT_EQ(coeffs_error(header + "0,1,2,3,4\n"),
-            ":2: missing the final knot line (x_n with no coefficients)");
+  EXPECT_EQ(coeffs_error(header + "0,1,2,3,4\n"), ":2: missing the final knot line (x_n with no coefficients)");
   EXPECT_EQ(coeffs_error(header + "0,1,2,3\n1\n"),
             ":2: expected 5 fields 'x,c0,c1,c2,c3' (or the final knot alone), got 4");
   EXPECT_EQ(coeffs_error(header + "0,1,,3,4\n1\n"), ":2: missing value for c1");
-  EXPECT_EQ(coeffs_error(header + "0,1,2,3,4\n1\n2,1,1,1,1\n"),
-            ":4: data after the final knot line");
-  EXPECT_EQ(coeffs_error(header + "0,1,2,3,4\n-1\n"),
-            ":3: x must increase strictly (-1 after 0)");
+  EXPECT_EQ(coeffs_error(header + "0,1,2,3,4\n1\n2,1,1,1,1\n"), ":4: data after the final knot line");
+  EXPECT_EQ(coeffs_error(header + "0,1,2,3,4\n-1\n"), ":3: x must increase strictly (-1 after 0)");
   EXPECT_EQ(coeffs_error(header + "0\n"), ":2: needs at least one segment before the final knot");
   EXPECT_EQ(coeffs_error(header + "0,1,2,inf,4\n1\n"), ":2: c2 is not finite");
 }

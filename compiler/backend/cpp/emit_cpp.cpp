@@ -33,7 +33,8 @@ class BodyPrinter {
   explicit BodyPrinter(const Decomposition& d) : d_(d) {}
 
   std::string row_name(int v) const {
-    return v < d_.n_states ? "x_" + cpp_identifier(d_.state_names[static_cast<std::size_t>(v)]) : "u" + std::to_string(v);
+    return v < d_.n_states ? "x_" + cpp_identifier(d_.state_names[static_cast<std::size_t>(v)])
+                           : "u" + std::to_string(v);
   }
 
   std::string scalar(const Scalar& s) const {
@@ -77,8 +78,7 @@ class BodyPrinter {
       case AuxOp::Asin: return lhs + "rec::asin(" + arg(0) + ", " + arg(1) + ", " + w + ", k);";
       case AuxOp::Acos: return lhs + "rec::acos(" + arg(0) + ", " + arg(1) + ", " + w + ", k);";
       case AuxOp::Atan: return lhs + "rec::atan(" + arg(0) + ", " + arg(1) + ", " + w + ", k);";
-      case AuxOp::Atan2:
-        return lhs + "rec::atan2(" + arg(0) + ", " + arg(1) + ", " + arg(2) + ", " + w + ", k);";
+      case AuxOp::Atan2: return lhs + "rec::atan2(" + arg(0) + ", " + arg(1) + ", " + arg(2) + ", " + w + ", k);";
       case AuxOp::Select: {
         std::string s = "switch (in.branches[" + std::to_string(a.index) + "]) {";
         for (std::size_t i = 0; i < a.args.size(); ++i)
@@ -99,8 +99,7 @@ class BodyPrinter {
     o << in1 << "auto step_rows = [&](int k) {\n";
     print_rows(o, in1, d_.n_states, d_.n_step_vars);
     if (d_.n_states > 0) {
-      o << in1 << "  if (k == order) return;\n"
-        << in1 << "  // Eq. 21: (x)_{k+1} = (f)_k / (k + 1)\n";
+      o << in1 << "  if (k == order) return;\n" << in1 << "  // Eq. 21: (x)_{k+1} = (f)_k / (k + 1)\n";
       for (int i = 0; i < d_.n_states; ++i)
         o << in1 << "  " << row_name(i) << "[k + 1] = " << row_name(d_.der_var[static_cast<std::size_t>(i)])
           << "[k] / T(k + 1);\n";
@@ -154,8 +153,9 @@ class BodyPrinter {
       }
       const AuxVar& a = d_.var(v);
       // Rows only one piecewise branch needs run only while it is active.
-      const std::string guard = a.guard < 0 ? "" : "if (in.branches[" + std::to_string(a.guard) +
-                                                       "] == " + std::to_string(a.guard_branch) + ") ";
+      const std::string guard =
+          a.guard < 0 ? ""
+                      : "if (in.branches[" + std::to_string(a.guard) + "] == " + std::to_string(a.guard_branch) + ") ";
       o << indent << "  " << guard << st << "  // " << a.text << "\n";
     }
   }

@@ -115,9 +115,9 @@ std::unique_ptr<InterpretedKernel<T>> make_interpreter(const model::Model& m) {
   return std::make_unique<InterpretedKernel<T>>(std::move(lowered), std::move(info));
 }
 
-#define TAYLORC_INSTANTIATE(T)                                                                    \
-  template void interpret_jet<T>(const Decomposition&, T*, int, const StepInputs<T>&);            \
-  template class InterpretedKernel<T>;                                                            \
+#define TAYLORC_INSTANTIATE(T)                                                         \
+  template void interpret_jet<T>(const Decomposition&, T*, int, const StepInputs<T>&); \
+  template class InterpretedKernel<T>;                                                 \
   template std::unique_ptr<InterpretedKernel<T>> make_interpreter<T>(const model::Model&);
 
 TAYLORC_INSTANTIATE(double)

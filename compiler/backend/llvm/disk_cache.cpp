@@ -44,7 +44,8 @@ std::uint64_t header_checksum(const Header& h) { return checksum(&h, offsetof(He
 
 std::string sanitise(const std::string& name) {
   std::string s;
-  for (char c : name.substr(0, 40)) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') ? c : '_';
+  for (char c : name.substr(0, 40))
+    s += (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-') ? c : '_';
   return s.empty() ? "model" : s;
 }
 
@@ -62,8 +63,8 @@ std::string validate(const std::string& bytes, const CacheKey& key, Header& h) {
            std::to_string(kCodeFormatVersion);
   if (std::memcmp(h.key, key.digest.data(), sizeof h.key) != 0) return "stale: written for another key";
   if (bytes.size() - sizeof(Header) != h.payload_bytes)
-    return "truncated: " + std::to_string(bytes.size() - sizeof(Header)) + " of " +
-           std::to_string(h.payload_bytes) + " payload bytes";
+    return "truncated: " + std::to_string(bytes.size() - sizeof(Header)) + " of " + std::to_string(h.payload_bytes) +
+           " payload bytes";
   if (checksum(bytes.data() + sizeof(Header), h.payload_bytes) != h.payload_checksum)
     return "payload checksum mismatch";
   return {};

@@ -11,9 +11,7 @@ namespace taylorc::llvm_backend {
 
 namespace {
 
-[[noreturn]] void bad_option(const std::string& what) {
-  throw CompileError("taylorc: LLVM backend: " + what);
-}
+[[noreturn]] void bad_option(const std::string& what) { throw CompileError("taylorc: LLVM backend: " + what); }
 
 }  // namespace
 
@@ -49,9 +47,8 @@ ModuleSpec resolve_spec(const Decomposition& dynamics, const JitOptions& opts, S
   return spec;
 }
 
-std::unique_ptr<llvm::Module> emit_module(llvm::LLVMContext& ctx, const LoweredModel& lowered,
-                                          const ModuleSpec& spec, const std::string& triple,
-                                          const llvm::DataLayout& layout) {
+std::unique_ptr<llvm::Module> emit_module(llvm::LLVMContext& ctx, const LoweredModel& lowered, const ModuleSpec& spec,
+                                          const std::string& triple, const llvm::DataLayout& layout) {
   try {
     verify(lowered.dynamics);
     verify(lowered.initial);

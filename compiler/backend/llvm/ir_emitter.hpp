@@ -54,8 +54,7 @@ ModuleSpec resolve_spec(const Decomposition& dynamics, const JitOptions& opts, S
 
 // The module, with the given target triple and data layout (the layout of
 // StepInputs is checked against it).
-std::unique_ptr<llvm::Module> emit_module(llvm::LLVMContext& ctx, const LoweredModel& lowered,
-                                          const ModuleSpec& spec, const std::string& triple,
-                                          const llvm::DataLayout& layout);
+std::unique_ptr<llvm::Module> emit_module(llvm::LLVMContext& ctx, const LoweredModel& lowered, const ModuleSpec& spec,
+                                          const std::string& triple, const llvm::DataLayout& layout);
 
 }  // namespace taylorc::llvm_backend

@@ -15,12 +15,9 @@ namespace {
 // The C++ layout the IR struct must reproduce.
 template <class T>
 constexpr std::size_t kCxxOffsets[] = {
-    offsetof(StepInputs<T>, t),
-    offsetof(StepInputs<T>, params),
-    offsetof(StepInputs<T>, modes),
-    offsetof(StepInputs<T>, table_segments),
-    offsetof(StepInputs<T>, branches),
-    offsetof(StepInputs<T>, skip_outputs),
+    offsetof(StepInputs<T>, t),        offsetof(StepInputs<T>, params),
+    offsetof(StepInputs<T>, modes),    offsetof(StepInputs<T>, table_segments),
+    offsetof(StepInputs<T>, branches), offsetof(StepInputs<T>, skip_outputs),
 };
 static_assert(std::is_standard_layout_v<StepInputs<double>>);
 static_assert(std::is_standard_layout_v<StepInputs<long double>>);
@@ -43,16 +40,16 @@ llvm::StructType* step_inputs_type(llvm::Module& m, ScalarType s) {
   const char* name = s == ScalarType::Double ? "taylorc.StepInputs.f64" : "taylorc.StepInputs.f80";
   if (auto* existing = llvm::StructType::getTypeByName(ctx, name)) return existing;
   llvm::Type* ptr = llvm::PointerType::getUnqual(ctx);
-  auto* type = llvm::StructType::create(
-      ctx, {scalar_llvm_type(ctx, s), ptr, ptr, ptr, ptr, llvm::Type::getInt32Ty(ctx)}, name);
+  auto* type =
+      llvm::StructType::create(ctx, {scalar_llvm_type(ctx, s), ptr, ptr, ptr, ptr, llvm::Type::getInt32Ty(ctx)}, name);
 
   const llvm::StructLayout* layout = m.getDataLayout().getStructLayout(type);
   const std::size_t* expect = s == ScalarType::Double ? kCxxOffsets<double> : kCxxOffsets<long double>;
   for (unsigned f = kFieldT; f <= kFieldSkipOutputs; ++f)
     if (layout->getElementOffset(f) != expect[f])
       throw CompileError("taylorc: LLVM backend: StepInputs field " + std::to_string(f) + " is at byte " +
-                         std::to_string(layout->getElementOffset(f)) + " in IR but " +
-                         std::to_string(expect[f]) + " in C++ (data layout mismatch)");
+                         std::to_string(layout->getElementOffset(f)) + " in IR but " + std::to_string(expect[f]) +
+                         " in C++ (data layout mismatch)");
   return type;
 }
 

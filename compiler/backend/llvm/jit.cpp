@@ -18,9 +18,9 @@ std::unique_ptr<LinkedObject> LinkedObject::link(std::string_view object, const 
   auto jit = unwrap(llvm::orc::LLJITBuilder().setJITTargetMachineBuilder(host_machine_builder()).create(),
                     "creating the JIT for " + name);
   llvm::orc::JITDylib& lib = jit->getMainJITDylib();
-  lib.addGenerator(unwrap(
-      llvm::orc::DynamicLibrarySearchGenerator::GetForCurrentProcess(jit->getDataLayout().getGlobalPrefix()),
-      "looking up the process's symbols"));
+  lib.addGenerator(
+      unwrap(llvm::orc::DynamicLibrarySearchGenerator::GetForCurrentProcess(jit->getDataLayout().getGlobalPrefix()),
+             "looking up the process's symbols"));
   auto buffer = llvm::MemoryBuffer::getMemBufferCopy(llvm::StringRef(object.data(), object.size()), name);
   check(jit->addObjectFile(std::move(buffer)), "loading the object of " + name);
   return std::unique_ptr<LinkedObject>(new LinkedObject(std::move(jit)));

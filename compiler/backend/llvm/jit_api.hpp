@@ -28,8 +28,7 @@ std::shared_ptr<const Kernel<double>> jit_compile_string(const std::string& text
                                                          const std::string& display_path = "<string>");
 
 // x86_fp80 arithmetic, bit-identical to the interpreter's long double.
-std::shared_ptr<const Kernel<long double>> jit_compile_long_double(const model::Model& m,
-                                                                   const JitOptions& opts = {});
+std::shared_ptr<const Kernel<long double>> jit_compile_long_double(const model::Model& m, const JitOptions& opts = {});
 
 // Statistics of a JIT kernel; nullptr for kernels of other backends.
 const JitStats* jit_stats(const Kernel<double>& k);

@@ -32,9 +32,9 @@ void JitKernel<T>::jet(T* tape, int order, const StepInputs<T>& in) const {
   if (order < 0) throw std::invalid_argument("taylorc: jet order must be >= 0, got " + std::to_string(order));
   if (code_->shape == JitShape::Compact || order == code_->order) return jet_(tape, order, &in);
   if (jet_any_order_) return jet_any_order_(tape, order, &in);
-  throw std::invalid_argument("taylorc: JIT kernel of model '" + info_.model_name + "' was compiled unrolled for order " +
-                              std::to_string(code_->order) + " without compact fallback; called with order " +
-                              std::to_string(order));
+  throw std::invalid_argument("taylorc: JIT kernel of model '" + info_.model_name +
+                              "' was compiled unrolled for order " + std::to_string(code_->order) +
+                              " without compact fallback; called with order " + std::to_string(order));
 }
 
 template <class T>

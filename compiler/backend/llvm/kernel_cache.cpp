@@ -154,6 +154,6 @@ std::size_t JitCompiler::size() const {
 
 template std::shared_ptr<const JitKernel<double>> JitCompiler::get<double>(const model::Model&, const JitOptions&);
 template std::shared_ptr<const JitKernel<long double>> JitCompiler::get<long double>(const model::Model&,
-                                                                                    const JitOptions&);
+                                                                                     const JitOptions&);
 
 }  // namespace taylorc

@@ -38,8 +38,8 @@ class JitCompiler {
 };
 
 extern template std::shared_ptr<const JitKernel<double>> JitCompiler::get<double>(const model::Model&,
-                                                                                 const JitOptions&);
+                                                                                  const JitOptions&);
 extern template std::shared_ptr<const JitKernel<long double>> JitCompiler::get<long double>(const model::Model&,
-                                                                                           const JitOptions&);
+                                                                                            const JitOptions&);
 
 }  // namespace taylorc

@@ -42,8 +42,7 @@ llvm::Value* call_math(llvm::IRBuilder<>& ir, ScalarType s, MathFn fn, llvm::Arr
   llvm::Function* f = m.getFunction(name);
   if (!f) {
     llvm::SmallVector<llvm::Type*, 2> params(arity(fn), real);
-    f = llvm::Function::Create(llvm::FunctionType::get(real, params, false), llvm::Function::ExternalLinkage, name,
-                               m);
+    f = llvm::Function::Create(llvm::FunctionType::get(real, params, false), llvm::Function::ExternalLinkage, name, m);
     f->setDoesNotThrow();
     f->setWillReturn();
     f->setDoesNotAccessMemory();

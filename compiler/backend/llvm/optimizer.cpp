@@ -15,8 +15,7 @@ void verify_module(const llvm::Module& m) {
   std::string report;
   llvm::raw_string_ostream os(report);
   if (llvm::verifyModule(m, &os))
-    throw CompileError("taylorc: LLVM backend: invalid IR generated for " + m.getModuleIdentifier() + ":\n" +
-                       os.str());
+    throw CompileError("taylorc: LLVM backend: invalid IR generated for " + m.getModuleIdentifier() + ":\n" + os.str());
 }
 
 void optimise_module(llvm::Module& m, llvm::TargetMachine& tm, bool slp_vectorise) {

@@ -67,15 +67,13 @@ class RecurrenceEmitter {
       case AuxOp::Div: return set(o.w, fdiv(fsub(ak(o.a), convolution(o.b, o.w, p_.index(1))), a0(o.b)));
       case AuxOp::DivScalar: return set(o.w, fdiv(ak(o.a), s));
       case AuxOp::ScalarDiv:
-        return set(o.w, zero ? fdiv(s, a0(o.a))
-                             : fdiv(ir_.CreateFNeg(convolution(o.a, o.w, p_.index(1))), a0(o.a)));
+        return set(o.w, zero ? fdiv(s, a0(o.a)) : fdiv(ir_.CreateFNeg(convolution(o.a, o.w, p_.index(1))), a0(o.a)));
       case AuxOp::Square: return set(o.w, symmetric_sum(o.a, 0));
       case AuxOp::Pow: return set(o.w, zero ? math(MathFn::Pow, {a0(o.a), s}) : pow_tail(o, s));
       case AuxOp::Sqrt:
         return set(o.w, zero ? math(MathFn::Sqrt, {a0(o.a)})
                              : fdiv(fsub(ak(o.a), symmetric_sum(o.w, 1)), fmul(constant(2.0), a0(o.w))));
-      case AuxOp::Exp:
-        return set(o.w, zero ? math(MathFn::Exp, {a0(o.a)}) : fdiv(weighted(o.a, o.w, p_.k()), fp_k()));
+      case AuxOp::Exp: return set(o.w, zero ? math(MathFn::Exp, {a0(o.a)}) : fdiv(weighted(o.a, o.w, p_.k()), fp_k()));
       case AuxOp::Log:
         return set(o.w, zero ? math(MathFn::Log, {a0(o.a)})
                              : fdiv(fsub(ak(o.a), fdiv(weighted(o.w, o.a, km1()), fp_k())), a0(o.a)));
@@ -112,9 +110,8 @@ class RecurrenceEmitter {
   }
   // sum_{j=1..hi} j a_j b_{k-j}
   llvm::Value* weighted(Row a, Row b, Index hi) {
-    return p_.sum(p_.index(1), hi, [&](Index j) {
-      return fmul(fmul(p_.fp(j), p_.coef(a, j)), p_.coef(b, p_.sub(p_.k(), j)));
-    });
+    return p_.sum(p_.index(1), hi,
+                  [&](Index j) { return fmul(fmul(p_.fp(j), p_.coef(a, j)), p_.coef(b, p_.sub(p_.k(), j))); });
   }
   // rec::square (lo = 0) and the sum inside rec::sqrt (lo = 1):
   // s = sum_{j=lo..(k+1)/2-1} a_j a_{k-j}; s += s; k even: s += a_{k/2}^2.
@@ -122,10 +119,12 @@ class RecurrenceEmitter {
     llvm::Value* s = p_.sum(p_.index(lo), p_.add(p_.half(p_.add(p_.k(), 1)), -1),
                             [&](Index j) { return fmul(p_.coef(a, j), p_.coef(a, p_.sub(p_.k(), j))); });
     s = fadd(s, s);
-    return p_.if_even_k([&] {
-      llvm::Value* mid = p_.coef(a, p_.half(p_.k()));
-      return fadd(s, fmul(mid, mid));
-    }, s);
+    return p_.if_even_k(
+        [&] {
+          llvm::Value* mid = p_.coef(a, p_.half(p_.k()));
+          return fadd(s, fmul(mid, mid));
+        },
+        s);
   }
   // (1/a_0) sum_{j=1..k} (T(j) (p+1) / T(k) - 1) a_j w_{k-j}
   llvm::Value* pow_tail(const RowOperands<Row>& o, llvm::Value* exponent) {
