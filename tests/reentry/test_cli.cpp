@@ -228,3 +228,34 @@ TEST(Cli, ParseErrorsAreNonZero) {
 }
 
 }  // namespace
+
+namespace {
+
+// `reentry bench`: one row per (backend, wind, tol, integrator, model), the
+// ratio table with the paper's value in brackets, the rows as JSON.
+TEST(Cli, BenchRowsRatiosAndJson) {
+  const std::string json = temp("bench.json");
+  const Result r =
+      run("bench --backends cpp --winds none --tols 1e-8 --integrators tsi,rkf56,dopri5 --min-time 0 "
+          "--min-runs 1 --json " +
+          json);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("rkf56(cart)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("rkf56 "), std::string::npos);
+  EXPECT_NE(r.out.find("[3.09]"), std::string::npos) << "the paper's Table 5 ratio at 1e-8, no wind\n" << r.out;
+  const auto rows = nlohmann::json::parse(slurp(json));
+  ASSERT_EQ(rows.size(), 5u);  // tsi; rkf56 spherical, Cartesian; dopri5 spherical, Cartesian
+  int cartesian = 0;
+  for (const auto& row : rows) {
+    EXPECT_EQ(row["outcome"], "taem") << row.dump();
+    EXPECT_GT(row["us_per_trajectory_bare"].get<double>(), 0.0);
+    cartesian += row["model"] == "horus_cartesian";
+    if (row["integrator"] != "tsi") {  // at least 6 right-hand sides per accepted step (dopri5, FSAL; RKF5(6): 8)
+      EXPECT_GE(row["rhs_calls"].get<int>(), 6 * row["steps"].get<int>()) << row.dump();
+    }
+  }
+  EXPECT_EQ(cartesian, 2);
+  expect_error("bench --integrators euler", "unknown integrator 'euler'", 2);
+}
+
+}  // namespace
