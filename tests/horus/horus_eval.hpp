@@ -289,4 +289,19 @@ inline Eigen::VectorXd default_nodes_increasing(const KernelInfo& info, const st
   throw std::invalid_argument("no parameter " + name);
 }
 
+// The control tables through the model's default nodes (pchip in increasing
+// E, the parameters list the entry node first), as the application builds
+// them.
+inline void set_default_profile(Evaluator& ev) {
+  auto E = ev.param_array("E_nodes"), a = ev.param_array("alpha_nodes"), s = ev.param_array("sigma_nodes");
+  std::reverse(E.begin(), E.end());
+  std::reverse(a.begin(), a.end());
+  std::reverse(s.begin(), s.end());
+  const auto vec = [](const std::vector<double>& v) {
+    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+  };
+  ev.set_table("alpha_profile", tables::pchip_table(vec(E), vec(a)));
+  ev.set_table("sigma_profile", tables::pchip_table(vec(E), vec(s)));
+}
+
 }  // namespace taylorc::horus_test

@@ -86,20 +86,6 @@ State plus(const State& s, double h, const State& ds) {
           s.gamma + h * ds.gamma, s.chi + h * ds.chi, s.Q + h * ds.Q};
 }
 
-// The default control profile: pchip tables through the model's nodes (in
-// increasing E), as the application builds them.
-void set_profile(Evaluator& ev) {
-  auto E = ev.param_array("E_nodes"), a = ev.param_array("alpha_nodes"), s = ev.param_array("sigma_nodes");
-  std::reverse(E.begin(), E.end());
-  std::reverse(a.begin(), a.end());
-  std::reverse(s.begin(), s.end());
-  const auto vec = [](const std::vector<double>& v) {
-    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
-  };
-  ev.set_table("alpha_profile", tables::pchip_table(vec(E), vec(a)));
-  ev.set_table("sigma_profile", tables::pchip_table(vec(E), vec(s)));
-}
-
 struct Point {
   State s;
   double bank_sign0, bank_flip;
@@ -118,7 +104,7 @@ std::vector<Point> points() {
 }
 
 void prepare(Evaluator& ev, const Point& p) {
-  set_profile(ev);
+  set_default_profile(ev);
   ev.set_param("bank_sign0", p.bank_sign0);
   ev.set_mode("bank_flip", p.bank_flip);
 }
@@ -192,7 +178,7 @@ TEST(Cartesian, DerivativesAreTheChainRuleOfTheSphericalModel) {
 
 TEST(Cartesian, InitialStateIsTable1) {
   Evaluator cart("horus_cartesian.ode");
-  set_profile(cart);
+  set_default_profile(cart);
   CartesianState x0{};
   cart.kernel().initial_state(cart.info().default_params.data(), x0.data());
   const State table1 = State::at_altitude(122000, -106.7 * kDeg, -22.3 * kDeg, 7435.5, -1.43 * kDeg, 70.75 * kDeg);

@@ -26,15 +26,9 @@ struct Flight {
 
 Flight fly(const std::string& file) {
   Evaluator ev(file);
-  auto E = ev.param_array("E_nodes"), a = ev.param_array("alpha_nodes"), s = ev.param_array("sigma_nodes");
+  set_default_profile(ev);
+  auto E = ev.param_array("E_nodes");  // the control tables' knots, increasing
   std::reverse(E.begin(), E.end());
-  std::reverse(a.begin(), a.end());
-  std::reverse(s.begin(), s.end());
-  const auto vec = [](const std::vector<double>& v) {
-    return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
-  };
-  ev.set_table("alpha_profile", tables::pchip_table(vec(E), vec(a)));
-  ev.set_table("sigma_profile", tables::pchip_table(vec(E), vec(s)));
   std::vector<double> x(7);
   ev.kernel().initial_state(ev.info().default_params.data(), x.data());
   const auto state = [](const std::vector<double>& v) { return State{v[0], v[1], v[2], v[3], v[4], v[5], v[6]}; };
