@@ -204,6 +204,7 @@ TEST(Cli, CompareWritesTheFigureCsvAndItsMarks) {
 TEST(Cli, IntegratorAndCompareErrors) {
   expect_error("simulate --backend cpp --cartesian --wind-seed 1", "--cartesian flies the model without wind", 2);
   expect_error("simulate --backend cpp --integrator rkf56 --order 10", "--order is the Taylor order", 2);
+  expect_error("simulate --backend cpp --integrator dopri5 --tol 1e-20", "out of reach in double", 2);
   expect_error("compare --seeds 1,x", "--seeds: 'x' is not a seed", 2);
   expect_error("compare --figure-dt 0", "--figure-dt must be positive", 2);
   expect_error("compare --no-figure --csv " + temp("nofig.csv"), "not with --no-figure", 2);
