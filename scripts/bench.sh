@@ -17,4 +17,5 @@ for b in bench_kernels bench_jit bench_root_finding bench_events bench_rk; do
   "$exe" --benchmark_out="$out/$b.json" --benchmark_out_format=json
 done
 echo "== reentry bench (all integrators, no wind and wind seed 1)"
-"$build/apps/reentry/reentry" bench --integrators tsi,rkf56,rkf56-gstop,dopri5,rkf78 --json "$out/reentry.json"
+"$build/apps/reentry/reentry" bench --backends cpp,jit,jit-unrolled --integrators tsi,rkf56,rkf56-gstop,dopri5,rkf78 \
+  --json "$out/reentry.json"

@@ -72,7 +72,25 @@ double time_flights(const Simulator& sim, const FlightSpec& spec, const BenchOpt
   return median(us);
 }
 
+// A kernel of the bench: a backend and, for the JIT, its code shape.
+// "jit-unrolled" times the Taylor integrator only: unrolled code is compiled
+// for one Taylor order, the Runge-Kutta methods evaluate order 0.
+struct KernelChoice {
+  std::string label;  // cpp, jit, jit-unrolled, jit-compact, interp
+  Backend backend;
+  std::string shape;  // JIT shape of the Taylor kernels
+  bool taylor_only = false;
+};
+
+KernelChoice parse_kernel_choice(const std::string& name, const std::string& jit_shape) {
+  if (name == "jit-unrolled") return {name, Backend::jit, "unrolled", true};
+  if (name == "jit-compact") return {name, Backend::jit, "compact", false};
+  const Backend b = parse_backend(name);  // throws for anything else
+  return {name, b, b == Backend::jit ? jit_shape : "auto", false};
+}
+
 struct Row {
+  std::string kernel_label;
   Backend backend;
   bool wind;
   double tol;
@@ -85,15 +103,16 @@ struct Row {
 
 // One timed row: the kernel, a flight with tracking (the report's) and one
 // without (the integrator alone).
-Row time_row(const BenchOptions& o, Backend b, bool with_wind, double tol, Integrator integ, bool cartesian,
-             const std::optional<WindSamples>& wind) {
+Row time_row(const BenchOptions& o, const KernelChoice& kc, bool with_wind, double tol, Integrator integ,
+             bool cartesian, const std::optional<WindSamples>& wind) {
+  const Backend b = kc.backend;
   KernelRequest req;
   req.backend = b;
   req.wind = with_wind;
   req.cartesian = cartesian;
   req.order = integ == Integrator::tsi ? automatic_order(tol) : 0;
   req.models_dir = o.models_dir;
-  req.jit_shape = o.jit_shape;
+  req.jit_shape = integ == Integrator::tsi ? kc.shape : "auto";  // order-0 kernels: compact
   const LoadedKernel k = load_horus_kernel(req);
   const Simulator sim(k.kernel);
   FlightSpec spec;
@@ -101,7 +120,7 @@ Row time_row(const BenchOptions& o, Backend b, bool with_wind, double tol, Integ
   spec.tol = tol;
   spec.integrator = integ;
   if (with_wind) spec.wind = wind;
-  Row row{b, with_wind, tol, integ, cartesian, {}, 0, 0, k.load_ms, k.detail};
+  Row row{kc.label, b, with_wind, tol, integ, cartesian, {}, 0, 0, k.load_ms, k.detail};
   FlightResult bare;
   row.us = time_flights(sim, spec, o, row.full);
   spec.track = false;
@@ -110,20 +129,21 @@ Row time_row(const BenchOptions& o, Backend b, bool with_wind, double tol, Integ
 }
 
 void print_ratios(const std::vector<Row>& rows) {
-  // Per backend and wind case: RK bare time / TSI bare time per tolerance,
-  // the faster of spherical and Cartesian for each Runge-Kutta integrator.
+  // Per Taylor kernel and wind case: RK bare time / TSI bare time per
+  // tolerance, each Runge-Kutta integrator on its fastest kernel and model
+  // (spherical or Cartesian).
   std::printf("\nRunge-Kutta / TSI time per trajectory (integrator alone; paper's Tables 5-6 in brackets)\n");
   for (const Row& t : rows) {
     if (t.integrator != Integrator::tsi) continue;
-    std::printf("%-4s %-5s %-7.0e TSI %9.1f us:", to_string(t.backend), t.wind ? "seed" : "none", t.tol, t.us_bare);
+    std::printf("%-12s %-5s %-7.0e TSI %9.1f us:", t.kernel_label.c_str(), t.wind ? "seed" : "none", t.tol, t.us_bare);
     for (Integrator integ : {Integrator::rkf56, Integrator::rkf56_gstop, Integrator::dopri5, Integrator::rkf78}) {
       const Row* best = nullptr;
       for (const Row& r : rows)
-        if (r.integrator == integ && r.backend == t.backend && r.wind == t.wind && r.tol == t.tol &&
-            (!best || r.us_bare < best->us_bare))
+        if (r.integrator == integ && r.wind == t.wind && r.tol == t.tol && (!best || r.us_bare < best->us_bare))
           best = &r;
       if (!best) continue;
       std::printf("  %s%s %.2f", to_string(integ), best->cartesian ? "(cart)" : "", best->us_bare / t.us_bare);
+      if (best->backend != t.backend) std::printf(" (%s)", best->kernel_label.c_str());
       if (integ == Integrator::rkf56 || integ == Integrator::rkf56_gstop) {
         const auto p = paper_ratio(t.tol, integ == Integrator::rkf56_gstop, t.wind);
         if (p) std::printf(" [%.2f]", *p);
@@ -140,8 +160,8 @@ void run_bench(const BenchOptions& o) {
     if (!parse_number(t, v) || !(v > 0)) throw std::invalid_argument("--tols: '" + t + "' is not a positive number");
     tols.push_back(v);
   }
-  std::vector<Backend> backends;
-  for (const auto& b : split(o.backends)) backends.push_back(parse_backend(b));
+  std::vector<KernelChoice> kernels;
+  for (const auto& b : split(o.backends)) kernels.push_back(parse_kernel_choice(b, o.jit_shape));
   std::vector<Integrator> integrators;
   for (const auto& i : split(o.integrators)) integrators.push_back(parse_integrator(i));
   std::vector<bool> wind_cases;
@@ -155,18 +175,19 @@ void run_bench(const BenchOptions& o) {
   const std::optional<WindSamples> wind = load_wind(wc, o.models_dir);
 
   std::vector<Row> rows;
-  std::printf("%-7s %-5s %-7s %-16s %5s %6s %12s %12s %10s %9s %8s %8s\n", "backend", "wind", "tol", "integrator",
+  std::printf("%-12s %-5s %-7s %-16s %5s %6s %12s %12s %10s %9s %8s %8s\n", "backend", "wind", "tol", "integrator",
               "order", "steps", "us/traj", "us/traj-bare", "kernel_ms", "outcome", "H_km", "Mach");
-  for (const Backend b : backends)
+  for (const KernelChoice& kc : kernels)
     for (const bool with_wind : wind_cases)
       for (const double tol : tols)
         for (const Integrator integ : integrators)
           for (const bool cart : {false, true}) {
             if (cart && (integ == Integrator::tsi || with_wind || !o.cartesian)) continue;
-            rows.push_back(time_row(o, b, with_wind, tol, integ, cart, wind));
+            if (integ != Integrator::tsi && kc.taylor_only) continue;
+            rows.push_back(time_row(o, kc, with_wind, tol, integ, cart, wind));
             const Row& r = rows.back();
             const std::string name = std::string(to_string(integ)) + (cart ? "(cart)" : "");
-            std::printf("%-7s %-5s %-7.0e %-16s %5d %6lld %12.1f %12.1f %10.1f %9s %8.3f %8.4f\n", to_string(b),
+            std::printf("%-12s %-5s %-7.0e %-16s %5d %6lld %12.1f %12.1f %10.1f %9s %8.3f %8.4f\n", kc.label.c_str(),
                         with_wind ? "seed" : "none", tol, name.c_str(), r.full.order,
                         static_cast<long long>(r.full.steps), r.us, r.us_bare, r.kernel_ms, r.full.outcome.c_str(),
                         r.full.H / 1000.0, r.full.mach);
@@ -177,7 +198,7 @@ void run_bench(const BenchOptions& o) {
   if (!o.json.empty()) {
     nlohmann::ordered_json out = nlohmann::ordered_json::array();
     for (const Row& r : rows)
-      out.push_back({{"backend", to_string(r.backend)},
+      out.push_back({{"backend", r.kernel_label},
                      {"wind", r.wind},
                      {"tol", r.tol},
                      {"integrator", to_string(r.integrator)},
@@ -209,7 +230,10 @@ void add_bench_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "bench", "time the reference trajectory per backend, integrator, wind case and tolerance (RK/TSI ratios)");
   auto o = std::make_shared<BenchOptions>();
-  cmd->add_option("--backends", o->backends, "comma-separated: cpp, jit, interp")->capture_default_str();
+  cmd->add_option("--backends", o->backends,
+                  "comma-separated: cpp, jit (its shape: --jit-shape), jit-unrolled, jit-compact, interp; "
+                  "jit-unrolled times TSI only")
+      ->capture_default_str();
   cmd->add_option("--integrators", o->integrators, "comma-separated: tsi, rkf56, rkf56-gstop, dopri5, rkf78")
       ->capture_default_str();
   cmd->add_flag("--cartesian,!--no-cartesian", o->cartesian,
@@ -221,7 +245,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--min-time", o->min_time, "seconds of timed flights per row, at least")->capture_default_str();
   cmd->add_option("--min-runs", o->min_runs, "timed flights per row, at least")->capture_default_str();
   cmd->add_option("--json", o->json, "also write the rows as JSON to this file");
-  cmd->add_option("--jit-shape", o->jit_shape, "JIT code shape (auto: unrolled when small)")
+  cmd->add_option("--jit-shape", o->jit_shape, "JIT code shape of the Taylor kernels (auto: unrolled when small)")
       ->check(CLI::IsMember({"auto", "unrolled", "compact"}))
       ->capture_default_str();
   cmd->add_option("--models", o->models_dir, "folder with horus.ode, horus_wind.ode and data/");
