@@ -9,16 +9,12 @@
 
 #include <gtest/gtest.h>
 
-#include "compiler/backend/interp/interpreter.hpp"
-#include "compiler/check/load.hpp"
 #include "runtime/integrator/taylor_integrator.hpp"
+#include "tests/support/discontinuous_models.hpp"
 
 namespace taylorc::gstop_test {
 
-template <class T = double>
-std::unique_ptr<Kernel<T>> kernel_from(const std::string& source) {
-  return make_interpreter<T>(load_model_string(source, "test.ode"));
-}
+using testing::kernel_from;
 
 template <class T = double>
 TaylorOptions<T> tolerance(T tol) {

@@ -13,47 +13,14 @@ using gstop_test::kernel_from;
 using gstop_test::relative_error;
 using gstop_test::times_of;
 using gstop_test::tolerance;
-
-const char* kFreeBall = R"(model ball
-param g = 9.81
-param c = 0.9
-state h = 10
-state v = 0
-der h = v
-der v = -g
-event bounce: h down -> v = -c * v
-event apex: v down -> record
-)";
-
-// h(0) = h0, v(0) = 0, h'' = -g, v -> -c v at h = 0.
-// First impact t1 = sqrt(2 h0 / g) with speed g t1; after impact n the speed
-// is c^n g t1, so the flight to the next impact lasts 2 c^n t1 and its apex
-// is half-way:
-//   impact_1 = t1,  impact_{n+1} = impact_n + 2 c^n t1,
-//   apex_0 = 0 (the start: v = 0 going down),  apex_n = impact_n + c^n t1.
-struct BallTimes {
-  std::vector<double> impacts, apexes;
-};
-
-BallTimes closed_form(double h0, double g, double c, int n) {
-  const long double t1 = std::sqrt(2.0L * h0 / g);
-  BallTimes out;
-  long double t = t1, cn = 1.0L;
-  out.apexes.push_back(0.0);
-  for (int i = 1; i <= n; ++i) {
-    out.impacts.push_back(static_cast<double>(t));
-    cn *= c;
-    out.apexes.push_back(static_cast<double>(t + cn * t1));
-    t += 2.0L * cn * t1;
-  }
-  return out;
-}
+using testing::kFreeBall;
+using testing::kIssueBall;
 
 TEST(BouncingBall, ImpactAndApexTimesMatchTheClosedForm) {
   const auto k = kernel_from(kFreeBall);
   TaylorIntegrator<double> ti(*k, tolerance(1e-15));
   const int n = 20;
-  const BallTimes ref = closed_form(10.0, 9.81, 0.9, n);
+  const testing::BallTimes ref = testing::ball_times(10.0, 9.81, 0.9, n);
   // Just past impact 20, before its apex.
   const double t_end = ref.impacts.back() + 0.5 * (ref.apexes.back() - ref.impacts.back());
   const auto r = ti.propagate_until(t_end);
@@ -130,34 +97,10 @@ TEST(BouncingBall, ZenoGuardOffMaxEventsStillBoundsTheCall) {
   EXPECT_EQ(r.n_events, 500);
 }
 
-// The issue's model: piecewise drag coefficient, a wind table of h, a mode
-// counting bounces, a terminal timeout.
-const char* kIssueBall = R"(model ball
-param g = 9.81
-param c = 0.9
-state h = 10
-state v = 0
-mode phase = 0
-table wind(h)
-let k = piecewise(h) {
-    < 2.0 : 0.1
-    < 5.0 : 0.1 + 0.01 * (h - 2.0)
-    else  : 0.13
-}
-der h = v
-der v = -g - k * v + wind(h)
-event bounce: h down -> v = -c * v, phase = phase + 1
-event apex: v down -> record
-event timeout: t - 30 up -> stop
-)";
-
 TEST(BouncingBall, IssueModelStopsOnTimeoutWithConsistentLog) {
   const auto k = kernel_from(kIssueBall);
   TaylorIntegrator<double> ti(*k, tolerance(1e-14));
-  Eigen::VectorXd x(5), y(5);
-  x << 0.0, 1.0, 3.0, 6.0, 9.0;
-  y << 0.0, 0.3, -0.2, 0.5, 0.1;
-  ti.set_table("wind", tables::natural_spline_table(x, y));
+  ti.set_table("wind", testing::issue_ball_wind());
   // c = 0.97: drag and bounces do not come to rest (Zeno) before t = 30.
   ti.set_params(std::vector<double>{9.81, 0.97});
   const auto r = ti.propagate_until(100.0);

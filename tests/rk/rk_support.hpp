@@ -7,17 +7,13 @@
 #include <memory>
 #include <string>
 
-#include "compiler/backend/interp/interpreter.hpp"
-#include "compiler/check/load.hpp"
 #include "runtime/rk/rk_options.hpp"
+#include "tests/support/discontinuous_models.hpp"
 #include "tests/support/kepler_analytic.hpp"
 
 namespace taylorc::rk_test {
 
-template <class T = double>
-std::unique_ptr<Kernel<T>> kernel_from(const std::string& source) {
-  return make_interpreter<T>(load_model_string(source, "test.ode"));
-}
+using testing::kernel_from;
 
 template <class T>
 Vector<T> to_vector(const std::array<T, 4>& a) {

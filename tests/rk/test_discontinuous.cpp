@@ -15,32 +15,10 @@
 namespace taylorc::rk {
 namespace {
 
-// x' = 1 (t < 1), 2t (1 <= t < 2), -x (t >= 2), x(0) = 0:
-// x = t, then t^2 (x(2) = 4), then 4 e^-(t-2).
-const char* kTimeSwitch = R"(model time_switch
-state x = 0
-der x = piecewise(t) {
-    < 1 : 1
-    < 2 : 2 * t
-    else : -x
-}
-)";
-double time_switch_exact(double t) {
-  if (t < 1) return t;
-  if (t < 2) return t * t;
-  return 4.0 * std::exp(-(t - 2.0));
-}
-
-// x' = -1 (x < 0.5), -x (else), x(0) = 2: x = 2 e^-t down to 0.5 at
-// t = ln 4, then 0.5 - (t - ln 4).
-const char* kStateDown = R"(model state_down
-state x = 2
-der x = piecewise(x) {
-    < 0.5 : -1
-    else : -x
-}
-)";
-double state_down_exact(double t) { return t < std::log(4.0) ? 2 * std::exp(-t) : 0.5 - (t - std::log(4.0)); }
+using taylorc::testing::kStateDown;
+using taylorc::testing::kTimeSwitch;
+using taylorc::testing::state_down_exact;
+using taylorc::testing::time_switch_exact;
 
 struct Outcome {
   double error;

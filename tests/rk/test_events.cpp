@@ -16,6 +16,9 @@
 namespace taylorc::rk {
 namespace {
 
+using taylorc::testing::kFreeBall;
+using taylorc::testing::kIssueBall;
+
 template <class I>
 std::vector<double> times_of(const I& in, const std::string& name) {
   std::vector<double> out;
@@ -24,37 +27,11 @@ std::vector<double> times_of(const I& in, const std::string& name) {
   return out;
 }
 
-const char* kFreeBall = R"(model ball
-param g = 9.81
-param c = 0.9
-state h = 10
-state v = 0
-der h = v
-der v = -g
-event bounce: h down -> v = -c * v
-event apex: v down -> record
-)";
-
-// impact_1 = t1 = sqrt(2 h0 / g), impact_{n+1} = impact_n + 2 c^n t1;
-// apex_0 = 0 (v = 0 going down at the start), apex_n = impact_n + c^n t1.
-void closed_form(int n, std::vector<double>& impacts, std::vector<double>& apexes) {
-  const long double g = 9.81L, c = 0.9L, t1 = std::sqrt(2.0L * 10.0L / g);
-  long double t = t1, cn = 1.0L;
-  apexes.push_back(0.0);
-  for (int i = 1; i <= n; ++i) {
-    impacts.push_back(static_cast<double>(t));
-    cn *= c;
-    apexes.push_back(static_cast<double>(t + cn * t1));
-    t += 2.0L * cn * t1;
-  }
-}
-
 TEST(RkfEvents, BouncingBallImpactAndApexTimes) {
   const auto k = rk_test::kernel_from(kFreeBall);
   RkfIntegrator<double> rkf(*k, rk_test::tolerance(1e-12));
   const int n = 20;
-  std::vector<double> impacts, apexes;
-  closed_form(n, impacts, apexes);
+  const auto [impacts, apexes] = testing::ball_times(10.0, 9.81, 0.9, n);
   const double t_end = impacts.back() + 0.5 * (apexes.back() - impacts.back());
   const auto r = rkf.propagate_until(t_end);
   ASSERT_EQ(r.status, IntegratorStatus::Success) << to_string(r.status);
@@ -81,8 +58,7 @@ TEST(RkfEvents, PaperRootCriterionLocatesToTheTolerance) {
   // polish_roots = false: Muller stops at |g| <= max(rel |g|, abs) (paper
   // Sec. IV B); the impact times are then right to ~tol, for fewer samples.
   const auto k = rk_test::kernel_from(kFreeBall);
-  std::vector<double> impacts, apexes;
-  closed_form(10, impacts, apexes);
+  const auto [impacts, apexes] = testing::ball_times(10.0, 9.81, 0.9, 10);
   std::int64_t locate[2] = {0, 0};
   for (bool polish : {false, true}) {
     RkOptions<double> o = rk_test::tolerance(1e-10);
@@ -132,37 +108,10 @@ TEST(RkfEvents, MaxEventsBoundsTheCall) {
   EXPECT_EQ(r.n_events, 50);
 }
 
-// The issue's ball: piecewise drag, a wind table, a mode, a terminal event.
-const char* kIssueBall = R"(model ball
-param g = 9.81
-param c = 0.9
-state h = 10
-state v = 0
-mode phase = 0
-table wind(h)
-let k = piecewise(h) {
-    < 2.0 : 0.1
-    < 5.0 : 0.1 + 0.01 * (h - 2.0)
-    else  : 0.13
-}
-der h = v
-der v = -g - k * v + wind(h)
-event bounce: h down -> v = -c * v, phase = phase + 1
-event apex: v down -> record
-event timeout: t - 30 up -> stop
-)";
-
-tables::Table wind_table() {
-  Eigen::VectorXd x(5), y(5);
-  x << 0.0, 1.0, 3.0, 6.0, 9.0;
-  y << 0.0, 0.3, -0.2, 0.5, 0.1;
-  return tables::natural_spline_table(x, y);
-}
-
 TEST(RkfEvents, IssueBallMatchesTheTaylorIntegratorsLog) {
   const auto k = rk_test::kernel_from(kIssueBall);
   RkfIntegrator<double> rkf(*k, rk_test::tolerance(1e-12));
-  rkf.set_table("wind", wind_table());
+  rkf.set_table("wind", testing::issue_ball_wind());
   rkf.set_params(std::vector<double>{9.81, 0.97});
   const auto r = rkf.propagate_until(100.0);
   ASSERT_EQ(r.status, IntegratorStatus::Stopped) << to_string(r.status) << " at " << r.t;
@@ -190,7 +139,7 @@ TEST(RkfEvents, IssueBallMatchesTheTaylorIntegratorsLog) {
   TaylorOptions<double> to;
   to.tol_abs = to.tol_rel = 1e-15;
   TaylorIntegrator<double> ti(*k, to);
-  ti.set_table("wind", wind_table());
+  ti.set_table("wind", testing::issue_ball_wind());
   ti.set_params(std::vector<double>{9.81, 0.97});
   ASSERT_EQ(ti.propagate_until(100.0).status, IntegratorStatus::Stopped);
   ASSERT_EQ(ti.event_log().size(), rkf.event_log().size());
@@ -214,7 +163,7 @@ TEST(RkfEvents, IssueBallMatchesTheTaylorIntegratorsLog) {
 TEST(RkfEvents, WithoutGstopEventsFireAtStepEndsAndStopIsLocated) {
   const auto k = rk_test::kernel_from(kIssueBall);
   RkfIntegrator<double> rkf(*k, rk_test::tolerance(1e-12, false));
-  rkf.set_table("wind", wind_table());
+  rkf.set_table("wind", testing::issue_ball_wind());
   rkf.set_params(std::vector<double>{9.81, 0.97});
   const auto r = rkf.propagate_until(100.0);
   ASSERT_EQ(r.status, IntegratorStatus::Stopped);
@@ -224,7 +173,7 @@ TEST(RkfEvents, WithoutGstopEventsFireAtStepEndsAndStopIsLocated) {
   EXPECT_GT(times_of(rkf, "bounce").size(), 3u);
   // Bounces are applied at the end of the step that went below the ground.
   RkfIntegrator<double> g(*k, rk_test::tolerance(1e-12));
-  g.set_table("wind", wind_table());
+  g.set_table("wind", testing::issue_ball_wind());
   g.set_params(std::vector<double>{9.81, 0.97});
   ASSERT_EQ(g.propagate_until(100.0).status, IntegratorStatus::Stopped);
   const auto a = times_of(rkf, "bounce"), b = times_of(g, "bounce");
@@ -235,7 +184,7 @@ TEST(RkfEvents, WithoutGstopEventsFireAtStepEndsAndStopIsLocated) {
   RkOptions<double> o = rk_test::tolerance(1e-12, false);
   o.locate_stop_events = false;
   RkfIntegrator<double> late(*k, o);
-  late.set_table("wind", wind_table());
+  late.set_table("wind", testing::issue_ball_wind());
   late.set_params(std::vector<double>{9.81, 0.97});
   const auto rl = late.propagate_until(100.0);
   ASSERT_EQ(rl.status, IntegratorStatus::Stopped);
