@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "runtime/events/event_actions.hpp"
+#include "runtime/integrator/grid.hpp"
 
 namespace taylorc {
 
@@ -405,12 +406,8 @@ GridResult<T> TaylorIntegrator<T>::propagate_grid(const std::vector<T>& grid) {
   GridResult<T> out;
   out.t = time();
   const std::size_t n_points = grid.size();
-  bool valid = n_points > 0;
-  for (std::size_t j = 0; valid && j < n_points; ++j) valid = math::isfinite(grid[j]);
-  const int direction = valid && time_.distance_to(grid.back()) < T(0) ? -1 : 1;
-  if (valid) valid = direction * time_.distance_to(grid.front()) >= T(0);
-  for (std::size_t j = 1; valid && j < n_points; ++j) valid = direction * (grid[j] - grid[j - 1]) >= T(0);
-  if (!valid) {
+  const int direction = grid_direction(grid, [this](T t) { return time_.distance_to(t); });
+  if (direction == 0) {
     out.status = IntegratorStatus::InvalidInput;
     return out;
   }

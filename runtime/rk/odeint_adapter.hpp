@@ -123,6 +123,7 @@
 #include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
 
 #include "runtime/events/event_actions.hpp"
+#include "runtime/integrator/grid.hpp"
 #include "runtime/rk/kernel_rhs.hpp"
 #include "runtime/rk/rk_options.hpp"
 #include "runtime/rk/stage_modes.hpp"
@@ -372,12 +373,7 @@ class OdeintIntegrator {
   RkGridResult<T> propagate_grid(const std::vector<T>& grid) {
     RkGridResult<T> out;
     out.t = t_;
-    bool valid = !grid.empty();
-    for (std::size_t j = 0; valid && j < grid.size(); ++j) valid = math::isfinite(grid[j]);
-    const T dir = valid && grid.back() < t_ ? T(-1) : T(1);
-    if (valid) valid = dir * (grid.front() - t_) >= T(0);
-    for (std::size_t j = 1; valid && j < grid.size(); ++j) valid = dir * (grid[j] - grid[j - 1]) >= T(0);
-    if (!valid) {
+    if (grid_direction(grid, [this](T t) { return t - t_; }) == 0) {
       out.status = IntegratorStatus::InvalidInput;
       return out;
     }

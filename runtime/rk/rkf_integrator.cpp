@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "runtime/events/event_actions.hpp"
+#include "runtime/integrator/grid.hpp"
 #include "runtime/rk/rkf56_tableau.hpp"
 #include "runtime/rk/starting_step.hpp"
 
@@ -1124,12 +1125,8 @@ RkGridResult<T> RkfIntegrator<T>::propagate_grid(const std::vector<T>& grid) {
   RkGridResult<T> out;
   out.t = time();
   const std::size_t n_points = grid.size();
-  bool valid = n_points > 0;
-  for (std::size_t j = 0; valid && j < n_points; ++j) valid = math::isfinite(grid[j]);
-  const int direction = valid && time_.distance_to(grid.back()) < T(0) ? -1 : 1;
-  if (valid) valid = T(direction) * time_.distance_to(grid.front()) >= T(0);
-  for (std::size_t j = 1; valid && j < n_points; ++j) valid = T(direction) * (grid[j] - grid[j - 1]) >= T(0);
-  if (!valid) {
+  const int direction = grid_direction(grid, [this](T t) { return time_.distance_to(t); });
+  if (direction == 0) {
     out.status = IntegratorStatus::InvalidInput;
     return out;
   }
