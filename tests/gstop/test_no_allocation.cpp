@@ -6,49 +6,21 @@
 #include <cstddef>
 
 #include "runtime/integrator/taylor_integrator.hpp"
-#include "tests/support/kepler_kernel.hpp"
-
+#include "tests/support/kepler_events_kernel.hpp"
 #include "tests/support/malloc_counter.hpp"
 
 namespace taylorc {
 namespace {
 
-// Kepler (tests/support) with events on r = |x| (row 7) and y (row 1), and
-// piecewise definitions of r the kernel does not use (so the orbit is the
-// same whatever their branches).
-class KeplerEvents final : public Kernel<double> {
- public:
-  KeplerEvents() : info_(kepler_.info()) {
-    for (int i = 0; i < 10; ++i)
-      info_.events.push_back({"far" + std::to_string(i),
-                              7,
-                              events::Direction::any,
-                              false,
-                              events::FinderKind::polynomial,
-                              {{ActionInfo::Kind::Record, -1, -1}}});
-    info_.events.push_back({"y_up",
-                            1,
-                            events::Direction::up,
-                            false,
-                            events::FinderKind::polynomial,
-                            {{ActionInfo::Kind::Record, -1, -1}}});
-    for (int i = 0; i < 5; ++i) info_.piecewise.push_back({7, {0.1, 1.0 + 0.05 * i, 10.0}});
-    info_.n_piecewise = 5;
-  }
-  const KernelInfo& info() const override { return info_; }
-  void jet(double* tape, int order, const StepInputs<double>& in) const override { kepler_.jet(tape, order, in); }
-  void initial_state(const double* p, double* x) const override { kepler_.initial_state(p, x); }
-
- private:
-  testing::KeplerKernel<double> kepler_;
-  KernelInfo info_;
-};
+// Kepler with 10 record events on r, one on y and 5 piecewise definitions
+// of r the orbit does not read.
+const testing::KeplerEventsSpec kSpec{.far = 10, .piecewise = 5, .table = false};
 
 TEST(NoAllocation, StepsWithEventsAndGstopsAllocateNothing) {
 #ifndef TAYLORC_COUNT_MALLOC
   GTEST_SKIP() << "needs glibc malloc interposition";
 #else
-  KeplerEvents k;
+  testing::KeplerEvents k(kSpec);
   TaylorOptions<double> o;
   o.tol_abs = o.tol_rel = 1e-15;
   o.events.log = false;

@@ -11,7 +11,7 @@
 #include "runtime/rk/rkf_integrator.hpp"
 #include "runtime/tables/table_builders.hpp"
 #include "tests/rk/rk_support.hpp"
-#include "tests/support/kepler_kernel.hpp"
+#include "tests/support/kepler_events_kernel.hpp"
 #include "tests/support/malloc_counter.hpp"
 
 namespace taylorc::rk {
@@ -33,63 +33,7 @@ TEST(RkfNoAllocation, KeplerSteps) {
 #endif
 }
 
-// Kepler (tests/support) with record events on r (row 7) and y (row 1),
-// piecewise definitions and a table of r the kernel does not read (the
-// orbit is the same whatever their branches), so every kind of G-stop runs.
-// (The interpreter's action_values allocates its own tape, so assignments
-// are left out: that is the kernel's allocation, not the integrator's.)
-// With `modes`, also a mode m (which the orbit does not read) and an event
-// `y_down: y down -> m = -m` whose value action_values computes without
-// allocating; with `stop`, `x_down: x down -> stop`.
-class KeplerEvents final : public Kernel<double> {
- public:
-  explicit KeplerEvents(bool modes = false, bool stop = false) : info_(kepler_.info()) {
-    for (int i = 0; i < 4; ++i)
-      info_.events.push_back({"far" + std::to_string(i),
-                              7,
-                              events::Direction::any,
-                              false,
-                              events::FinderKind::polynomial,
-                              {{ActionInfo::Kind::Record, -1, -1}}});
-    info_.events.push_back({"y_up",
-                            1,
-                            events::Direction::up,
-                            false,
-                            events::FinderKind::polynomial,
-                            {{ActionInfo::Kind::Record, -1, -1}}});
-    for (int i = 0; i < 3; ++i) info_.piecewise.push_back({7, {0.1, 1.0 + 0.05 * i, 10.0}});
-    info_.n_piecewise = 3;
-    info_.tables.push_back({"w", 7});
-    if (modes) {
-      info_.mode_names = {"m"};
-      info_.default_modes = {1.0};
-      info_.n_action_values = 1;
-      info_.events.push_back({"y_down",
-                              1,
-                              events::Direction::down,
-                              false,
-                              events::FinderKind::polynomial,
-                              {{ActionInfo::Kind::AssignMode, 0, 0}, {ActionInfo::Kind::Record, -1, -1}}});
-    }
-    if (stop)
-      info_.events.push_back({"x_down",
-                              0,
-                              events::Direction::down,
-                              false,
-                              events::FinderKind::polynomial,
-                              {{ActionInfo::Kind::Stop, -1, -1}}});
-  }
-  const KernelInfo& info() const override { return info_; }
-  void jet(double* tape, int order, const StepInputs<double>& in) const override { kepler_.jet(tape, order, in); }
-  void initial_state(const double* p, double* x) const override { kepler_.initial_state(p, x); }
-  void action_values(const double* /*x*/, const StepInputs<double>& in, double* out) const override {
-    if (info_.n_action_values > 0) out[0] = -in.modes[0];
-  }
-
- private:
-  testing::KeplerKernel<double> kepler_;
-  KernelInfo info_;
-};
+using testing::KeplerEvents;
 
 TEST(RkfNoAllocation, GstopsEventsAndTables) {
 #ifndef TAYLORC_COUNT_MALLOC
@@ -128,7 +72,7 @@ TEST(OdeintNoAllocation, StepsEventsModesAndALocatedStop) {
   y << 0, 1, 0;
   for (OdeintMethod m : {OdeintMethod::dopri5, OdeintMethod::fehlberg78}) {
     for (bool stop : {false, true}) {
-      KeplerEvents k(true, stop);
+      KeplerEvents k({.modes = true, .stop = stop});
       OdeintOptions<double> o;
       o.tol_abs = o.tol_rel = 1e-12;
       o.log = false;
