@@ -19,6 +19,7 @@ OutputEvaluatorT<T>::OutputEvaluatorT(const Kernel<T>& kernel) : kernel_(&kernel
   segments_.assign(info.tables.size() * kTableSegmentStride, T(0));
   branches_.assign(static_cast<std::size_t>(info.n_piecewise), 0);
   tables_.resize(info.tables.size());
+  segment_index_.assign(info.tables.size(), 0);
 }
 
 template <class T>
@@ -38,7 +39,6 @@ void OutputEvaluatorT<T>::evaluate(T t, const T* x, const T* params, const T* mo
   in.modes = modes;
   in.table_segments = segments_.empty() ? nullptr : segments_.data();
   in.branches = branches_.empty() ? nullptr : branches_.data();
-  std::vector<int> seg(tables_.size(), 0);
   const int passes = info.n_piecewise + static_cast<int>(tables_.size()) + 2;
   for (int pass = 0; pass < passes; ++pass) {
     for (int i = 0; i < info.n_states; ++i) tape_[static_cast<std::size_t>(i)] = x[i];
@@ -59,8 +59,8 @@ void OutputEvaluatorT<T>::evaluate(T t, const T* x, const T* params, const T* mo
       const T a = tape_[static_cast<std::size_t>(info.tables[i].arg_var)];
       if (a != a) continue;
       const int s = tables_[i]->segment(static_cast<double>(a));
-      if (pass == 0 || s != seg[i]) {
-        seg[i] = s;
+      if (pass == 0 || s != segment_index_[i]) {
+        segment_index_[i] = s;
         tables_[i]->write_segment(s, segments_.data() + i * kTableSegmentStride);
         changed = true;
       }

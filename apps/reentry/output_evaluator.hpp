@@ -33,6 +33,7 @@ class OutputEvaluatorT {
   std::vector<std::shared_ptr<const tables::Table>> tables_;
   std::vector<T> tape_, segments_;
   std::vector<std::int32_t> branches_;
+  std::vector<int> segment_index_;  // per table: the segment written to segments_
 };
 
 using OutputEvaluator = OutputEvaluatorT<double>;
