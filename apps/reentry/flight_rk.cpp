@@ -4,8 +4,6 @@
 // at the step ends, samples by stepping onto the grid times.
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-#include <string>
 
 #include "apps/reentry/flight_recorder.hpp"
 #include "runtime/rk/odeint_adapter.hpp"
@@ -64,12 +62,6 @@ void fly_runge_kutta(const Simulator& sim, const FlightSpec& spec, const FlightS
     out.rhs_calls = rkf.rhs_evaluations();
     return;
   }
-  // Far below double's rounding unit odeint's controller cannot meet the
-  // Eq. 22 test and, near t = 0, keeps shrinking steps that still move t:
-  // a million steps without progress instead of an answer.
-  if (spec.tol < 1e-17)
-    throw std::invalid_argument(std::string(to_string(spec.integrator)) +
-                                ": tolerances below 1e-17 are out of reach in double (use tsi or rkf56)");
   rk::OdeintOptions<double> o;
   o.tol_abs = o.tol_rel = spec.tol;
   o.max_steps = 0;

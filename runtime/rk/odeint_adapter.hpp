@@ -83,7 +83,8 @@
 // after the first f, rkf78 13); with events it is propagate_until to each
 // grid time in turn (the step semantics above).
 //
-// Tolerances (OdeintNorm):
+// Tolerances (OdeintNorm; a relative tolerance below eps/32, which the
+// controller cannot meet, is std::invalid_argument):
 //   - eq22 (default): a custom odeint ErrorChecker with exactly the Eq. 22
 //     norm of TaylorIntegrator and RkfIntegrator,
 //         E = max_i |err_i| / max(rel_i |x_old,i|, abs_i),
@@ -472,6 +473,15 @@ class OdeintIntegrator {
     }
     for (Eigen::Index i = 0; i < norm->abs.size(); ++i)
       check(norm->abs[i] > T(0) && norm->rel[i] >= T(0), "tolerances: abs > 0, rel >= 0");
+    // Far below the rounding unit odeint's controller cannot meet the test
+    // and keeps shrinking steps that still move t (near t = 0: millions of
+    // them) instead of failing.
+    const T floor = math::epsilon<T>() / T(32);
+    for (Eigen::Index i = 0; i < norm->rel.size(); ++i)
+      if (norm->rel[i] > T(0) && norm->rel[i] < floor)
+        throw std::invalid_argument(
+            std::string("OdeintIntegrator: relative tolerances below eps/32 are out of reach in ") +
+            (sizeof(T) == sizeof(double) ? "double" : "this number type"));
     return norm;
   }
 
