@@ -4,11 +4,13 @@ add_library(runtime
   integrator/taylor_integrator.cpp
   events/root_finders.cpp
   events/event_engine.cpp
+  discontinuity/layer.cpp
   tables/table.cpp
   tables/table_builders.cpp
   tables/table_csv.cpp
   rk/kernel_rhs.cpp
   rk/rkf_integrator.cpp
+  rk/rkf_gstop.cpp
 )
 target_include_directories(runtime PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(runtime PUBLIC Eigen3::Eigen quadmath)

@@ -5,7 +5,6 @@
 #include <stdexcept>
 #include <string>
 
-#include "runtime/events/event_actions.hpp"
 #include "runtime/events/find_root.hpp"
 
 namespace taylorc {
@@ -78,7 +77,8 @@ T time_to_change(const T* c, int order, T level) {
 }  // namespace
 
 template <class T>
-void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptions<T>& options, T tolerance) {
+void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptions<T>& options, T tolerance,
+                             const char* who) {
   require(order >= 2, "order must be >= 2");
   require(math::isfinite(tolerance) && tolerance > T(0), "tolerance must be > 0");
   tolerance_ = tolerance;
@@ -91,68 +91,34 @@ void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptio
   gstop_ = options.gstop;
   root_options_ = {};
   root_options_.max_iterations = options.max_iterations;
-  info_ = &info;
   n_vars_ = info.n_vars;
-  auto valid_row = [&](int v) { return v >= 0 && v < info.n_vars; };
-
-  require(static_cast<int>(info.piecewise.size()) == info.n_piecewise,
-          "the kernel has " + std::to_string(info.n_piecewise) + " piecewise definitions but describes " +
-              std::to_string(info.piecewise.size()) + " (KernelInfo::piecewise)");
   require(info.tables.size() == info.table_names.size(),
           "the kernel has " + std::to_string(info.table_names.size()) + " tables but describes " +
               std::to_string(info.tables.size()) + " (KernelInfo::tables)");
-  switches_.clear();
-  for (std::size_t p = 0; p < info.piecewise.size(); ++p) {
-    const PiecewiseInfo& pw = info.piecewise[p];
-    require(valid_row(pw.arg_var), "piecewise " + std::to_string(p) + ": argument row out of range");
-    Switch sw;
-    sw.kind = EventKind::piecewise;
-    sw.index = static_cast<int>(p);
-    sw.arg_var = pw.arg_var;
-    for (std::size_t j = 0; j < pw.breakpoints.size(); ++j) {
-      require(std::isfinite(pw.breakpoints[j]) && (j == 0 || pw.breakpoints[j] > pw.breakpoints[j - 1]),
-              "piecewise " + std::to_string(p) + ": breakpoints must be finite and increasing");
-      sw.points.push_back(T(pw.breakpoints[j]));
-    }
-    switches_.push_back(std::move(sw));
-  }
-  n_tables_ = static_cast<int>(info.tables.size());
-  for (int i = 0; i < n_tables_; ++i) {
-    // -1: the table is declared but not used (no argument, nothing to switch).
-    const int arg = info.tables[static_cast<std::size_t>(i)].arg_var;
-    require(arg == -1 || valid_row(arg),
-            "table '" + info.tables[static_cast<std::size_t>(i)].name + "': argument row out of range");
-    Switch sw;
-    sw.kind = EventKind::table;
-    sw.index = i;
-    sw.arg_var = info.tables[static_cast<std::size_t>(i)].arg_var;
-    switches_.push_back(std::move(sw));
-  }
-  branches_.assign(info.piecewise.size(), 0);
-  segment_data_.assign(static_cast<std::size_t>(n_tables_) * kTableSegmentStride, T(0));
-  tables_.assign(static_cast<std::size_t>(n_tables_), nullptr);
+  layer_ = discontinuity::Layer<T>(info, who);
+  layer_.init(state_, options.log);
+  const std::size_t n_sw = static_cast<std::size_t>(layer_.n_switches());
+  ref_.assign(n_sw, T(0));
+  ref_tol_.assign(n_sw, T(0));
 
   events_.clear();
-  check_event_actions(info, "EventEngine");
-  for (const EventInfo& ev : info.events) {
+  for (int j = 0; j < layer_.n_events(); ++j) {
+    const EventInfo& ev = info.events[static_cast<std::size_t>(j)];
     Event x;
     x.var = ev.var;
     x.direction = ev.direction;
     x.finder = ev.has_finder && !options.force_finder ? ev.finder : options.default_finder;
-    x.assigns = event_assigns(ev);
+    x.assigns = layer_.event(j).assigns;
     events_.push_back(x);
   }
-  values_.assign(static_cast<std::size_t>(info.n_action_values), T(0));
 
   g_.assign(static_cast<std::size_t>(order) + 1, T(0));
   shifted_.assign(static_cast<std::size_t>(order) + 1, T(0));
   powers_.assign(static_cast<std::size_t>(order) + 1, T(1));
-  candidates_.assign(2 * switches_.size() + events_.size(), Candidate{});
-  live_.assign(2 * switches_.size() + events_.size(), Live{});
+  candidates_.assign(2 * n_sw + events_.size(), Candidate{});
+  live_.assign(2 * n_sw + events_.size(), Live{});
+  firing_.assign(2 * n_sw + events_.size(), discontinuity::Firing{});
   n_candidates_ = 0;
-  log_.clear();
-  counts_ = {};
-  fired_total_ = 0;
   reset();
 }
 
@@ -160,7 +126,7 @@ template <class T>
 void EventEngine<T>::reset() {
   fresh_ = true;
   check_jumps_ = false;
-  tiny_run_ = 0;
+  state_.zeno_run = 0;
   for (Event& e : events_) {
     e.cool_left = e.cool_old = T(0);
     e.just_fired = false;
@@ -169,65 +135,8 @@ void EventEngine<T>::reset() {
 
 template <class T>
 void EventEngine<T>::set_table(int i, std::shared_ptr<const tables::Table> table) {
-  if (i < 0 || i >= n_tables_) throw std::out_of_range("EventEngine: no table " + std::to_string(i));
-  require(table != nullptr, "set_table: null table");
-  Switch& sw = switches_[branches_.size() + static_cast<std::size_t>(i)];
-  sw.points.clear();
-  for (Eigen::Index k = 0; k < table->knots().size(); ++k) sw.points.push_back(T(table->knots()[k]));
-  tables_[static_cast<std::size_t>(i)] = std::move(table);
-  set_region(sw, 0);
+  layer_.set_table(state_, i, std::move(table));
   fresh_ = true;
-}
-
-template <class T>
-const tables::Table* EventEngine<T>::table(int i) const {
-  return tables_.at(static_cast<std::size_t>(i)).get();
-}
-
-template <class T>
-int EventEngine<T>::missing_table() const {
-  for (int i = 0; i < n_tables_; ++i)
-    if (!tables_[static_cast<std::size_t>(i)]) return i;
-  return -1;
-}
-
-template <class T>
-int EventEngine<T>::segment(int table) const {
-  return switches_.at(branches_.size() + static_cast<std::size_t>(table)).region - 1;
-}
-
-template <class T>
-std::int64_t EventEngine<T>::gstop_count(EventKind kind) const {
-  return counts_[static_cast<std::size_t>(kind)];
-}
-
-template <class T>
-int EventEngine<T>::choose_region(const Switch& sw, T x, int motion_sign) const {
-  const auto begin = sw.points.begin(), end = sw.points.end();
-  // Moving down: a point equal to x is above (x leaves it downwards).
-  if (motion_sign < 0) return static_cast<int>(std::lower_bound(begin, end, x) - begin);
-  const int r = static_cast<int>(std::upper_bound(begin, end, x) - begin);
-  // At rest on the last knot a table stays in its last segment (Table::segment).
-  if (motion_sign == 0 && sw.kind == EventKind::table && !sw.points.empty() && x == sw.points.back()) return r - 1;
-  return r;
-}
-
-template <class T>
-void EventEngine<T>::set_region(Switch& sw, int region) {
-  sw.region = region;
-  if (sw.kind == EventKind::piecewise) {
-    branches_[static_cast<std::size_t>(sw.index)] = region;
-  } else if (const tables::Table* t = tables_[static_cast<std::size_t>(sw.index)].get()) {
-    t->write_segment(region - 1, segment_data_.data() + static_cast<std::size_t>(sw.index) * kTableSegmentStride);
-  }
-}
-
-template <class T>
-void EventEngine<T>::record_switch(const Switch& sw, int from, int crossing, T t) {
-  const int offset = sw.kind == EventKind::table ? -1 : 0;  // region -> segment
-  ++fired_total_;
-  ++counts_[static_cast<std::size_t>(sw.kind)];
-  if (options_.log) log_.push_back(EventRecord<T>{t, sw.kind, sw.index, crossing, from + offset, sw.region + offset});
 }
 
 template <class T>
@@ -236,16 +145,17 @@ bool EventEngine<T>::select(const T* tape, int order, int direction, T t) {
   const int stride = order + 1;
   const T eps16 = T(16) * math::epsilon<T>();
   bool changed = false;
-  for (Switch& sw : switches_) {
-    if (sw.arg_var < 0 || (sw.kind == EventKind::table && !tables_[static_cast<std::size_t>(sw.index)])) continue;
+  for (int i = 0; i < layer_.n_switches(); ++i) {
+    const Switch& sw = state_.switches[static_cast<std::size_t>(i)];
+    if (sw.arg_var < 0 || (sw.kind == EventKind::table && !state_.tables[static_cast<std::size_t>(sw.index)])) continue;
     const T* row = tape + static_cast<std::ptrdiff_t>(sw.arg_var) * stride;
     const T x = row[0];
     const int mot = motion(row, order, direction);
     const int from = sw.region;
     if (fresh_ || !gstop_) {
-      const int r = choose_region(sw, x, mot);
+      const int r = discontinuity::Layer<T>::region_for(sw, x, mot);
       if (r != from) {
-        set_region(sw, r);
+        layer_.set_region(state_, i, r);
         changed = true;
       }
       continue;
@@ -255,20 +165,21 @@ bool EventEngine<T>::select(const T* tape, int order, int direction, T t) {
     // rounding in recomputing it -- which can far exceed the polynomial's
     // (H = r - R_earth: ulp(r) ~ 1e-9 m against ulp(H) ~ 1e-11 m), so a jump
     // is a change beyond sqrt(eps) relative, and anything less is rounding.
-    const T ax = math::fabs(x), aref = math::fabs(sw.ref);
-    const T jump_tol = std::max(sw.ref_tol, math::sqrt(math::epsilon<T>()) * (ax > aref ? ax : aref));
+    const T ref = ref_[static_cast<std::size_t>(i)], ref_tol = ref_tol_[static_cast<std::size_t>(i)];
+    const T ax = math::fabs(x), aref = math::fabs(ref);
+    const T jump_tol = std::max(ref_tol, math::sqrt(math::epsilon<T>()) * (ax > aref ? ax : aref));
     const int m = static_cast<int>(sw.points.size());
     int r = from, crossing = 0;
-    if (!(math::fabs(x - sw.ref) <= jump_tol)) {
+    if (!(math::fabs(x - ref) <= jump_tol)) {
       // The argument jumped (an assignment, or a switch it depends on).
-      r = choose_region(sw, x, mot);
+      r = discontinuity::Layer<T>::region_for(sw, x, mot);
     } else {
       // On a point of its branch (within the polynomial's rounding) or past
       // it (within the recomputation's) and moving out through it: switch
       // now, as the G-stop search cannot see a crossing that rounding put
       // before the step (e.g. the event reversed the motion: a bounce on a
       // knot). Past a point but moving back in: keep, it re-enters at once.
-      const T pad = sw.ref_tol + eps16 * ax;
+      const T pad = ref_tol + eps16 * ax;
       if (from < m && mot > 0 && x >= sw.points[from] - (pad + eps16 * math::fabs(sw.points[from]))) {
         r = from + 1;
         crossing = direction;
@@ -278,8 +189,8 @@ bool EventEngine<T>::select(const T* tape, int order, int direction, T t) {
       }
     }
     if (r != from) {
-      set_region(sw, r);
-      record_switch(sw, from, crossing, t);
+      layer_.set_region(state_, i, r);
+      layer_.record_switch(state_, i, from, crossing, t);
       changed = true;
     }
   }
@@ -334,7 +245,7 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
   T power = T(1);
   for (int k = 1; k <= order; ++k) powers_[static_cast<std::size_t>(k)] = power *= H;
   const T* powers = powers_.data();
-  const int n_sw = static_cast<int>(switches_.size());
+  const int n_sw = layer_.n_switches();
   auto row_of = [&](int var) { return tape + static_cast<std::ptrdiff_t>(var) * stride; };
 
   // Pass 1: the fast exclusion test for every function; the others are
@@ -347,7 +258,7 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
   };
   if (gstop_) {
     for (int i = 0; i < n_sw; ++i) {
-      const Switch& sw = switches_[static_cast<std::size_t>(i)];
+      const Switch& sw = state_.switches[static_cast<std::size_t>(i)];
       if (sw.points.empty() || sw.arg_var < 0) continue;
       const T* row = row_of(sw.arg_var);
       const T tail = abs_tail(row, powers, order);  // shared by both points
@@ -386,7 +297,7 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
   for (int l = 0; l < n_live; ++l) {
     const Live& x = live_[static_cast<std::size_t>(l)];
     if (x.source < n_sw) {
-      const Switch& sw = switches_[static_cast<std::size_t>(x.source)];
+      const Switch& sw = state_.switches[static_cast<std::size_t>(x.source)];
       const T* row = row_of(sw.arg_var);
       std::copy(row, row + order + 1, g_.begin());
       g_[0] = row[0] - sw.points[static_cast<std::size_t>(x.side < 0 ? sw.region - 1 : sw.region)];
@@ -442,79 +353,59 @@ T EventEngine<T>::cooldown_at(const T* row, int order, T s) {
 
 template <class T>
 typename EventEngine<T>::Fired EventEngine<T>::fire(const T* tape, int order, const Target& target) {
-  Fired out;
   const int stride = order + 1;
   const T eps16 = T(16) * math::epsilon<T>();
-  const int n_sw = static_cast<int>(switches_.size());
+  const int n_sw = layer_.n_switches();
   // Every argument at the event, to tell a jump at the next step.
-  for (Switch& sw : switches_) {
+  for (int i = 0; i < n_sw; ++i) {
+    const Switch& sw = state_.switches[static_cast<std::size_t>(i)];
     if (sw.arg_var < 0) continue;
     const std::span<const T> row(tape + static_cast<std::ptrdiff_t>(sw.arg_var) * stride,
                                  static_cast<std::size_t>(order) + 1);
-    sw.ref = events::poly_eval(row, cut_);
-    sw.ref_tol = eps16 * events::poly_eval_abs(row, cut_);
+    ref_[static_cast<std::size_t>(i)] = events::poly_eval(row, cut_);
+    ref_tol_[static_cast<std::size_t>(i)] = eps16 * events::poly_eval_abs(row, cut_);
   }
   check_jumps_ = true;
 
-  // 1. G-stops, in switch order (the candidates are in source order).
-  int last = -1;
-  bool any_event = false, assigns = false;
+  // The firings, in source order (G-stops, then events); both points of one
+  // region cannot both be crossed.
+  int n_firing = 0, last = -1;
   for (int c = 0; c < n_candidates_; ++c) {
     const Candidate& x = candidates_[static_cast<std::size_t>(c)];
-    if (x.source >= n_sw) {
-      any_event = true;
-      assigns = assigns || events_[static_cast<std::size_t>(x.source - n_sw)].assigns;
-      continue;
+    if (x.source < n_sw) {
+      if (x.source == last) continue;
+      last = x.source;
+      firing_[static_cast<std::size_t>(n_firing++)] = discontinuity::Firing{
+          x.source, x.crossing, state_.switches[static_cast<std::size_t>(x.source)].region + x.side};
+    } else {
+      firing_[static_cast<std::size_t>(n_firing++)] = discontinuity::Firing{x.source, x.crossing, 0};
     }
-    if (x.source == last) continue;  // both points of one region: cannot both be crossed
-    last = x.source;
-    Switch& sw = switches_[static_cast<std::size_t>(x.source)];
-    const int from = sw.region;
-    set_region(sw, from + x.side);
-    record_switch(sw, from, x.crossing, target.t);
-    ++out.n;
   }
-  if (!any_event) return out;
-
-  // 2. Model events: values first, then the actions in order.
-  if (assigns) {
-    StepInputs<T> in;
-    in.t = target.t;
-    in.params = target.params;
-    in.modes = target.modes;
-    fill(in);
-    target.kernel->action_values(target.x, in, values_.data());
-  }
-  for (int c = 0; c < n_candidates_; ++c) {
-    const Candidate& x = candidates_[static_cast<std::size_t>(c)];
-    if (x.source < n_sw) continue;
-    const int index = x.source - n_sw;
-    Event& e = events_[static_cast<std::size_t>(index)];
+  discontinuity::FireAt<T> at;
+  at.kernel = target.kernel;
+  at.t_log = at.t_eval = target.t;
+  at.x = target.x;
+  at.x_lo = target.x_lo;
+  at.modes = target.modes;
+  at.params = target.params;
+  const Fired f = layer_.fire(
+      state_, std::span<const discontinuity::Firing>(firing_.data(), static_cast<std::size_t>(n_firing)), at);
+  // The fired events' cooldowns, from the event step's polynomial.
+  for (int c = 0; c < n_firing; ++c) {
+    const int source = firing_[static_cast<std::size_t>(c)].fn;
+    if (source < n_sw) continue;
+    Event& e = events_[static_cast<std::size_t>(source - n_sw)];
     e.cool_old = cooldown_at(tape + static_cast<std::ptrdiff_t>(e.var) * stride, order, cut_);
     e.cool_left = e.cool_old;
     e.just_fired = true;
-    if (apply_event_actions(info_->events[static_cast<std::size_t>(index)], values_.data(), target.x, target.x_lo,
-                            target.modes) &&
-        out.stop_event < 0)
-      out.stop_event = index;
-    out.assigned = out.assigned || e.assigns;
-    ++out.n;
-    ++fired_total_;
-    if (options_.log) log_.push_back(EventRecord<T>{target.t, EventKind::user, index, x.crossing, -1, -1});
   }
-  return out;
+  return f;
 }
 
 template <class T>
 bool EventEngine<T>::note_step(bool cut, T h_abs, T t) {
-  if (!cut) {
-    tiny_run_ = 0;
-    return false;
-  }
-  const T scale = math::fabs(t) > T(1) ? math::fabs(t) : T(1);
-  const T limit = options_.zeno_step > T(0) ? options_.zeno_step : T(1024) * math::epsilon<T>() * scale;
-  tiny_run_ = h_abs <= limit ? tiny_run_ + 1 : 0;
-  return options_.zeno_steps > 0 && tiny_run_ >= options_.zeno_steps;
+  return discontinuity::Layer<T>::note_step(state_, discontinuity::ZenoRule<T>{options_.zeno_steps, options_.zeno_step},
+                                            cut, h_abs, t);
 }
 
 template class EventEngine<double>;

@@ -67,8 +67,13 @@
 //   - Zeno guard: EventOptions::zeno_steps consecutive event steps each
 //     shorter than zeno_step end the call (IntegratorStatus::Zeno).
 //
-// No allocation per step (the log grows per event); no virtual call but
-// Kernel::action_values, once per event time that assigns.
+// What a crossing means -- the branches and segments, the order of the
+// firings, the actions, the log, the counts, the Zeno guard -- is the
+// discontinuity layer's (runtime/discontinuity/layer.hpp), shared with the
+// Runge-Kutta integrators; this engine locates the roots on the Taylor
+// polynomials and keeps the cooldowns. No allocation per step (the log
+// grows per event); no virtual call but Kernel::action_values, once per
+// event time that assigns.
 #pragma once
 
 #include <array>
@@ -77,6 +82,7 @@
 #include <span>
 #include <vector>
 
+#include "runtime/discontinuity/layer.hpp"
 #include "runtime/events/event_options.hpp"
 #include "runtime/events/root_types.hpp"
 #include "runtime/kernel/kernel.hpp"
@@ -102,39 +108,39 @@ class EventEngine {
     T* modes = nullptr;
     const T* params = nullptr;
   };
-  struct Fired {
-    int n = 0;            // G-stops and events fired
-    int stop_event = -1;  // first event with `stop`, -1 if none
-    bool assigned = false;
-  };
+  // What fire() did (switches and events fired, the first stopping event).
+  using Fired = discontinuity::Fired;
 
-  // Sizes everything for a kernel (throws std::invalid_argument if its
-  // KernelInfo is inconsistent); afterwards nothing allocates but the log.
-  // `tolerance`: the integrator's (smallest) tolerance, for the accuracy of
-  // the functions' polynomials (EventOptions::control_functions).
-  void prepare(const KernelInfo& info, int order, const EventOptions<T>& options, T tolerance = math::epsilon<T>());
+  // Sizes everything for a kernel (throws std::invalid_argument "<who>:
+  // ..." if its KernelInfo is inconsistent); afterwards nothing allocates
+  // but the log. `tolerance`: the integrator's (smallest) tolerance, for the
+  // accuracy of the functions' polynomials (EventOptions::control_functions).
+  void prepare(const KernelInfo& info, int order, const EventOptions<T>& options, T tolerance = math::epsilon<T>(),
+               const char* who = "EventEngine");
 
   // Any live function to search in a step.
-  bool has_functions() const { return !events_.empty() || (gstop_ && !switches_.empty()); }
+  bool has_functions() const { return !events_.empty() || (gstop_ && !state_.switches.empty()); }
   const EventOptions<T>& options() const { return options_; }
 
   // Tables (shared, immutable). Setting one makes the next step choose the
   // segments anew.
   void set_table(int i, std::shared_ptr<const tables::Table> table);
-  const tables::Table* table(int i) const;
-  int n_tables() const { return n_tables_; }
+  const tables::Table* table(int i) const { return state_.tables.at(static_cast<std::size_t>(i)).get(); }
+  int n_tables() const { return layer_.n_tables(); }
   // The first table without data, -1 if none.
-  int missing_table() const;
+  int missing_table() const { return layer_.missing_table(state_); }
+  // std::logic_error for a table without data.
+  void require_tables() const { layer_.require_tables(state_); }
 
   // The discrete state the kernel reads (null pointers when there is none).
-  const std::int32_t* branches() const { return branches_.empty() ? nullptr : branches_.data(); }
-  const T* table_segments() const { return segment_data_.empty() ? nullptr : segment_data_.data(); }
-  int branch(int piecewise) const { return branches_.at(static_cast<std::size_t>(piecewise)); }
-  int segment(int table) const;  // -1 .. n
-  void fill(StepInputs<T>& in) const {
-    in.branches = branches();
-    in.table_segments = table_segments();
-  }
+  const std::int32_t* branches() const { return state_.branches.empty() ? nullptr : state_.branches.data(); }
+  const T* table_segments() const { return state_.segment_data.empty() ? nullptr : state_.segment_data.data(); }
+  int branch(int piecewise) const { return layer_.branch(state_, piecewise); }
+  int segment(int table) const { return layer_.segment(state_, table); }  // -1 .. n
+  void fill(StepInputs<T>& in) const { discontinuity::Layer<T>::fill(state_, in); }
+  // The layer and this trajectory's state in it.
+  const discontinuity::Layer<T>& layer() const { return layer_; }
+  const discontinuity::State<T>& state() const { return state_; }
 
   // Choose every branch and segment anew at the next select() (a new
   // initial state, time, parameters, modes or direction).
@@ -145,7 +151,7 @@ class EventEngine {
   // After a jet at the current state with the current branches: choose the
   // branches/segments that need it. True if one changed: recompute the jet
   // and call again (at most n_switches() + 1 times, then end_selection()).
-  bool selecting() const { return fresh_ || check_jumps_ || (!gstop_ && !switches_.empty()); }
+  bool selecting() const { return fresh_ || check_jumps_ || (!gstop_ && !state_.switches.empty()); }
   // Switches made after an event are logged as G-stops at time t (crossing
   // 0 for an argument that jumped).
   bool select(const T* tape, int order, int direction, T t);
@@ -153,7 +159,7 @@ class EventEngine {
     fresh_ = false;
     check_jumps_ = false;
   }
-  int n_switches() const { return static_cast<int>(switches_.size()); }
+  int n_switches() const { return layer_.n_switches(); }
 
   // The earliest root over the step [0, h] (signed) starting at time t0.
   Hit find(const T* tape, int order, T h, T t0);
@@ -165,25 +171,18 @@ class EventEngine {
   // when tripped.
   bool note_step(bool cut, T h_abs, T t);
 
-  const std::vector<EventRecord<T>>& log() const { return log_; }
-  void clear_log() { log_.clear(); }
-  // Since prepare(): G-stops of a kind (piecewise or table), and all fired.
-  std::int64_t gstop_count(EventKind kind) const;
-  std::int64_t fired_count() const { return fired_total_; }
+  const std::vector<EventRecord<T>>& log() const { return state_.log; }
+  void clear_log() { state_.log.clear(); }
+  // Since prepare(): firings of a kind (G-stops of piecewise definitions or
+  // tables, model events), and all.
+  std::int64_t gstop_count(EventKind kind) const { return state_.counts[static_cast<std::size_t>(kind)]; }
+  std::int64_t fired_count() const { return state_.fired; }
 
  private:
-  // A piecewise definition or a table: points p_0 < ... < p_{m-1}
-  // (breakpoints, or knots); region r in [0, m] lies between p_{r-1} and p_r
-  // (branch r; table segment r - 1).
-  struct Switch {
-    EventKind kind = EventKind::piecewise;
-    int index = 0;
-    int arg_var = 0;
-    std::vector<T> points;
-    int region = 0;
-    T ref = T(0);  // argument at the last event, and its rounding level
-    T ref_tol = T(0);
-  };
+  // A piecewise definition or a table (discontinuity::Switch): points
+  // p_0 < ... < p_{m-1} (breakpoints, or knots); region r in [0, m] lies
+  // between p_{r-1} and p_r (branch r; table segment r - 1).
+  using Switch = discontinuity::Switch<T>;
   struct Event {
     int var = 0;
     events::Direction direction = events::Direction::any;
@@ -204,9 +203,6 @@ class EventEngine {
     int crossing;
   };
 
-  int choose_region(const Switch& sw, T x, int motion) const;
-  void set_region(Switch& sw, int region);
-  void record_switch(const Switch& sw, int from, int crossing, T t);
   T convergence_limit(const T* row, int order, T H) const;
   events::RootResult<T> search(events::FinderKind kind, std::span<const T> g, T h, events::Direction direction,
                                T window);
@@ -218,14 +214,12 @@ class EventEngine {
   events::RootOptions<T> root_options_;
   bool gstop_ = true;
   int n_vars_ = 0;
-  int n_tables_ = 0;
-  const KernelInfo* info_ = nullptr;
-  std::vector<Switch> switches_;
+  discontinuity::Layer<T> layer_;
+  discontinuity::State<T> state_;  // regions, branches, segments, tables, log, counts, Zeno run
   std::vector<Event> events_;
-  std::vector<std::int32_t> branches_;
-  std::vector<T> segment_data_;  // kTableSegmentStride per table
-  std::vector<std::shared_ptr<const tables::Table>> tables_;
-  std::vector<T> values_;  // Kernel::action_values' output
+  // Per switch: the argument at the last event, and its rounding level.
+  std::vector<T> ref_, ref_tol_;
+  std::vector<discontinuity::Firing> firing_;  // fire()'s list
 
   std::vector<T> g_;        // a function's coefficients, order + 1
   std::vector<T> shifted_;  // the same re-centred
@@ -238,10 +232,6 @@ class EventEngine {
 
   bool fresh_ = true;
   bool check_jumps_ = false;
-  int tiny_run_ = 0;
-  std::vector<EventRecord<T>> log_;
-  std::array<std::int64_t, 3> counts_{};
-  std::int64_t fired_total_ = 0;
 };
 
 extern template class EventEngine<double>;

@@ -4,7 +4,6 @@
 #include <string>
 #include <utility>
 
-#include "runtime/events/event_actions.hpp"
 #include "runtime/integrator/grid.hpp"
 
 namespace taylorc {
@@ -109,7 +108,7 @@ TaylorIntegrator<T>::TaylorIntegrator(const Kernel<T>& kernel, TaylorOptions<T> 
   next_lo_ = Vector<T>::Zero(n_states_);
   kernel.initial_state(params_.size() ? params_.data() : nullptr, state_.data());
   if (options_.dense_output) history_.reset(n_states_, order_);
-  engine_.prepare(info, order_, options_.events, eps_min);
+  engine_.prepare(info, order_, options_.events, eps_min, "TaylorIntegrator");
 }
 
 template <class T>
@@ -165,28 +164,17 @@ void TaylorIntegrator<T>::set_table(int i, tables::Table table) {
 
 template <class T>
 void TaylorIntegrator<T>::set_table(const std::string& name, tables::Table table) {
-  const auto& tabs = info().tables;
-  for (std::size_t i = 0; i < tabs.size(); ++i)
-    if (tabs[i].name == name) return set_table(static_cast<int>(i), std::move(table));
-  throw std::out_of_range("TaylorIntegrator: the model has no table '" + name + "'");
-}
-
-template <class T>
-void TaylorIntegrator<T>::require_tables() const {
-  const int i = engine_.missing_table();
-  if (i >= 0)
-    throw std::logic_error("TaylorIntegrator: table '" + info().tables[static_cast<std::size_t>(i)].name +
-                           "' has no data (set_table)");
+  set_table(engine_.layer().table_index(name), std::move(table));
 }
 
 template <class T>
 std::string TaylorIntegrator<T>::event_name(const EventRecord<T>& r) const {
-  return event_record_name(info(), r);
+  return engine_.layer().name(r);
 }
 
 template <class T>
 std::string TaylorIntegrator<T>::outcome(IntegratorStatus status, int stop_event) const {
-  return event_outcome(info(), status, stop_event);
+  return engine_.layer().outcome(status, stop_event);
 }
 
 template <class T>
@@ -337,7 +325,7 @@ StepResult<T> TaylorIntegrator<T>::do_step(int direction, T bound, bool& lands) 
 template <class T>
 StepResult<T> TaylorIntegrator<T>::step(T max_h) {
   if (!(max_h == max_h) || max_h == T(0)) return {IntegratorStatus::InvalidInput, T(0), time()};
-  require_tables();
+  engine_.require_tables();
   bool lands = false;
   return do_step(max_h > T(0) ? 1 : -1, abs_value(max_h), lands);
 }
@@ -345,7 +333,7 @@ StepResult<T> TaylorIntegrator<T>::step(T max_h) {
 template <class T>
 template <class AfterStep>
 PropagateResult<T> TaylorIntegrator<T>::propagate(T t_end, AfterStep&& after_step) {
-  require_tables();
+  engine_.require_tables();
   PropagateResult<T> r;
   r.t = time();
   if (!math::isfinite(t_end)) {
@@ -371,24 +359,10 @@ PropagateResult<T> TaylorIntegrator<T>::propagate(T t_end, AfterStep&& after_ste
     const bool taken = s.h != T(0) || s.n_events > 0;
     if (taken) {
       if (lands) time_ = ExtendedTime<T>(t_end);
-      if (s.h != T(0)) {  // an event at the start of a step is no step
-        ++r.n_steps;
-        const T h_abs = abs_value(s.h);
-        if (h_abs < r.min_h) r.min_h = h_abs;
-        if (h_abs > r.max_h) r.max_h = h_abs;
-      }
-      r.n_events += s.n_events;
+      discontinuity::count_step(r, s);  // an event at the start of a step is no step
       after_step();
     }
-    if (s.status != IntegratorStatus::Success) {
-      r.status = s.status;
-      r.stop_event = s.stop_event;
-      break;
-    }
-    if (options_.events.max_events != 0 && r.n_events >= options_.events.max_events) {
-      r.status = IntegratorStatus::TooManyEvents;
-      break;
-    }
+    if (!discontinuity::continues(r, s, options_.events.max_events)) break;
     if (lands) break;
   }
   if (r.n_steps == 0) r.min_h = T(0);

@@ -149,7 +149,6 @@ class TaylorIntegrator {
   // compute_jet, then the branches/segments the engine must choose anew
   // (the jet recomputed when one changes).
   void compute_selected_jet(int direction);
-  void require_tables() const;
   Proposal choose_step(int direction, T bound) const;
   IntegratorStatus advance(T h);
 

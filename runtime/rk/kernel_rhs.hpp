@@ -22,14 +22,18 @@
 //     argument may depend on another piecewise definition). Typically one
 //     call: the region of the previous evaluation is tried first.
 //
-// calls() counts every kernel call (the honest "RHS evaluations"). No
-// allocation after construction and set_table. One object per thread.
+// The regions, branch and segment records, tables and the event log are the
+// discontinuity layer's (runtime/discontinuity/layer.hpp): layer() and
+// discrete(). calls() counts every kernel call (the honest "RHS
+// evaluations"). No allocation after construction and set_table. One
+// object per thread.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "runtime/discontinuity/layer.hpp"
 #include "runtime/events/event_options.hpp"
 #include "runtime/integrator/taylor_options.hpp"
 #include "runtime/kernel/kernel.hpp"
@@ -37,24 +41,18 @@
 
 namespace taylorc::rk {
 
-// A piecewise definition or a table, as a sorted set of switching points.
+// A piecewise definition or a table, as a sorted set of switching points
+// (the discontinuity layer's).
 template <class T>
-struct SwitchSet {
-  EventKind kind = EventKind::piecewise;
-  int index = 0;    // piecewise definition or table index in KernelInfo
-  int arg_var = 0;  // tape row of the argument
-  std::vector<T> points;
-  int region = 0;                        // 0 .. points.size()
-  const tables::Table* table = nullptr;  // tables only
-};
+using SwitchSet = discontinuity::Switch<T>;
 
 template <class T>
 class KernelRhs {
  public:
   // Parameters and modes at the kernel's defaults, regions 0 (choose them
   // with eval_selected or set_region before integrating). Throws
-  // std::invalid_argument if the KernelInfo is inconsistent.
-  explicit KernelRhs(const Kernel<T>& kernel);
+  // std::invalid_argument ("<who>: ...") if the KernelInfo is inconsistent.
+  explicit KernelRhs(const Kernel<T>& kernel, const char* who = "KernelRhs", bool keep_log = true);
 
   const Kernel<T>& kernel() const { return *kernel_; }
   const KernelInfo& info() const { return kernel_->info(); }
@@ -71,23 +69,27 @@ class KernelRhs {
   // for an unknown one). The table's region is reset to 0.
   void set_table(int i, std::shared_ptr<const tables::Table> table);
   void set_table(const std::string& name, std::shared_ptr<const tables::Table> table);
-  const tables::Table* table(int i) const { return tables_.at(static_cast<std::size_t>(i)).get(); }
-  int n_tables() const { return static_cast<int>(tables_.size()); }
-  int missing_table() const;  // first table without data, -1 if none
+  const tables::Table* table(int i) const { return disc_.tables.at(static_cast<std::size_t>(i)).get(); }
+  int n_tables() const { return layer_.n_tables(); }
+  int missing_table() const { return layer_.missing_table(disc_); }  // first table without data, -1 if none
+  // std::logic_error for a table without data.
+  void require_tables() const { layer_.require_tables(disc_); }
 
   // Switch sets: piecewise definitions first (index order), then tables.
-  int n_switches() const { return static_cast<int>(switches_.size()); }
-  const SwitchSet<T>& switch_set(int i) const { return switches_[static_cast<std::size_t>(i)]; }
-  // The region an argument value lies in; a value exactly on a point goes
-  // to the region on the side of `motion` (> 0 above, < 0 below, 0: the
-  // kernel's convention, b_{j-1} <= x for a branch, Table::segment).
-  int region_for(int i, T value, int motion = 0) const;
-  void set_region(int i, int region);
-  // The branch (piecewise) or segment (table) of a region, as logged.
-  int log_value(int i, int region) const;
+  int n_switches() const { return layer_.n_switches(); }
+  const SwitchSet<T>& switch_set(int i) const { return disc_.switches[static_cast<std::size_t>(i)]; }
+  // The region an argument value lies in (discontinuity::Layer::region_for:
+  // a value on a point goes by `motion`).
+  int region_for(int i, T value, int motion = 0) const { return layer_.region_for(disc_, i, value, motion); }
+  void set_region(int i, int region) { layer_.set_region(disc_, i, region); }
   // The branch of piecewise definition p / segment of table k.
-  int branch(int p) const;
-  int segment(int k) const;
+  int branch(int p) const { return layer_.branch(disc_, p); }
+  int segment(int k) const { return layer_.segment(disc_, k); }
+  // The discontinuity layer and this trajectory's state in it (regions,
+  // log, counts).
+  const discontinuity::Layer<T>& layer() const { return layer_; }
+  const discontinuity::State<T>& discrete() const { return disc_; }
+  discontinuity::State<T>& discrete() { return disc_; }
 
   // f(t, x) into f (n_states values) at order 0 or 1 (order 1 also gives
   // every row's first Taylor coefficient: derivative()).
@@ -114,10 +116,8 @@ class KernelRhs {
   int stride_ = 1;
   Vector<T> params_;
   Vector<T> modes_;
-  std::vector<std::int32_t> branches_;
-  std::vector<T> segment_data_;  // kTableSegmentStride per table
-  std::vector<std::shared_ptr<const tables::Table>> tables_;
-  std::vector<SwitchSet<T>> switches_;
+  discontinuity::Layer<T> layer_;
+  discontinuity::State<T> disc_;
   std::vector<int> state_args_;  // switches whose argument is a state
   std::vector<int> other_args_;  // the others
   std::vector<T> tape_;          // n_vars x 2

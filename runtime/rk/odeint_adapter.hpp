@@ -114,6 +114,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -123,7 +124,8 @@
 #include <boost/numeric/odeint/stepper/runge_kutta_dopri5.hpp>
 #include <boost/numeric/odeint/stepper/runge_kutta_fehlberg78.hpp>
 
-#include "runtime/events/event_actions.hpp"
+#include "runtime/rk/odeint_options.hpp"
+
 #include "runtime/integrator/grid.hpp"
 #include "runtime/rk/kernel_rhs.hpp"
 #include "runtime/rk/rk_options.hpp"
@@ -131,96 +133,6 @@
 #include "runtime/rk/starting_step.hpp"
 
 namespace taylorc::rk {
-
-enum class OdeintMethod { dopri5, fehlberg78 };
-enum class OdeintNorm { eq22, native };
-
-inline const char* to_string(OdeintMethod m) { return m == OdeintMethod::dopri5 ? "dopri5" : "rkf78"; }
-
-template <class T>
-struct OdeintOptions {
-  T tol_abs = T(1e-10);
-  T tol_rel = T(1e-10);
-  Vector<T> abs_tol;  // eq22 only: per-component, override the scalars
-  Vector<T> rel_tol;
-  OdeintNorm norm = OdeintNorm::eq22;
-  T initial_step = T(0);                // 0: automatic
-  T max_step = T(0);                    // 0: none
-  std::int64_t max_steps = 10'000'000;  // accepted steps per call, 0 = unlimited
-  // Terminal events (`stop`) are located on the step that crossed (false:
-  // they fire at its end, like the others).
-  bool locate_stop_events = true;
-  // Illinois iterations per located root.
-  int max_iterations = 100;
-  // Events per propagate call, 0 = unlimited (then TooManyEvents).
-  std::int64_t max_events = 0;
-  // An event whose actions only assign modes (a bank reversal) applies them
-  // at every stage whose state has crossed its root -- the mode that holds
-  // at each stage, as guidance logic evaluated inside a right-hand side
-  // behaves (the way a user of odeint writes it) -- and fires at the end of
-  // the step (logged there). false: the modes change only at the step end.
-  // As RkOptions::stage_modes (StageModes, stage_modes.hpp).
-  bool stage_modes = true;
-  // Keep the event log.
-  bool log = true;
-};
-
-namespace odeint_detail {
-
-// Shared between the checker copies odeint makes.
-template <class T>
-struct NormData {
-  OdeintNorm norm = OdeintNorm::eq22;
-  Vector<T> abs, rel;
-  bool last_nonfinite = false;
-};
-
-// An odeint ErrorChecker (the interface of default_error_checker).
-template <class Value, class Algebra, class Operations>
-class Eq22ErrorChecker {
- public:
-  using value_type = Value;
-  using algebra_type = Algebra;
-  using operations_type = Operations;
-
-  explicit Eq22ErrorChecker(std::shared_ptr<NormData<Value>> data = nullptr) : data_(std::move(data)) {}
-
-  template <class State, class Deriv, class Err, class Time>
-  value_type error(const State& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
-    algebra_type algebra;
-    return error(algebra, x_old, dxdt_old, x_err, dt);
-  }
-
-  template <class State, class Deriv, class Err, class Time>
-  value_type error(algebra_type& /*algebra*/, const State& x_old, const Deriv& dxdt_old, Err& x_err, Time dt) const {
-    const NormData<Value>& d = *data_;
-    value_type e = value_type(0);
-    bool finite = true;
-    const std::size_t n = x_old.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Index k = static_cast<Eigen::Index>(i);
-      value_type w;
-      if (d.norm == OdeintNorm::eq22) {
-        const value_type r = d.rel[k] * math::fabs(x_old[i]);
-        w = r > d.abs[k] ? r : d.abs[k];
-      } else {
-        w = d.abs[0] + d.rel[0] * (math::fabs(x_old[i]) + math::fabs(value_type(dt)) * math::fabs(dxdt_old[i]));
-      }
-      const value_type q = math::fabs(x_err[i]) / w;
-      if (!math::isfinite(q)) finite = false;
-      else if (q > e) e = q;
-    }
-    data_->last_nonfinite = !finite;
-    return finite ? e : math::infinity<value_type>();
-  }
-
- private:
-  std::shared_ptr<NormData<Value>> data_;
-};
-
-struct NonFiniteState {};
-
-}  // namespace odeint_detail
 
 template <class T>
 class OdeintIntegrator {
@@ -231,26 +143,20 @@ class OdeintIntegrator {
   // kernel's initial state for them. Throws std::invalid_argument for
   // invalid tolerances or an inconsistent KernelInfo.
   OdeintIntegrator(const Kernel<T>& kernel, OdeintMethod method, OdeintOptions<T> options = {})
-      : rhs_(kernel),
+      : rhs_(kernel, "OdeintIntegrator", options.log),
         method_(method),
         options_(std::move(options)),
         n_(rhs_.n_states()),
         n_ev_(static_cast<int>(kernel.info().events.size())),
         stage_modes_(kernel.info(), options_.stage_modes),
-        norm_(make_norm(options_, n_)),
+        norm_(odeint_detail::make_norm(options_, n_)),
         dopri5_(typename Controlled<Dopri5>::error_checker_type(norm_)),
         rkf78_(typename Controlled<Rkf78>::error_checker_type(norm_)) {
-    check(options_.max_steps >= 0 && options_.max_events >= 0 && options_.max_iterations >= 1,
-          "counts must be >= 0 (max_iterations >= 1)");
-    check(math::isfinite(options_.initial_step) && options_.initial_step >= T(0) && math::isfinite(options_.max_step) &&
-              options_.max_step >= T(0),
-          "step bounds must be finite and >= 0");
-    const KernelInfo& info = kernel.info();
-    check_event_actions(info, "OdeintIntegrator");
-    for (const EventInfo& e : info.events) {
-      ev_stops_.push_back(event_stops(e) ? 1 : 0);
-      ev_assigns_.push_back(event_assigns(e) ? 1 : 0);
-    }
+    odeint_detail::check(options_.max_steps >= 0 && options_.max_events >= 0 && options_.max_iterations >= 1,
+                         "counts must be >= 0 (max_iterations >= 1)");
+    odeint_detail::check(math::isfinite(options_.initial_step) && options_.initial_step >= T(0) &&
+                             math::isfinite(options_.max_step) && options_.max_step >= T(0),
+                         "step bounds must be finite and >= 0");
     const std::size_t n = static_cast<std::size_t>(n_), ne = static_cast<std::size_t>(n_ev_);
     for (state_type* v : {&x_, &f_, &y_, &f1_, &scale_}) v->assign(n, T(0));
     for (Slot& s : slots_) {
@@ -260,8 +166,7 @@ class OdeintIntegrator {
     }
     g0_.assign(ne, T(0));
     sig_.assign(ne, 0);
-    fires_.assign(ne, 0);
-    values_.assign(static_cast<std::size_t>(info.n_action_values), T(0));
+    firing_.assign(ne, discontinuity::Firing{});
     state_ = Vector<T>::Zero(n_);
     // odeint's temporaries, sized once.
     if (method_ == OdeintMethod::dopri5) {
@@ -280,7 +185,7 @@ class OdeintIntegrator {
     dt_ = T(0);
   }
   void set_state(const Vector<T>& x) {
-    check(x.size() == n_, "state size differs from the kernel's n_states");
+    odeint_detail::check(x.size() == n_, "state size differs from the kernel's n_states");
     for (int i = 0; i < n_; ++i) x_[static_cast<std::size_t>(i)] = x[i];
     sync_state();
     invalidate();
@@ -332,7 +237,7 @@ class OdeintIntegrator {
   // comment). max_h = 0 or NaN: InvalidInput.
   StepResult<T> step(T max_h = math::infinity<T>()) {
     if (!(max_h == max_h) || max_h == T(0)) return {IntegratorStatus::InvalidInput, T(0), t_};
-    require_tables();
+    rhs_.require_tables();
     bool lands = false;
     return advance(max_h > T(0) ? 1 : -1, math::fabs(max_h), nullptr, lands);
   }
@@ -340,7 +245,7 @@ class OdeintIntegrator {
   // Steps until t_end (either direction); time() == t_end exactly on
   // Success, else where it stopped (Stopped: on the terminal event).
   RkResult<T> propagate_until(T t_end) {
-    require_tables();
+    rhs_.require_tables();
     RkResult<T> r;
     r.t = t_;
     if (!math::isfinite(t_end)) {
@@ -357,8 +262,8 @@ class OdeintIntegrator {
       }
       bool lands = false;
       const StepResult<T> s = advance(direction, math::fabs(t_end - t_), &t_end, lands);
-      count_step(r, s);
-      if (!continues(r, s, options_.max_events)) break;
+      discontinuity::count_step(r, s);
+      if (!discontinuity::continues(r, s, options_.max_events)) break;
     }
     if (r.n_steps == 0) r.min_h = T(0);
     r.t = t_;
@@ -419,13 +324,13 @@ class OdeintIntegrator {
 
   // Every fired event since construction or clear_event_log(), in time
   // order, in TaylorIntegrator's form.
-  const std::vector<EventRecord<T>>& event_log() const { return log_; }
-  void clear_event_log() { log_.clear(); }
+  const std::vector<EventRecord<T>>& event_log() const { return rhs_.discrete().log; }
+  void clear_event_log() { rhs_.discrete().log.clear(); }
   // Fired events (kind user); 0 for piecewise and table: no G-stops.
-  std::int64_t gstop_count(EventKind kind) const { return kind == EventKind::user ? n_fired_ : 0; }
-  std::string event_name(const EventRecord<T>& r) const { return event_record_name(info(), r); }
+  std::int64_t gstop_count(EventKind kind) const { return rhs_.discrete().counts[static_cast<std::size_t>(kind)]; }
+  std::string event_name(const EventRecord<T>& r) const { return rhs_.layer().name(r); }
   std::string outcome(IntegratorStatus status, int stop_event) const {
-    return event_outcome(info(), status, stop_event);
+    return rhs_.layer().outcome(status, stop_event);
   }
   template <class Result>
   std::string outcome(const Result& r) const {
@@ -455,43 +360,6 @@ class OdeintIntegrator {
     std::vector<T> g;
   };
 
-  static void check(bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(std::string("OdeintIntegrator: ") + what);
-  }
-
-  static std::shared_ptr<odeint_detail::NormData<T>> make_norm(const OdeintOptions<T>& o, int n) {
-    auto norm = std::make_shared<odeint_detail::NormData<T>>();
-    norm->norm = o.norm;
-    if (o.norm == OdeintNorm::native) {
-      check(o.abs_tol.size() == 0 && o.rel_tol.size() == 0, "native norm takes scalar tolerances");
-      norm->abs = Vector<T>::Constant(1, o.tol_abs);
-      norm->rel = Vector<T>::Constant(1, o.tol_rel);
-    } else {
-      norm->abs = o.abs_tol.size() ? o.abs_tol : Vector<T>::Constant(n, o.tol_abs);
-      norm->rel = o.rel_tol.size() ? o.rel_tol : Vector<T>::Constant(n, o.tol_rel);
-      check(norm->abs.size() == n && norm->rel.size() == n, "tolerance vectors need one entry per state");
-    }
-    for (Eigen::Index i = 0; i < norm->abs.size(); ++i)
-      check(norm->abs[i] > T(0) && norm->rel[i] >= T(0), "tolerances: abs > 0, rel >= 0");
-    // Far below the rounding unit odeint's controller cannot meet the test
-    // and keeps shrinking steps that still move t (near t = 0: millions of
-    // them) instead of failing.
-    const T floor = math::epsilon<T>() / T(32);
-    for (Eigen::Index i = 0; i < norm->rel.size(); ++i)
-      if (norm->rel[i] > T(0) && norm->rel[i] < floor)
-        throw std::invalid_argument(
-            std::string("OdeintIntegrator: relative tolerances below eps/32 are out of reach in ") +
-            (sizeof(T) == sizeof(double) ? "double" : "this number type"));
-    return norm;
-  }
-
-  void require_tables() const {
-    const int i = rhs_.missing_table();
-    if (i >= 0)
-      throw std::logic_error("OdeintIntegrator: table '" + info().tables[static_cast<std::size_t>(i)].name +
-                             "' has no data (set_table)");
-  }
-
   void invalidate() { have_f_ = false; }
   void sync_state() {
     for (int i = 0; i < n_; ++i) state_[i] = x_[static_cast<std::size_t>(i)];
@@ -507,11 +375,7 @@ class OdeintIntegrator {
   // Event j's crossing (+1 up, -1 down in time) from its sign at the step
   // start to value v, 0 if none in its direction.
   int crossing(int j, T v) const {
-    const int s0 = sig_[static_cast<std::size_t>(j)];
-    if (s0 == 0 || !(v == v) || sign_of(v) == s0) return 0;
-    const bool up = (s0 < 0) == (direction_ > 0);
-    const events::Direction d = up ? events::Direction::up : events::Direction::down;
-    return events::accepts(info().events[static_cast<std::size_t>(j)].direction, d) ? (up ? 1 : -1) : 0;
+    return rhs_.layer().event_crossing(j, sig_[static_cast<std::size_t>(j)], v, direction_);
   }
 
   // f at a stage of the current step: KernelRhs::eval_selected, with the
@@ -622,29 +486,23 @@ class OdeintIntegrator {
     return result ? result : out;
   }
 
-  // Applies the events marked in fires_ at the current point. Returns the
-  // first stopping event or -1.
+  // Applies firing_ at the current point (the discontinuity layer). Returns
+  // the first stopping event or -1.
   int fire() {
-    bool assigns = false;
-    for (int j = 0; j < n_ev_; ++j)
-      assigns = assigns || (fires_[static_cast<std::size_t>(j)] && ev_assigns_[static_cast<std::size_t>(j)]);
-    if (assigns) rhs_.kernel().action_values(x_.data(), rhs_.inputs(t_), values_.data());
-    int stop = -1;
-    for (int j = 0; j < n_ev_; ++j) {
-      const int c = fires_[static_cast<std::size_t>(j)];
-      if (c == 0) continue;
-      if (apply_event_actions(info().events[static_cast<std::size_t>(j)], values_.data(), x_.data(),
-                              static_cast<T*>(nullptr), rhs_.modes_data()) &&
-          stop < 0)
-        stop = j;
-      ++n_fired_;
-      if (options_.log) log_.push_back(EventRecord<T>{t_, EventKind::user, j, c, -1, -1});
-    }
-    if (assigns) {
+    discontinuity::FireAt<T> at;
+    at.kernel = &rhs_.kernel();
+    at.t_log = at.t_eval = t_;
+    at.x = x_.data();
+    at.modes = rhs_.modes_data();
+    at.params = rhs_.params().size() ? rhs_.params().data() : nullptr;
+    const discontinuity::Fired fired = rhs_.layer().fire(
+        rhs_.discrete(), std::span<const discontinuity::Firing>(firing_.data(), static_cast<std::size_t>(n_firing_)),
+        at);
+    if (fired.assigned) {
       sync_state();
       have_f_ = false;  // new state or modes: f and the signs afresh
     }
-    return stop;
+    return fired.stop_event;
   }
 
   // One accepted step, |h| <= bound, then the events. `lands`: the step was
@@ -708,7 +566,7 @@ class OdeintIntegrator {
     Slot* cut = &end;
     int located = -1;
     for (int j = 0; options_.locate_stop_events && j < n_ev_; ++j) {
-      if (!ev_stops_[static_cast<std::size_t>(j)] || crossing(j, cut->g[static_cast<std::size_t>(j)]) == 0) continue;
+      if (!rhs_.layer().event(j).stops || crossing(j, cut->g[static_cast<std::size_t>(j)]) == 0) continue;
       located = j;
       cut = locate(j, cut);
     }
@@ -718,9 +576,8 @@ class OdeintIntegrator {
     for (int j = 0; j < n_ev_; ++j) {
       const std::size_t k = static_cast<std::size_t>(j);
       int c = crossing(j, cut->g[k]);
-      if (j == located && c == 0) c = (sig_[k] < 0) == (direction_ > 0) ? 1 : -1;
-      fires_[k] = c;
-      if (c != 0) ++n_firing_;
+      if (j == located && c == 0) c = discontinuity::Layer<T>::time_crossing(sig_[k], direction_);
+      if (c != 0) firing_[static_cast<std::size_t>(n_firing_++)] = discontinuity::Firing{rhs_.n_switches() + j, c, 0};
     }
     // The stages' modes were their own: the point's are the step's until an
     // event assigns them (f there afresh if it was evaluated with others).
@@ -832,15 +689,12 @@ class OdeintIntegrator {
   int direction_ = 0;
   T dt_ = T(0);  // odeint's step (signed); 0: estimate one
 
-  std::vector<char> ev_stops_, ev_assigns_;
-  std::vector<T> g0_;       // event functions at the current point
-  std::vector<int> sig_;    // their signs there (0: unknown)
-  std::vector<int> fires_;  // per event, at the cut: its crossing, 0 if it does not fire
+  std::vector<T> g0_;                          // event functions at the current point
+  std::vector<int> sig_;                       // their signs there (0: unknown)
+  std::vector<discontinuity::Firing> firing_;  // what fires at the cut
   int n_firing_ = 0;
-  std::vector<T> values_;  // Kernel::action_values' output
 
-  std::int64_t total_steps_ = 0, total_rejected_ = 0, locate_calls_ = 0, n_fired_ = 0;
-  std::vector<EventRecord<T>> log_;
+  std::int64_t total_steps_ = 0, total_rejected_ = 0, locate_calls_ = 0;
 };
 
 }  // namespace taylorc::rk

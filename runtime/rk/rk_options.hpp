@@ -136,35 +136,6 @@ void accumulate(RkResult<T>& total, const RkResult<T>& part) {
   total.n_locate_rhs += part.n_locate_rhs;
 }
 
-// The propagate loops' bookkeeping of one step s: count_step adds it to r
-// (a step taken: its |h| in the bounds, its events); continues says whether
-// the loop goes on after it, else sets r's status (s's own and its stop
-// event, or TooManyEvents once max_events, 0 = unlimited, is reached).
-template <class T>
-void count_step(RkResult<T>& r, const StepResult<T>& s) {
-  if (s.h != T(0)) {
-    ++r.n_steps;
-    const T h = math::fabs(s.h);
-    if (h < r.min_h) r.min_h = h;
-    if (h > r.max_h) r.max_h = h;
-  }
-  r.n_events += s.n_events;
-}
-
-template <class T>
-bool continues(RkResult<T>& r, const StepResult<T>& s, std::int64_t max_events) {
-  if (s.status != IntegratorStatus::Success) {
-    r.status = s.status;
-    r.stop_event = s.stop_event;
-    return false;
-  }
-  if (max_events != 0 && r.n_events >= max_events) {
-    r.status = IntegratorStatus::TooManyEvents;
-    return false;
-  }
-  return true;
-}
-
 template <class T>
 struct RkGridResult : RkResult<T> {
   // Row j: the state at grid[j]; only the points reached.

@@ -4,14 +4,18 @@
 #include <string>
 #include <utility>
 
-#include "runtime/events/event_actions.hpp"
 #include "runtime/integrator/grid.hpp"
-#include "runtime/rk/rkf56_tableau.hpp"
+#include "runtime/rk/rk_scalar.hpp"
+#include "runtime/rk/rkf56_stages.hpp"
 #include "runtime/rk/starting_step.hpp"
 
 namespace taylorc::rk {
 
 namespace {
+
+using detail::abs_value;
+using detail::max_of;
+using detail::min_of;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("RkfIntegrator: " + what);
@@ -24,96 +28,11 @@ Vector<T> expand_tolerance(const Vector<T>& given, T scalar, int n, const char* 
   return given;
 }
 
-template <class T>
-T abs_value(T x) {
-  return math::fabs(x);
-}
-
-template <class T>
-T max_of(T a, T b) {
-  return a > b ? a : b;
-}
-
-template <class T>
-T min_of(T a, T b) {
-  return a < b ? a : b;
-}
-
-// Root nearest x2 of the parabola through the three samples (Muller's
-// step, paper Eq. 62-65); NaN/inf when the parabola degenerates or has no
-// real root (near an extremum of g its vertex is no root: the caller falls
-// back to bisection).
-template <class T>
-T muller_step(T x0, T f0, T x1, T f1, T x2, T f2) {
-  const T h1 = x1 - x0, h2 = x2 - x1;
-  const T d1 = (f1 - f0) / h1, d2 = (f2 - f1) / h2;
-  const T a = (d2 - d1) / (h1 + h2);
-  const T b = a * h2 + d2;
-  const T disc = b * b - T(4) * a * f2;
-  if (disc < T(0)) return math::quiet_nan<T>();
-  const T rad = math::sqrt(disc);
-  const T den = abs_value(b + rad) >= abs_value(b - rad) ? b + rad : b - rad;
-  return x2 - T(2) * f2 / den;
-}
-
-// Strictly between a and b (either order).
-template <class T>
-bool strictly_between(T x, T a, T b) {
-  return (x - a) * (x - b) < T(0);
-}
-
-// The tableau as constants of T (exact to T's precision).
-template <class T>
-struct Coef {
-  static constexpr T c2 = value_of<T>(Rkf56::c[1]);
-  static constexpr T c3 = value_of<T>(Rkf56::c[2]);
-  static constexpr T c4 = value_of<T>(Rkf56::c[3]);
-  static constexpr T c5 = value_of<T>(Rkf56::c[4]);
-  static constexpr T a21 = value_of<T>(Rkf56::a[1][0]);
-  static constexpr T a31 = value_of<T>(Rkf56::a[2][0]);
-  static constexpr T a32 = value_of<T>(Rkf56::a[2][1]);
-  static constexpr T a41 = value_of<T>(Rkf56::a[3][0]);
-  static constexpr T a42 = value_of<T>(Rkf56::a[3][1]);
-  static constexpr T a43 = value_of<T>(Rkf56::a[3][2]);
-  static constexpr T a51 = value_of<T>(Rkf56::a[4][0]);
-  static constexpr T a52 = value_of<T>(Rkf56::a[4][1]);
-  static constexpr T a53 = value_of<T>(Rkf56::a[4][2]);
-  static constexpr T a54 = value_of<T>(Rkf56::a[4][3]);
-  static constexpr T a61 = value_of<T>(Rkf56::a[5][0]);
-  static constexpr T a62 = value_of<T>(Rkf56::a[5][1]);
-  static constexpr T a63 = value_of<T>(Rkf56::a[5][2]);
-  static constexpr T a64 = value_of<T>(Rkf56::a[5][3]);
-  static constexpr T a65 = value_of<T>(Rkf56::a[5][4]);
-  static constexpr T a71 = value_of<T>(Rkf56::a[6][0]);
-  static constexpr T a73 = value_of<T>(Rkf56::a[6][2]);
-  static constexpr T a74 = value_of<T>(Rkf56::a[6][3]);
-  static constexpr T a75 = value_of<T>(Rkf56::a[6][4]);
-  static constexpr T a81 = value_of<T>(Rkf56::a[7][0]);
-  static constexpr T a82 = value_of<T>(Rkf56::a[7][1]);
-  static constexpr T a83 = value_of<T>(Rkf56::a[7][2]);
-  static constexpr T a84 = value_of<T>(Rkf56::a[7][3]);
-  static constexpr T a85 = value_of<T>(Rkf56::a[7][4]);
-  static constexpr T a87 = value_of<T>(Rkf56::a[7][6]);
-  static constexpr T b1 = value_of<T>(Rkf56::b[0]);
-  static constexpr T b3 = value_of<T>(Rkf56::b[2]);
-  static constexpr T b4 = value_of<T>(Rkf56::b[3]);
-  static constexpr T b5 = value_of<T>(Rkf56::b[4]);
-  static constexpr T b6 = value_of<T>(Rkf56::b[5]);
-  // bhat - b = e (-1, 0, 0, 0, 0, -1, 1, 1)
-  static constexpr T e = value_of<T>(Rkf56::bhat[6]);
-};
-
-// The zero-valued entries the stage formulas skip, checked once here.
-static_assert(Rkf56::a[6][1].num == 0 && Rkf56::a[6][5].num == 0 && Rkf56::a[7][5].num == 0);
-static_assert(Rkf56::b[1].num == 0 && Rkf56::b[6].num == 0 && Rkf56::b[7].num == 0);
-static_assert(Rkf56::c[6].num == 0 && Rkf56::c[5].num == 1 && Rkf56::c[5].den == 1 && Rkf56::c[7].num == 1 &&
-              Rkf56::c[7].den == 1);
-
 }  // namespace
 
 template <class T>
 RkfIntegrator<T>::RkfIntegrator(const Kernel<T>& kernel, RkOptions<T> options)
-    : rhs_(kernel), options_(std::move(options)) {
+    : rhs_(kernel, "RkfIntegrator", options.log), options_(std::move(options)) {
   const KernelInfo& info = kernel.info();
   n_ = info.n_states;
   n_sw_ = rhs_.n_switches();
@@ -163,15 +82,8 @@ RkfIntegrator<T>::RkfIntegrator(const Kernel<T>& kernel, RkOptions<T> options)
   at_bound_.assign(static_cast<std::size_t>(n_fn()), 0);
   candidate_.assign(static_cast<std::size_t>(n_fn()), 0);
   cand_side_.assign(static_cast<std::size_t>(n_fn()), 0);
-  firing_.assign(static_cast<std::size_t>(n_fn()), Firing{});
-  check_event_actions(info, "RkfIntegrator");
-  for (const EventInfo& e : info.events) {
-    const bool stops = event_stops(e);
-    ev_dir_.push_back(e.direction);
-    ev_stops_.push_back(stops ? 1 : 0);
-    ev_assigns_.push_back(event_assigns(e) ? 1 : 0);
-  }
-  values_.assign(static_cast<std::size_t>(info.n_action_values), T(0));
+  firing_.assign(static_cast<std::size_t>(n_fn()), discontinuity::Firing{});
+  zeno_ = discontinuity::ZenoRule<T>{o.zeno_steps, o.zeno_step};
   // Without G-stop, an event that only assigns modes (and records) sets
   // them at every stage whose state has crossed (stage_modes).
   stage_modes_ = StageModes<T>(info, !options_.gstop && options_.stage_modes && !options_.locate_events);
@@ -192,7 +104,7 @@ void RkfIntegrator<T>::invalidate() {
   have_k1_ = false;
   fresh_ = true;
   have_hermite_ = false;
-  tiny_run_ = 0;
+  rhs_.discrete().zeno_run = 0;
   for (char& c : just_fired_) c = 0;
   for (char& c : hair_held_) c = 0;
   for (char& c : sw_held_) c = 0;
@@ -256,21 +168,13 @@ void RkfIntegrator<T>::set_table(const std::string& name, tables::Table table) {
 }
 
 template <class T>
-void RkfIntegrator<T>::require_tables() const {
-  const int i = rhs_.missing_table();
-  if (i >= 0)
-    throw std::logic_error("RkfIntegrator: table '" + info().tables[static_cast<std::size_t>(i)].name +
-                           "' has no data (set_table)");
-}
-
-template <class T>
 std::string RkfIntegrator<T>::event_name(const EventRecord<T>& r) const {
-  return event_record_name(info(), r);
+  return rhs_.layer().name(r);
 }
 
 template <class T>
 std::string RkfIntegrator<T>::outcome(IntegratorStatus status, int stop_event) const {
-  return event_outcome(info(), status, stop_event);
+  return rhs_.layer().outcome(status, stop_event);
 }
 
 // ---------------------------------------------------------------- evaluation
@@ -330,14 +234,10 @@ IntegratorStatus RkfIntegrator<T>::start_point(int direction, bool after_event) 
         // A switch after an event: a G-stop at the event time; crossing 0
         // for an argument that an assignment made jump (g0_ still holds the
         // values before the actions).
-        const SwitchSet<T>& s = rhs_.switch_set(i);
         const T before = g0_[k];
         const bool jumped = abs_value(v - before) > math::sqrt(math::epsilon<T>()) * max_of(T(1), abs_value(before));
         const int crossing = jumped ? 0 : (to > from ? 1 : -1) * direction;
-        ++counts_[static_cast<std::size_t>(s.kind)];
-        if (options_.log)
-          log_.push_back(
-              EventRecord<T>{time_.hi(), s.kind, s.index, crossing, rhs_.log_value(i, from), rhs_.log_value(i, to)});
+        rhs_.layer().record_switch(rhs_.discrete(), i, from, crossing, time_.hi());
       }
     }
     if (!changed) break;
@@ -379,102 +279,22 @@ T RkfIntegrator<T>::initial_step(int direction, T bound) {
 
 template <class T>
 T RkfIntegrator<T>::attempt(T h, Slot& slot) {
-  using C = Coef<T>;
-  const int n = n_;
-  const T t = time_.hi(), tl = time_.lo();
-  const T* x = state_.data();
-  const T* k1 = k1_.data();
-  T* k2 = k_.data();
-  T* k3 = k2 + n;
-  T* k4 = k3 + n;
-  T* k5 = k4 + n;
-  T* k6 = k5 + n;
-  T* k7 = k6 + n;
-  T* k8 = k7 + n;
-  T* y = y_.data();
-  for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a21 * k1[i]);
-  eval(t + (tl + C::c2 * h), y, k2);
-  for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a31 * k1[i] + C::a32 * k2[i]);
-  eval(t + (tl + C::c3 * h), y, k3);
-  for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a41 * k1[i] + C::a42 * k2[i] + C::a43 * k3[i]);
-  eval(t + (tl + C::c4 * h), y, k4);
-  for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a51 * k1[i] + C::a52 * k2[i] + C::a53 * k3[i] + C::a54 * k4[i]);
-  eval(t + (tl + C::c5 * h), y, k5);
-  for (int i = 0; i < n; ++i)
-    y[i] = x[i] + h * (C::a61 * k1[i] + C::a62 * k2[i] + C::a63 * k3[i] + C::a64 * k4[i] + C::a65 * k5[i]);
-  eval(t + (tl + h), y, k6);
-  for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a71 * k1[i] + C::a73 * k3[i] + C::a74 * k4[i] + C::a75 * k5[i]);
-  eval(time_.value(), y, k7);  // c7 = 0
-  for (int i = 0; i < n; ++i)
-    y[i] = x[i] +
-           h * (C::a81 * k1[i] + C::a82 * k2[i] + C::a83 * k3[i] + C::a84 * k4[i] + C::a85 * k5[i] + C::a87 * k7[i]);
-  eval(t + (tl + h), y, k8);
-
-  T err = T(0);
-  const T he = h * C::e;
-  T* ev = err_.data();
-  for (int i = 0; i < n; ++i) {
-    ev[i] = he * ((k7[i] + k8[i]) - (k1[i] + k6[i]));
-    const T q = abs_value(ev[i]) / scale_[i];
-    if (q > err || q != q) err = q;  // a NaN sticks
-  }
+  auto f = [this](T t, const T* y, T* k) { eval(t, y, k); };
+  rkf56_stages(n_, time_, state_.data(), k1_.data(), k_.data(), y_.data(), h, true, f);
+  const T err = rkf56_error(n_, k1_.data(), k_.data(), h, scale_.data(), err_.data());
   if (!(err <= math::max_value<T>())) return math::infinity<T>();
-
-  T* xn = slot.x.data();
-  T* lo = slot.x_lo.data();
-  const T* xlo = state_lo_.data();
-  bool finite = true;
-  for (int i = 0; i < n; ++i) {
-    const T d = h * (C::b1 * k1[i] + C::b3 * k3[i] + C::b4 * k4[i] + C::b5 * k5[i] + C::b6 * k6[i]);
-    if (options_.compensated) {
-      xn[i] = two_sum(x[i], d + xlo[i], lo[i]);
-    } else {
-      xn[i] = x[i] + d;
-      lo[i] = T(0);
-    }
-    finite = finite && math::isfinite(xn[i]);
-  }
+  const bool finite = rkf56_update(n_, state_.data(), state_lo_.data(), k1_.data(), k_.data(), h, options_.compensated,
+                                   slot.x.data(), slot.x_lo.data());
   slot.s = h;
   return finite ? err : math::infinity<T>();
 }
 
 template <class T>
 void RkfIntegrator<T>::trial(T s, Slot& slot) {
-  using C = Coef<T>;
-  const int n = n_;
-  const T t = time_.hi(), tl = time_.lo();
-  const T* x = state_.data();
-  const T* k1 = k1_.data();
-  T* k2 = k_.data();
-  T* k3 = k2 + n;
-  T* k4 = k3 + n;
-  T* k5 = k4 + n;
-  T* k6 = k5 + n;
-  T* y = y_.data();
-  const T h = s;
-  for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a21 * k1[i]);
-  eval(t + (tl + C::c2 * h), y, k2);
-  for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a31 * k1[i] + C::a32 * k2[i]);
-  eval(t + (tl + C::c3 * h), y, k3);
-  for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a41 * k1[i] + C::a42 * k2[i] + C::a43 * k3[i]);
-  eval(t + (tl + C::c4 * h), y, k4);
-  for (int i = 0; i < n; ++i) y[i] = x[i] + h * (C::a51 * k1[i] + C::a52 * k2[i] + C::a53 * k3[i] + C::a54 * k4[i]);
-  eval(t + (tl + C::c5 * h), y, k5);
-  for (int i = 0; i < n; ++i)
-    y[i] = x[i] + h * (C::a61 * k1[i] + C::a62 * k2[i] + C::a63 * k3[i] + C::a64 * k4[i] + C::a65 * k5[i]);
-  eval(t + (tl + h), y, k6);
-  T* xn = slot.x.data();
-  T* lo = slot.x_lo.data();
-  const T* xlo = state_lo_.data();
-  for (int i = 0; i < n; ++i) {
-    const T d = h * (C::b1 * k1[i] + C::b3 * k3[i] + C::b4 * k4[i] + C::b5 * k5[i] + C::b6 * k6[i]);
-    if (options_.compensated) {
-      xn[i] = two_sum(x[i], d + xlo[i], lo[i]);
-    } else {
-      xn[i] = x[i] + d;
-      lo[i] = T(0);
-    }
-  }
+  auto f = [this](T t, const T* y, T* k) { eval(t, y, k); };
+  rkf56_stages(n_, time_, state_.data(), k1_.data(), k_.data(), y_.data(), s, false, f);
+  rkf56_update(n_, state_.data(), state_lo_.data(), k1_.data(), k_.data(), s, options_.compensated, slot.x.data(),
+               slot.x_lo.data());
   slot.s = s;
   finish_slot(slot);
 }
@@ -488,203 +308,6 @@ void RkfIntegrator<T>::finish_slot(Slot& slot, const T* t_exact) {
   t_end.add(slot.s);
   eval(t_exact ? *t_exact : t_end.value(), slot.x.data(), slot.f.data());
   read_values(slot.g);
-}
-
-// ---------------------------------------------------------------- G-stop
-
-template <class T>
-bool RkfIntegrator<T>::locatable(int fn) const {
-  if (fn < n_sw_) return options_.gstop;
-  return options_.gstop || options_.locate_events ||
-         (options_.locate_stop_events && ev_stops_[static_cast<std::size_t>(fn - n_sw_)]);
-}
-
-template <class T>
-bool RkfIntegrator<T>::crosses(int fn, const Slot& slot, int direction) const {
-  const T v = slot.g[static_cast<std::size_t>(fn)];
-  if (fn < n_sw_) {
-    if (!options_.gstop || !(v == v)) return false;
-    if (rhs_.region_for(fn, v) == rhs_.switch_set(fn).region) return false;
-    // Just switched at p, the argument still within rounding of p on the old
-    // side: not a crossing back.
-    const std::size_t k = static_cast<std::size_t>(fn);
-    return !(sw_held_[k] && abs_value(v - fired_point_[k]) <= hair_[k]);
-  }
-  return event_crosses(fn - n_sw_, v, direction);
-}
-
-template <class T>
-bool RkfIntegrator<T>::event_crosses(int j, T v, int direction) const {
-  const int s0 = sig_[static_cast<std::size_t>(j)];
-  if (s0 == 0 || !(v == v)) return false;
-  if (sign_of(v) == s0) return false;
-  // A function held on its root crosses only once clear of it.
-  if (hair_held_[static_cast<std::size_t>(j)] && abs_value(v) <= hair_[static_cast<std::size_t>(n_sw_ + j)])
-    return false;
-  const bool up = (s0 < 0) == (direction > 0);
-  return events::accepts(ev_dir_[static_cast<std::size_t>(j)], up ? events::Direction::up : events::Direction::down);
-}
-
-template <class T>
-int RkfIntegrator<T>::crossing_side(int fn, const Slot& slot) const {
-  const SwitchSet<T>& s = rhs_.switch_set(fn);
-  return rhs_.region_for(fn, slot.g[static_cast<std::size_t>(fn)]) > s.region ? 1 : -1;
-}
-
-template <class T>
-T RkfIntegrator<T>::crossed_point(int fn, int side) const {
-  if (fn >= n_sw_) return T(0);
-  const SwitchSet<T>& s = rhs_.switch_set(fn);
-  return s.points[static_cast<std::size_t>(side > 0 ? s.region : s.region - 1)];
-}
-
-template <class T>
-int RkfIntegrator<T>::inside_sign(int fn, int side) const {
-  if (fn < n_sw_) return side > 0 ? -1 : 1;
-  return sig_[static_cast<std::size_t>(fn - n_sw_)];
-}
-
-template <class T>
-T RkfIntegrator<T>::estimate(int fn, const Slot& slot) const {
-  const int side = fn < n_sw_ ? crossing_side(fn, slot) : 0;
-  const T p = crossed_point(fn, side);
-  const T g_lo = g0_[static_cast<std::size_t>(fn)] - p;
-  const T g_hi = slot.g[static_cast<std::size_t>(fn)] - p;
-  if (sign_of(g_lo) != inside_sign(fn, side)) return T(0);
-  const T s = abs_value(slot.s) * (g_lo / (g_lo - g_hi));
-  return math::isfinite(s) ? s : T(0);
-}
-
-template <class T>
-T RkfIntegrator<T>::g_tolerance(int fn, T p, T g_lo, T g_hi) const {
-  if (options_.polish_roots) {
-    // To rounding: g within its own rounding noise, estimated from the
-    // magnitude of the argument (switches) or of g at the step start
-    // (events); else the iteration ends on the time resolution.
-    const T scale = fn < n_sw_ ? max_of(abs_value(p), abs_value(g_lo + p)) : abs_value(g_lo);
-    return T(16) * math::epsilon<T>() * scale;
-  }
-  // The paper's |g| <= eps_abs, in the function's own units.
-  const T scale = fn < n_sw_ ? abs_value(p) : max_of(abs_value(g_lo), abs_value(g_hi));
-  return max_of(abs_min_, rel_min_ * scale);
-}
-
-template <class T>
-typename RkfIntegrator<T>::Located RkfIntegrator<T>::locate(int fn, Slot* bound) {
-  const std::int64_t calls_before = rhs_.calls();
-  Located r;
-  const int side = fn < n_sw_ ? crossing_side(fn, *bound) : 0;
-  const T p = crossed_point(fn, side);
-  const int in_sign = inside_sign(fn, side);
-  const std::size_t k = static_cast<std::size_t>(fn);
-  const T g_hi = bound->g[k] - p;
-  const T tol = g_tolerance(fn, p, g0_[k] - p, g_hi);
-  if (g_hi == T(0) || abs_value(g_hi) <= tol) {
-    r.slot = bound;  // the bracket's end is on the root (within tolerance)
-    return r;
-  }
-  // Scratch slots: the two that are not the bracket's end.
-  Slot* scratch[2];
-  int ns = 0;
-  for (Slot& s : slots_)
-    if (&s != bound && ns < 2) scratch[ns++] = &s;
-  Slot* out = bound;  // newest sample on the outside (crossed) side
-  auto free_slot = [&]() { return out == scratch[0] ? scratch[1] : scratch[0]; };
-  const T t_abs = abs_value(time_.hi());
-  auto time_tol = [&](T s) { return T(4) * math::epsilon<T>() * (t_abs + abs_value(s)); };
-
-  T lo = T(0), f_lo = g0_[k] - p;
-  T hi = bound->s, f_hi = g_hi;
-  if (sign_of(f_lo) != in_sign) {
-    // The start is not on the inside (rounding left the argument of a
-    // switch just made on the far side of its point, or a fired event's
-    // function starts on its root): find an inside sample first, halving
-    // towards the start.
-    T s = hi / T(2);
-    bool found = false;
-    for (int it = 0; it < 64 && !found; ++it) {
-      if (abs_value(s) <= time_tol(s)) break;
-      Slot* cur = free_slot();
-      trial(s, *cur);
-      const T f = cur->g[k] - p;
-      if (f == f && sign_of(f) == in_sign) {
-        lo = s;
-        f_lo = f;
-        found = true;
-      } else {
-        if (f == f) {
-          hi = s;
-          f_hi = f;
-          out = cur;
-        }
-        s /= T(2);
-      }
-    }
-    if (!found) {
-      r.at_start = true;
-      locate_calls_ += rhs_.calls() - calls_before;
-      return r;
-    }
-  }
-
-  T x0 = lo, f0 = f_lo, x1 = hi, f1 = f_hi;
-  T x2 = x0 - f0 * (x1 - x0) / (f1 - f0);  // false position
-  if (!strictly_between(x2, lo, hi)) x2 = lo + (hi - lo) / T(2);
-  r.slot = out;
-  for (int it = 1; it <= options_.max_iterations; ++it) {
-    Slot* cur = free_slot();
-    trial(x2, *cur);
-    const T f2 = cur->g[k] - p;
-    if (!(f2 == f2) || !math::isfinite(f2)) {
-      // No value there: shrink towards the inside end.
-      x2 = lo + (x2 - lo) / T(2);
-      continue;
-    }
-    const bool inside = sign_of(f2) == in_sign;
-    if (inside) {
-      lo = x2;
-    } else {
-      hi = x2;
-      out = cur;
-    }
-    // Converged: |g| within tolerance on the crossed side, or on the inside
-    // when the inside end is not itself within tolerance of zero (else a
-    // function that starts on a root just fired would "converge" at once
-    // next to the start, short of its real crossing).
-    if (f2 == T(0) || (abs_value(f2) <= tol && (!inside || abs_value(f_lo) > tol))) {
-      r.slot = cur;
-      break;
-    }
-    // Converged: the sign-change bracket is within the time resolution
-    // (the sample on the crossed side is the cut).
-    if (abs_value(hi - lo) <= T(4) * time_tol(hi)) {
-      r.slot = out;
-      break;
-    }
-    T x3 = muller_step(x0, f0, x1, f1, x2, f2);
-    const T mid = lo + (hi - lo) / T(2);
-    if (abs_value(x3 - x2) <= time_tol(x2)) {
-      // Muller has converged from one side: a sample just past its root on
-      // the other side closes the bracket (so the cut is on the crossed
-      // side, to the resolution, and a root is confirmed, not assumed).
-      const T d = T(2) * time_tol(x2);
-      const T other = inside ? hi : lo;
-      x3 = x2 + (other > x2 ? d : -d);
-      if (!strictly_between(x3, lo, hi)) x3 = mid;
-    } else if (!strictly_between(x3, lo, hi) || abs_value(x3 - x2) > abs_value(x2 - x1) / T(2)) {
-      // Outside the bracket (or NaN), or the steps stopped shrinking (Muller
-      // next to an extremum of g, two roots close together): bisect.
-      x3 = mid;
-    }
-    x0 = x1;
-    f0 = f1;
-    x1 = x2;
-    f1 = f2;
-    x2 = x3;
-    r.slot = out;
-  }
-  locate_calls_ += rhs_.calls() - calls_before;
-  return r;
 }
 
 template <class T>
@@ -735,49 +358,56 @@ void RkfIntegrator<T>::store_hermite(const Slot& end) {
 
 template <class T>
 int RkfIntegrator<T>::fire(int direction) {
-  const T t = time_.hi();
-  int stop = -1;
-  bool assigns = false;
-  // 1. Switches (the list is in function order: switches first).
+  // What this integrator keeps so as not to locate a root just fired again
+  // (the layer does the rest): the point a switch leaves from, an event's
+  // sign after its crossing.
   for (int c = 0; c < n_firing_; ++c) {
-    const Firing& f = firing_[static_cast<std::size_t>(c)];
-    just_fired_[static_cast<std::size_t>(f.fn)] = 1;
+    const discontinuity::Firing& f = firing_[static_cast<std::size_t>(c)];
+    const std::size_t k = static_cast<std::size_t>(f.fn);
+    just_fired_[k] = 1;
     if (f.fn >= n_sw_) {
-      assigns = assigns || ev_assigns_[static_cast<std::size_t>(f.fn - n_sw_)];
+      sig_[static_cast<std::size_t>(f.fn - n_sw_)] = f.crossing * direction;
       continue;
     }
     const SwitchSet<T>& s = rhs_.switch_set(f.fn);
     const int from = s.region;
-    if (f.to == from + 1) fired_point_[static_cast<std::size_t>(f.fn)] = s.points[static_cast<std::size_t>(from)];
-    else if (f.to == from - 1) fired_point_[static_cast<std::size_t>(f.fn)] = s.points[static_cast<std::size_t>(f.to)];
-    else fired_point_[static_cast<std::size_t>(f.fn)] = math::quiet_nan<T>();
-    sw_held_[static_cast<std::size_t>(f.fn)] = 1;
-    rhs_.set_region(f.fn, f.to);
-    ++counts_[static_cast<std::size_t>(s.kind)];
-    if (options_.log)
-      log_.push_back(
-          EventRecord<T>{t, s.kind, s.index, f.crossing, rhs_.log_value(f.fn, from), rhs_.log_value(f.fn, f.to)});
+    if (f.to == from + 1) fired_point_[k] = s.points[static_cast<std::size_t>(from)];
+    else if (f.to == from - 1) fired_point_[k] = s.points[static_cast<std::size_t>(f.to)];
+    else fired_point_[k] = math::quiet_nan<T>();
+    sw_held_[k] = 1;
   }
-  // 2. Model events: every assignment value first, then the actions.
-  if (assigns) {
-    const StepInputs<T> in = rhs_.inputs(time_.value());
-    rhs_.kernel().action_values(state_.data(), in, values_.data());
-  }
-  for (int c = 0; c < n_firing_; ++c) {
-    const Firing& f = firing_[static_cast<std::size_t>(c)];
-    if (f.fn < n_sw_) continue;
-    const int j = f.fn - n_sw_;
-    // Sign after the crossing, in the direction of integration.
-    sig_[static_cast<std::size_t>(j)] = f.crossing * direction;
-    if (apply_event_actions(info().events[static_cast<std::size_t>(j)], values_.data(), state_.data(), state_lo_.data(),
-                            rhs_.modes_data()) &&
-        stop < 0)
-      stop = j;
-    ++counts_[static_cast<std::size_t>(EventKind::user)];
-    if (options_.log) log_.push_back(EventRecord<T>{t, EventKind::user, j, f.crossing, -1, -1});
-  }
+  discontinuity::FireAt<T> at;
+  at.kernel = &rhs_.kernel();
+  at.t_log = time_.hi();
+  at.t_eval = time_.value();
+  at.x = state_.data();
+  at.x_lo = state_lo_.data();
+  at.modes = rhs_.modes_data();
+  at.params = rhs_.params().size() ? rhs_.params().data() : nullptr;
+  const discontinuity::Fired fired = rhs_.layer().fire(
+      rhs_.discrete(), std::span<const discontinuity::Firing>(firing_.data(), static_cast<std::size_t>(n_firing_)), at);
   have_k1_ = false;
-  return stop;
+  return fired.stop_event;
+}
+
+template <class T>
+StepResult<T> RkfIntegrator<T>::after_firing(StepResult<T> out, int direction, bool cut) {
+  const int stop = fire(direction);
+  out.n_events = n_firing_;
+  const IntegratorStatus st = start_point(direction, true);
+  if (st != IntegratorStatus::Success) {
+    out.status = st;
+    out.h = T(0);
+    out.t = time();
+    return out;
+  }
+  if (stop >= 0) {
+    out.status = IntegratorStatus::Stopped;
+    out.stop_event = stop;
+  } else if (cut && discontinuity::Layer<T>::note_step(rhs_.discrete(), zeno_, true, abs_value(out.h), time())) {
+    out.status = IntegratorStatus::Zeno;
+  }
+  return out;
 }
 
 // ---------------------------------------------------------------- stepping
@@ -811,24 +441,14 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
       for (int j = 0; j < n_ev_; ++j) {
         const int s = sig_[static_cast<std::size_t>(j)];
         if (g0_[static_cast<std::size_t>(n_sw_ + j)] != T(0) || s == 0) continue;
-        const bool up = (s > 0) == (direction > 0);
-        if (!events::accepts(ev_dir_[static_cast<std::size_t>(j)],
-                             up ? events::Direction::up : events::Direction::down))
-          continue;
+        const int crossing = s * direction;  // its motion's sign, in time
+        if (!rhs_.layer().accepts(j, crossing)) continue;
         hair_[static_cast<std::size_t>(n_sw_ + j)] = T(0);
-        firing_[static_cast<std::size_t>(n_firing_++)] = Firing{n_sw_ + j, up ? 1 : -1, 0};
+        firing_[static_cast<std::size_t>(n_firing_++)] = discontinuity::Firing{n_sw_ + j, crossing, 0};
       }
       if (n_firing_ > 0) {
         for (char& c : just_fired_) c = 0;
-        const int stop = fire(direction);
-        out.n_events = n_firing_;
-        const IntegratorStatus st2 = start_point(direction, true);
-        if (st2 != IntegratorStatus::Success) return fail(st2);
-        if (stop >= 0) {
-          out.status = IntegratorStatus::Stopped;
-          out.stop_event = stop;
-        }
-        return out;
+        return after_firing(out, direction, false);
       }
     }
   }
@@ -893,7 +513,7 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
   if (primary < 0) {
     store_hermite(*end);
     commit(*end);
-    tiny_run_ = 0;
+    discontinuity::Layer<T>::note_step(rhs_.discrete(), zeno_, false, T(0), T(0));
     lands = clipped;
     if (lands && target) time_ = ExtendedTime<T>(*target);
     out.h = end->s;
@@ -907,18 +527,9 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
       hair_[static_cast<std::size_t>(fn)] = T(0);
       // The sign before the crossing was -(the sign at the end) (commit set it).
       const int s_end = sig_[static_cast<std::size_t>(j)];
-      const bool up = (s_end > 0) == (direction > 0);
-      firing_[static_cast<std::size_t>(n_firing_++)] = Firing{fn, up ? 1 : -1, 0};
+      firing_[static_cast<std::size_t>(n_firing_++)] = discontinuity::Firing{fn, s_end * direction, 0};
     }
-    const int stop = fire(direction);
-    out.n_events = n_firing_;
-    const IntegratorStatus st = start_point(direction, true);
-    if (st != IntegratorStatus::Success) return fail(st);
-    if (stop >= 0) {
-      out.status = IntegratorStatus::Stopped;
-      out.stop_event = stop;
-    }
-    return out;
+    return after_firing(out, direction, false);
   }
 
   // Locate the earliest root: each function crossing before the current
@@ -953,26 +564,15 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
       if (pick < n_sw_) {
         const int side = crossing_side(pick, *cut_slot);
         const int to = rhs_.region_for(pick, g0_[static_cast<std::size_t>(pick)], side);
-        const int crossing = side * direction;
-        firing_[static_cast<std::size_t>(n_firing_++)] = Firing{pick, crossing, to};
+        firing_[static_cast<std::size_t>(n_firing_++)] = discontinuity::Firing{pick, side * direction, to};
       } else {
         const int j = pick - n_sw_;
-        const bool up = (sig_[static_cast<std::size_t>(j)] < 0) == (direction > 0);
         hair_[static_cast<std::size_t>(pick)] = g_tolerance(pick, T(0), g0_[static_cast<std::size_t>(pick)], T(0));
-        firing_[static_cast<std::size_t>(n_firing_++)] = Firing{pick, up ? 1 : -1, 0};
+        firing_[static_cast<std::size_t>(n_firing_++)] = discontinuity::Firing{
+            pick, discontinuity::Layer<T>::time_crossing(sig_[static_cast<std::size_t>(j)], direction), 0};
       }
-      const int stop = fire(direction);
-      out.n_events = n_firing_;
       out.h = T(0);
-      const IntegratorStatus st = start_point(direction, true);
-      if (st != IntegratorStatus::Success) return fail(st);
-      if (stop >= 0) {
-        out.status = IntegratorStatus::Stopped;
-        out.stop_event = stop;
-      } else if (options_.zeno_steps > 0 && ++tiny_run_ >= options_.zeno_steps) {
-        out.status = IntegratorStatus::Zeno;
-      }
-      return out;
+      return after_firing(out, direction, true);
     }
     // A root at the same cut, to the time resolution (e.g. two tables of
     // one argument with the same knot): fires with it.
@@ -991,7 +591,7 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
     // fires at the start); the step stands as it is.
     store_hermite(*end);
     commit(*end);
-    tiny_run_ = 0;
+    discontinuity::Layer<T>::note_step(rhs_.discrete(), zeno_, false, T(0), T(0));
     lands = clipped;
     if (lands && target) time_ = ExtendedTime<T>(*target);
     out.h = end->s;
@@ -1027,14 +627,15 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
       const T p = crossed_point(fn, side);
       const T floor = T(8) * math::epsilon<T>() * max_of(abs_value(p), abs_value(cut.g[k]));
       hair_[k] = T(2) * max_of(max_of(g_tolerance(fn, p, g0_[k] - p, cut.g[k] - p), abs_value(cut.g[k] - p)), floor);
-      firing_[static_cast<std::size_t>(n_firing_++)] = Firing{fn, side * direction, rhs_.switch_set(fn).region + side};
+      firing_[static_cast<std::size_t>(n_firing_++)] =
+          discontinuity::Firing{fn, side * direction, rhs_.switch_set(fn).region + side};
     } else {
       const int j = fn - n_sw_;
-      const bool up = (sig_[static_cast<std::size_t>(j)] < 0) == (direction > 0);
       const T g = cut.g[k];
       const T floor = T(8) * math::epsilon<T>() * abs_value(g0_[k]);
       hair_[k] = T(2) * max_of(max_of(g_tolerance(fn, T(0), g0_[k], g), abs_value(g)), floor);
-      firing_[static_cast<std::size_t>(n_firing_++)] = Firing{fn, up ? 1 : -1, 0};
+      firing_[static_cast<std::size_t>(n_firing_++)] = discontinuity::Firing{
+          fn, discontinuity::Layer<T>::time_crossing(sig_[static_cast<std::size_t>(j)], direction), 0};
     }
   }
   // commit() sets every event's sign from the cut's values; fire() then
@@ -1044,31 +645,15 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
   commit(cut);
   lands = clipped && at_end;
   if (lands && target) time_ = ExtendedTime<T>(*target);  // events at the target are logged there
-  const int stop = fire(direction);
-  out.n_events = n_firing_;
   out.h = cut.s;
   out.t = time();
-  const IntegratorStatus st = start_point(direction, true);
-  if (st != IntegratorStatus::Success) return fail(st);
-  if (stop >= 0) {
-    out.status = IntegratorStatus::Stopped;
-    out.stop_event = stop;
-  } else {
-    T zeno = options_.zeno_step;
-    if (zeno == T(0)) zeno = T(1024) * math::epsilon<T>() * max_of(T(1), abs_value(time()));
-    if (abs_value(cut.s) < zeno) {
-      if (options_.zeno_steps > 0 && ++tiny_run_ >= options_.zeno_steps) out.status = IntegratorStatus::Zeno;
-    } else {
-      tiny_run_ = 0;
-    }
-  }
-  return out;
+  return after_firing(out, direction, true);
 }
 
 template <class T>
 StepResult<T> RkfIntegrator<T>::step(T max_h) {
   if (!(max_h == max_h) || max_h == T(0)) return {IntegratorStatus::InvalidInput, T(0), time()};
-  require_tables();
+  rhs_.require_tables();
   bool lands = false;
   return do_step(max_h > T(0) ? 1 : -1, abs_value(max_h), lands, nullptr);
 }
@@ -1076,7 +661,7 @@ StepResult<T> RkfIntegrator<T>::step(T max_h) {
 template <class T>
 template <class AfterStep>
 RkResult<T> RkfIntegrator<T>::propagate(T t_end, AfterStep&& after_step) {
-  require_tables();
+  rhs_.require_tables();
   RkResult<T> r;
   r.t = time();
   if (!math::isfinite(t_end)) {
@@ -1101,10 +686,10 @@ RkResult<T> RkfIntegrator<T>::propagate(T t_end, AfterStep&& after_step) {
     const bool taken = s.h != T(0) || s.n_events > 0;
     if (taken) {
       if (lands) time_ = ExtendedTime<T>(t_end);
-      count_step(r, s);
+      discontinuity::count_step(r, s);
       after_step();
     }
-    if (!continues(r, s, options_.max_events)) break;
+    if (!discontinuity::continues(r, s, options_.max_events)) break;
     if (lands) break;
   }
   if (r.n_steps == 0) r.min_h = T(0);

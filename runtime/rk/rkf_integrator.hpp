@@ -155,9 +155,9 @@ class RkfIntegrator {
 
   // Every G-stop and event since construction or clear_event_log(), in
   // time order, in TaylorIntegrator's form (EventRecord).
-  const std::vector<EventRecord<T>>& event_log() const { return log_; }
-  void clear_event_log() { log_.clear(); }
-  std::int64_t gstop_count(EventKind kind) const { return counts_[static_cast<std::size_t>(kind)]; }
+  const std::vector<EventRecord<T>>& event_log() const { return rhs_.discrete().log; }
+  void clear_event_log() { rhs_.discrete().log.clear(); }
+  std::int64_t gstop_count(EventKind kind) const { return rhs_.discrete().counts[static_cast<std::size_t>(kind)]; }
   std::string event_name(const EventRecord<T>& r) const;
   std::string outcome(IntegratorStatus status, int stop_event) const;
   template <class Result>
@@ -187,7 +187,6 @@ class RkfIntegrator {
   // Function fn: switch fn (its argument's value) for fn < n_sw_, else
   // model event fn - n_sw_ (its row's value).
   int fn_var(int fn) const;
-  void require_tables() const;
   void invalidate();
   void eval(T t, const T* x, T* f, int order = 0);
   void read_values(std::vector<T>& g) const;
@@ -217,9 +216,12 @@ class RkfIntegrator {
   // Muller on the step for fn's root in (0, bound->s]; the cut's slot, or
   // at_start when the function is across its root at the step start.
   Located locate(int fn, Slot* bound);
-  // Applies firing_ at the current point (already moved there). Returns the
-  // first stopping event or -1.
+  // Applies firing_ at the current point (already moved there) through the
+  // discontinuity layer. Returns the first stopping event or -1.
   int fire(int direction);
+  // fire(), then stage 1 at the new point; the status (Stopped, or Zeno
+  // after a `cut` step of |out.h|).
+  StepResult<T> after_firing(StepResult<T> out, int direction, bool cut);
   void commit(Slot& slot);
 
   // One step, |h| <= bound; `lands`: it was clipped to exactly bound, and
@@ -254,32 +256,21 @@ class RkfIntegrator {
   std::vector<char> just_fired_;            // fired at the current point
   std::vector<char> at_bound_, candidate_;  // per step
   std::vector<int> cand_side_;
-  // Per event: direction, stop / assignment actions.
-  std::vector<events::Direction> ev_dir_;
-  std::vector<char> ev_stops_, ev_assigns_;
-  std::vector<T> values_;  // Kernel::action_values' output
   // Without G-stop: mode-assigning events applied per stage (stage_modes).
   StageModes<T> stage_modes_;
   int direction_ = 1;
 
-  // Firing list of the current cut: function, crossing (+1 up, -1 down in
-  // time), a switch's new region.
-  struct Firing {
-    int fn = 0;
-    int crossing = 0;
-    int to = 0;
-  };
-  std::vector<Firing> firing_;
+  // Firing list of the current cut (the layer's: function, crossing, a
+  // switch's new region).
+  std::vector<discontinuity::Firing> firing_;
   int n_firing_ = 0;
 
   bool have_k1_ = false;
   bool fresh_ = true;
   T h_next_ = T(0);
   int last_direction_ = 0;
-  int tiny_run_ = 0;
+  discontinuity::ZenoRule<T> zeno_;
   std::int64_t total_steps_ = 0, total_rejected_ = 0, locate_calls_ = 0;
-  std::vector<EventRecord<T>> log_;
-  std::int64_t counts_[3] = {0, 0, 0};
 
   // Hermite data of the last step (grid mode hermite).
   bool keep_hermite_ = false;
