@@ -4,6 +4,8 @@
 #include <charconv>
 #include <stdexcept>
 #include <unordered_map>
+#include <utility>
+#include <vector>
 
 #include "compiler/decompose/decomposition.hpp"
 #include "compiler/lower/dag.hpp"
@@ -85,9 +87,24 @@ class Emitter {
     v.scalar = n.scalar;
     v.exponent = n.exponent;
     v.index = n.index;
+    // A row of scalars only (parameters, modes, table segments, the branch)
+    // is constant over a step: a product with it needs one term per order.
+    bool constant = v.op != AuxOp::Time;
+    for (int a : v.args) constant = constant && is_constant(a);
+    if (v.op == AuxOp::Mul && is_constant(v.args[0]) != is_constant(v.args[1])) {
+      v.op = AuxOp::Scale;
+      if (is_constant(v.args[0])) std::swap(v.args[0], v.args[1]);
+    }
     v.text = render(v);
     d_.aux.push_back(std::move(v));
+    constant_.resize(static_cast<std::size_t>(d_.n_vars()), false);
+    constant_.back() = constant;
     return d_.n_vars() - 1;
+  }
+
+  bool is_constant(int row) const {
+    return row >= d_.n_states && static_cast<std::size_t>(row) < constant_.size() &&
+           constant_[static_cast<std::size_t>(row)];
   }
 
   std::string var(int v) const {
@@ -125,6 +142,7 @@ class Emitter {
       case AuxOp::ScalarSub: return s + " - " + a(0);
       case AuxOp::Neg: return "-" + a(0);
       case AuxOp::Mul: return a(0) + " * " + a(1);
+      case AuxOp::Scale: return a(0) + " * " + a(1) + "    [" + a(1) + " constant]";
       case AuxOp::MulScalar: return s + " * " + a(0);
       case AuxOp::Div: return a(0) + " / " + a(1);
       case AuxOp::DivScalar: return a(0) + " / " + s;
@@ -142,6 +160,7 @@ class Emitter {
       case AuxOp::Acos: return "acos(" + a(0) + ")    [uses " + a(1) + " = sqrt(1 - " + a(0) + "^2)]";
       case AuxOp::Atan: return "atan(" + a(0) + ")    [uses " + a(1) + " = 1 + " + a(0) + "^2]";
       case AuxOp::Atan2: return "atan2(" + a(0) + ", " + a(1) + ")    [uses " + a(2) + "]";
+      case AuxOp::AngleWrap: return "wrap(" + a(0) + ")";
       case AuxOp::Select: {
         std::string out = "piecewise#" + std::to_string(v.index) + "(";
         for (std::size_t i = 0; i < v.args.size(); ++i) out += (i ? ", " : "") + a(i);
@@ -155,6 +174,7 @@ class Emitter {
   lower::Dag& dag_;
   Decomposition& d_;
   std::unordered_map<int, int> rows_;
+  std::vector<bool> constant_;  // per row: constant over a step
 };
 
 Decomposition decompose_dynamics(const model::Model& m) {

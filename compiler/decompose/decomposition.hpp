@@ -52,6 +52,7 @@ enum class AuxOp {
   ScalarSub,   // s - a
   Neg,         // -a
   Mul,         // a * b
+  Scale,       // a * b, b constant over the step (coefficients of order >= 1 zero): (u)_k = a_k b_0
   MulScalar,   // a * s    (division by a constant becomes this with 1/c)
   Div,         // a / b
   DivScalar,   // a / s    (s a runtime scalar; constants use MulScalar)
@@ -69,6 +70,7 @@ enum class AuxOp {
   Acos,        // acos(a), b = sqrt(1 - a^2)
   Atan,        // atan(a), b = 1 + a^2
   Atan2,       // atan2(a, b), c = a^2 + b^2
+  AngleWrap,   // atan2(sin(a), cos(a)): a wrapped into (-pi, pi]; its series is a's from order 1 on
   Select,      // piecewise: the row args[StepInputs::branches[index]]
 };
 

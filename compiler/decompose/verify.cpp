@@ -15,6 +15,7 @@ std::size_t arity(AuxOp op) {
     case AuxOp::Add:
     case AuxOp::Sub:
     case AuxOp::Mul:
+    case AuxOp::Scale:
     case AuxOp::Div:
     case AuxOp::Asin:
     case AuxOp::Acos:

@@ -69,6 +69,14 @@ Value Lowering::unary(AuxOp op, int a) {
   // sqrt(a)^2 = a: r^3 with r = sqrt(x^2 + y^2) costs one product, not two.
   if (op == AuxOp::Square && !dag_.node(a).is_state && dag_.node(a).op == AuxOp::Sqrt)
     return Value{false, {}, dag_.node(a).args[0]};
+  // sin and cos of acos(x) and asin(x) are x and sqrt(1 - x^2), which the
+  // inverse function's recurrence has as rows already (principal values:
+  // the sine of acos and the cosine of asin are >= 0).
+  const Node& arg = dag_.node(a);
+  if ((op == AuxOp::Sin || op == AuxOp::Cos) && !arg.is_state && (arg.op == AuxOp::Acos || arg.op == AuxOp::Asin)) {
+    const bool is_x = (op == AuxOp::Cos) == (arg.op == AuxOp::Acos);
+    return Value{false, {}, arg.args[is_x ? 0 : 1]};
+  }
   Node n;
   n.op = op;
   n.args = {a};
@@ -244,6 +252,11 @@ Value Lowering::call(Func f, const std::vector<Value>& a, double exponent) {
     case Func::Atan2: {
       int y = as_node(a[0]);
       int x = as_node(a[1]);
+      // atan2(sin u, cos u) is u wrapped into (-pi, pi]: u's series from order 1.
+      const Node& ny = dag_.node(y);
+      const Node& nx = dag_.node(x);
+      if (!ny.is_state && !nx.is_state && ny.op == AuxOp::Sin && nx.op == AuxOp::Cos && ny.args == nx.args)
+        return unary(AuxOp::AngleWrap, ny.args[0]);
       int r2 = binary(AuxOp::Add, unary(AuxOp::Square, y).node, unary(AuxOp::Square, x).node).node;
       Node n;
       n.op = AuxOp::Atan2;

@@ -66,6 +66,12 @@ template <class T>
 inline T mul(const T* a, const T* b, int k) {
   return convolution(a, b, k, 0, k);
 }
+// b constant over the step (b_j = 0 for j >= 1): the product's convolution
+// has the one term a_k b_0.
+template <class T>
+inline T scale(const T* a, const T* b, int k) {
+  return a[k] * b[0];
+}
 template <class T>
 inline T mul_scalar(const T* a, T s, int k) {
   return a[k] * s;
@@ -171,6 +177,13 @@ inline T atan2(const T* y, const T* x, const T* c, const T* w, int k) {
   if (k == 0) return math::atan2(y[0], x[0]);
   T num = weighted_convolution(y, x, k, k) - weighted_convolution(x, y, k, k);
   return (num - weighted_convolution(w, c, k, k - 1)) / (T(k) * c[0]);
+}
+
+// w = atan2(sin a, cos a) = a + 2 pi n with n constant while cos a, sin a are
+// not both zero (never): w_0 as written, w_k = a_k.
+template <class T>
+inline T angle_wrap(const T* a, int k) {
+  return k == 0 ? math::atan2(math::sin(a[0]), math::cos(a[0])) : a[k];
 }
 
 }  // namespace taylorc::rec

@@ -65,12 +65,14 @@ void check_case(const OracleCase& c, double tolerance) {
   const int stride = kOrder + 1;
   std::vector<T> tape(static_cast<std::size_t>(info.n_vars * stride));
   std::vector<T> x0(2);
-  kernel->initial_state(nullptr, x0.data());
+  const std::vector<T> params(info.default_params.begin(), info.default_params.end());  // p
+  kernel->initial_state(params.data(), x0.data());
   EXPECT_TRUE(x0[0] == T(c.x0) && x0[1] == T(c.y0));
   tape[0] = x0[0];
   tape[static_cast<std::size_t>(stride)] = x0[1];
   StepInputs<T> in;
   in.t = T(0.25);
+  in.params = params.data();
   kernel->jet(tape.data(), kOrder, in);
 
   auto row = [&](int v) { return std::vector<T>(tape.begin() + v * stride, tape.begin() + (v + 1) * stride); };

@@ -9,7 +9,8 @@
 
 namespace taylorc::testing {
 
-// Each case: two states x, y from (x0, y0) at t0, and one output.
+// Each case: two states x, y from (x0, y0) at t0, and one output; the
+// parameter p = 0.7 (P in the oracle) is constant.
 #define TAYLORC_ORACLE_CASES(X)                                                                                        \
   X(arithmetic, "(x * y - 0.3) / (1 + y)", (x * y - T(0.3)) / (T(1) + y), "x - 0.5 * y - t / 3",                       \
     x - T(0.5) * y - t / T(3), "x / y - 2 * x", x / y - T(2) * x, 0.5, 0.8)                                            \
@@ -38,7 +39,14 @@ namespace taylorc::testing {
     "sinh(x) * cosh(y)", sinh(x) * cosh(y), 0.3, 0.7)                                                                  \
   X(tanh, "tanh(x - y)", tanh(x - y), "tanh(2 * x) * y", tanh(T(2) * x) * y, "tanh(x * y)", tanh(x * y), 0.3, 0.7)     \
   X(time_and_pi, "cos(t) * pi / 4", cos(t) * T(3.141592653589793) / T(4), "-y + t^2 / 10", -y + t * t / T(10),         \
-    "x * t", x * t, 0.3, 0.7)
+    "x * t", x * t, 0.3, 0.7)                                                                                          \
+  /* the rewrites of lowering: sin/cos of acos/asin, atan2(sin u, cos u) (wrapped: u > pi here) */                     \
+  X(identities, "sin(acos(0.5 * x)) * y", sin(acos(T(0.5) * x)) * y, "cos(asin(y - 0.5)) - atan2(sin(x), cos(x))",     \
+    cos(asin(y - T(0.5))) - atan2(sin(x), cos(x)), "atan2(sin(x * y + 3), cos(x * y + 3)) + cos(acos(0.3 * y))",       \
+    atan2(sin(x * y + T(3)), cos(x * y + T(3))) + cos(acos(T(0.3) * y)), 0.3, 0.7)                                     \
+  /* rows constant over a step (of the parameter p = 0.7): products with them, divisions by them */                    \
+  X(constant_rows, "x * sin(p) - y * sqrt(p)", x* sin(P) - y * sqrt(P), "y * cos(p) / (1 + p)",                        \
+    y * cos(P) / (T(1) + P), "x * exp(p) * y + x / sqrt(p)", x * exp(P) * y + x / sqrt(P), 0.4, 0.6)
 
 struct OracleCase {
   const char* name;
@@ -48,10 +56,11 @@ struct OracleCase {
 
 inline std::vector<OracleCase> oracle_cases() {
   std::vector<OracleCase> out;
-#define TAYLORC_CASE_TEXT(NAME, DX, CX, DY, CY, DO, CO, X0, Y0)                                                     \
-  out.push_back({#NAME,                                                                                             \
-                 std::string("model case_") + #NAME +                                                               \
-                     "\nstate x = " #X0 "\nstate y = " #Y0 "\nder x = " DX "\nder y = " DY "\noutput o = " DO "\n", \
+#define TAYLORC_CASE_TEXT(NAME, DX, CX, DY, CY, DO, CO, X0, Y0)                                           \
+  out.push_back({#NAME,                                                                                   \
+                 std::string("model case_") + #NAME +                                                     \
+                     "\nparam p = 0.7\nstate x = " #X0 "\nstate y = " #Y0 "\nder x = " DX "\nder y = " DY \
+                     "\noutput o = " DO "\n",                                                             \
                  X0, Y0});
   TAYLORC_ORACLE_CASES(TAYLORC_CASE_TEXT)
 #undef TAYLORC_CASE_TEXT
@@ -61,20 +70,21 @@ inline std::vector<OracleCase> oracle_cases() {
 // The oracle's series of x, y and the output for case `name`.
 template <class T>
 std::vector<Jet<T>> oracle_series(const std::string& name, std::size_t order, T t0) {
-#define TAYLORC_CASE_JET(NAME, DX, CX, DY, CY, DO, CO, X0, Y0)     \
-  if (name == #NAME) {                                             \
-    auto rhs = [](const Jet<T>& t, const std::vector<Jet<T>>& s) { \
-      [[maybe_unused]] const Jet<T>& x = s[0];                     \
-      [[maybe_unused]] const Jet<T>& y = s[1];                     \
-      (void)t;                                                     \
-      return std::vector<Jet<T>>{CX, CY};                          \
-    };                                                             \
-    auto sol = picard<T>(order, t0, {T(X0), T(Y0)}, rhs);          \
-    [[maybe_unused]] const Jet<T>& x = sol[0];                     \
-    [[maybe_unused]] const Jet<T>& y = sol[1];                     \
-    const Jet<T> t = Jet<T>::variable(order, t0);                  \
-    (void)t;                                                       \
-    return {sol[0], sol[1], CO};                                   \
+#define TAYLORC_CASE_JET(NAME, DX, CX, DY, CY, DO, CO, X0, Y0)      \
+  if (name == #NAME) {                                              \
+    [[maybe_unused]] const T P = T(0.7);                            \
+    auto rhs = [&](const Jet<T>& t, const std::vector<Jet<T>>& s) { \
+      [[maybe_unused]] const Jet<T>& x = s[0];                      \
+      [[maybe_unused]] const Jet<T>& y = s[1];                      \
+      (void)t;                                                      \
+      return std::vector<Jet<T>>{CX, CY};                           \
+    };                                                              \
+    auto sol = picard<T>(order, t0, {T(X0), T(Y0)}, rhs);           \
+    [[maybe_unused]] const Jet<T>& x = sol[0];                      \
+    [[maybe_unused]] const Jet<T>& y = sol[1];                      \
+    const Jet<T> t = Jet<T>::variable(order, t0);                   \
+    (void)t;                                                        \
+    return {sol[0], sol[1], CO};                                    \
   }
   TAYLORC_ORACLE_CASES(TAYLORC_CASE_JET)
 #undef TAYLORC_CASE_JET

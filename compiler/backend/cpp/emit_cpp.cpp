@@ -62,6 +62,7 @@ class BodyPrinter {
       case AuxOp::ScalarSub: return lhs + "rec::scalar_sub(" + scalar(a.scalar) + ", " + arg(0) + ", k);";
       case AuxOp::Neg: return lhs + "rec::neg(" + arg(0) + ", k);";
       case AuxOp::Mul: return lhs + "rec::mul(" + arg(0) + ", " + arg(1) + ", k);";
+      case AuxOp::Scale: return lhs + "rec::scale(" + arg(0) + ", " + arg(1) + ", k);";
       case AuxOp::MulScalar: return lhs + "rec::mul_scalar(" + arg(0) + ", " + scalar(a.scalar) + ", k);";
       case AuxOp::Div: return lhs + "rec::div(" + arg(0) + ", " + arg(1) + ", " + w + ", k);";
       case AuxOp::DivScalar: return lhs + "rec::div_scalar(" + arg(0) + ", " + scalar(a.scalar) + ", k);";
@@ -79,6 +80,7 @@ class BodyPrinter {
       case AuxOp::Acos: return lhs + "rec::acos(" + arg(0) + ", " + arg(1) + ", " + w + ", k);";
       case AuxOp::Atan: return lhs + "rec::atan(" + arg(0) + ", " + arg(1) + ", " + w + ", k);";
       case AuxOp::Atan2: return lhs + "rec::atan2(" + arg(0) + ", " + arg(1) + ", " + arg(2) + ", " + w + ", k);";
+      case AuxOp::AngleWrap: return lhs + "rec::angle_wrap(" + arg(0) + ", k);";
       case AuxOp::Select: {
         std::string s = "switch (in.branches[" + std::to_string(a.index) + "]) {";
         for (std::size_t i = 0; i < a.args.size(); ++i)

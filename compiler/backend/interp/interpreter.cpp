@@ -39,6 +39,7 @@ void coefficient(const Decomposition& d, int v, T* tape, int stride, int k, cons
     case AuxOp::ScalarSub: w[k] = rec::scalar_sub(scalar_value(a.scalar, in), arg(0), k); return;
     case AuxOp::Neg: w[k] = rec::neg(arg(0), k); return;
     case AuxOp::Mul: w[k] = rec::mul(arg(0), arg(1), k); return;
+    case AuxOp::Scale: w[k] = rec::scale(arg(0), arg(1), k); return;
     case AuxOp::MulScalar: w[k] = rec::mul_scalar(arg(0), scalar_value(a.scalar, in), k); return;
     case AuxOp::Div: w[k] = rec::div(arg(0), arg(1), w, k); return;
     case AuxOp::DivScalar: w[k] = rec::div_scalar(arg(0), scalar_value(a.scalar, in), k); return;
@@ -56,6 +57,7 @@ void coefficient(const Decomposition& d, int v, T* tape, int stride, int k, cons
     case AuxOp::Acos: w[k] = rec::acos(arg(0), arg(1), w, k); return;
     case AuxOp::Atan: w[k] = rec::atan(arg(0), arg(1), w, k); return;
     case AuxOp::Atan2: w[k] = rec::atan2(arg(0), arg(1), arg(2), w, k); return;
+    case AuxOp::AngleWrap: w[k] = rec::angle_wrap(arg(0), k); return;
     case AuxOp::Select: w[k] = arg(static_cast<std::size_t>(in.branches[a.index]))[k]; return;
   }
 }

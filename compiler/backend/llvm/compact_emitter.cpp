@@ -23,6 +23,7 @@ const char* op_name(AuxOp op) {
     case AuxOp::ScalarSub: return "scalar_sub";
     case AuxOp::Neg: return "neg";
     case AuxOp::Mul: return "mul";
+    case AuxOp::Scale: return "scale";
     case AuxOp::MulScalar: return "mul_scalar";
     case AuxOp::Div: return "div";
     case AuxOp::DivScalar: return "div_scalar";
@@ -40,6 +41,7 @@ const char* op_name(AuxOp op) {
     case AuxOp::Acos: return "acos";
     case AuxOp::Atan: return "atan";
     case AuxOp::Atan2: return "atan2";
+    case AuxOp::AngleWrap: return "angle_wrap";
     case AuxOp::Select: return "select";
   }
   return "op";

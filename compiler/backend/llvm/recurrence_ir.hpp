@@ -63,6 +63,7 @@ class RecurrenceEmitter {
       case AuxOp::ScalarSub: return set(o.w, zero ? fsub(s, a0(o.a)) : ir_.CreateFNeg(ak(o.a)));
       case AuxOp::Neg: return set(o.w, ir_.CreateFNeg(ak(o.a)));
       case AuxOp::Mul: return set(o.w, convolution(o.a, o.b, p_.index(0)));
+      case AuxOp::Scale: return set(o.w, fmul(ak(o.a), a0(o.b)));
       case AuxOp::MulScalar: return set(o.w, fmul(ak(o.a), s));
       case AuxOp::Div: return set(o.w, fdiv(fsub(ak(o.a), convolution(o.b, o.w, p_.index(1))), a0(o.b)));
       case AuxOp::DivScalar: return set(o.w, fdiv(ak(o.a), s));
@@ -86,6 +87,7 @@ class RecurrenceEmitter {
       case AuxOp::Acos: return set(o.w, zero ? math(MathFn::Acos, {a0(o.a)}) : inverse_trig_tail(o, -1.0));
       case AuxOp::Atan: return set(o.w, zero ? math(MathFn::Atan, {a0(o.a)}) : inverse_trig_tail(o, 1.0));
       case AuxOp::Atan2: return set(o.w, zero ? math(MathFn::Atan2, {a0(o.a), a0(o.b)}) : atan2_tail(o));
+      case AuxOp::AngleWrap: return set(o.w, zero ? angle_wrap_0(a0(o.a)) : ak(o.a));
     }
   }
 
@@ -149,6 +151,10 @@ class RecurrenceEmitter {
   llvm::Value* inverse_trig_tail(const RowOperands<Row>& o, double sign) {
     llvm::Value* tail = fdiv(weighted(o.w, o.b, km1()), fp_k());
     return fdiv(fsub(fmul(constant(sign), ak(o.a)), tail), a0(o.b));
+  }
+  // rec::angle_wrap at order 0: atan2(sin a_0, cos a_0).
+  llvm::Value* angle_wrap_0(llvm::Value* a0) {
+    return math(MathFn::Atan2, {math(MathFn::Sin, {a0}), math(MathFn::Cos, {a0})});
   }
   // [sum j (x_{k-j} y_j - y_{k-j} x_j) - sum_{j<k} j w_j c_{k-j}] / (k c_0)
   llvm::Value* atan2_tail(const RowOperands<Row>& o) {

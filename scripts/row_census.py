@@ -1,0 +1,71 @@
+#!/usr/bin/env python3
+"""Rows of a `taylorc decompose` listing that a step computes, by operation.
+
+Usage: taylorc decompose MODEL | scripts/row_census.py [--branches 0=9,1=9,2=9,3=1,4=0]
+A step computes the rows the derivatives, events and switching functions
+need (the output-only rows are skipped), and of the branch-guarded rows only
+those of the active branches (--branches: piecewise=branch; default: every
+guarded row counted as inactive). Prints the count per operation class and
+the cost per order k in multiply-adds (convolutions: k + 1 terms, etc.).
+"""
+import re, sys, argparse, collections
+
+ap = argparse.ArgumentParser()
+ap.add_argument("--branches", default="")
+a = ap.parse_args()
+active = {int(p): int(b) for p, b in (x.split("=") for x in a.branches.split(",") if x)}
+
+rows, roots = {}, []
+for line in sys.stdin:
+    m = re.match(r"u(\d+) = (.*?)(?:    \[only in branch (\d+) of piecewise#(\d+)\])?$", line.rstrip("\n"))
+    if m:
+        rows[int(m.group(1))] = (m.group(2), (int(m.group(4)), int(m.group(3))) if m.group(3) else None)
+        continue
+    m = re.match(r"(?:\S+' = |event \S+ = |piecewise#\d+ switches on |table#\d+ switches on )u(\d+)", line)
+    if m:
+        roots.append(int(m.group(1)))
+
+OPERAND = r"\bu\d+\b|\b(?:r|tau|delta|V|gamma|chi|Q)\b"  # HORUS's states
+
+
+def classify(text):
+    if text.startswith("piecewise#"): return "select"
+    for f, c in (("sin(", "sin/cos"), ("cos(", "sin/cos"), ("sinh(", "sin/cos"), ("cosh(", "sin/cos"),
+                 ("exp(", "exp/log"), ("log(", "exp/log"), ("sqrt(", "sqrt"), ("atan2(", "atan2"),
+                 ("acos(", "inverse trig"), ("asin(", "inverse trig"), ("atan(", "inverse trig"),
+                 ("wrap(", "linear")):
+        if text.startswith(f): return c
+    if re.search(r"\^2$", text): return "square"
+    if "^" in text: return "pow"
+    if " * " in text and len(re.findall(OPERAND, text)) == 2: return "product"
+    if " / " in text:
+        ops = re.findall(OPERAND, text.split(" / ")[1])
+        return "division" if ops else "linear"
+    return "linear"
+
+# Reachability from the step roots.
+need = set()
+stack = list(roots)
+while stack:
+    v = stack.pop()
+    if v in need or v not in rows: continue
+    need.add(v)
+    for u in re.findall(r"\bu(\d+)\b", rows[v][0]):
+        stack.append(int(u))
+    # pairs: sin/cos computed together
+    t = rows[v][0]
+    if t.startswith(("sin(", "cos(", "sinh(", "cosh(")):
+        for w in (v - 1, v + 1):
+            if w in rows and rows[w][0].partition("(")[2] == t.partition("(")[2]: need.add(w)
+
+count = collections.Counter()
+for v in sorted(need):
+    text, guard = rows[v]
+    if guard and active.get(guard[0]) != guard[1]: continue
+    count[classify(text)] += 1
+cost = {"product": 1, "division": 1, "square": 0.5, "sqrt": 0.5, "exp/log": 1, "sin/cos": 1, "pow": 2,
+        "atan2": 3, "inverse trig": 1, "linear": 0, "select": 0}
+print("rows in the listing: %d, step rows: %d, active in this step: %d" % (len(rows), len(need), sum(count.values())))
+for k in sorted(count, key=lambda c: -count[c]):
+    print("  %-13s %4d" % (k, count[k]))
+print("multiply-adds per order k: %.1f k + %d (rows)" % (sum(cost[c] * n for c, n in count.items()), sum(count.values())))
