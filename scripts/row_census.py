@@ -15,8 +15,11 @@ ap.add_argument("--branches", default="")
 a = ap.parse_args()
 active = {int(p): int(b) for p, b in (x.split("=") for x in a.branches.split(",") if x)}
 
+lines = sys.stdin.read().splitlines()
+states = [m.group(1) for m in (re.match(r"(\w+)' = ", l) for l in lines) if m]
+OPERAND = r"\bu\d+\b|\b(?:%s)\b" % "|".join(map(re.escape, states))
 rows, roots = {}, []
-for line in sys.stdin:
+for line in lines:
     m = re.match(r"u(\d+) = (.*?)(?:    \[only in branch (\d+) of piecewise#(\d+)\])?$", line.rstrip("\n"))
     if m:
         rows[int(m.group(1))] = (m.group(2), (int(m.group(4)), int(m.group(3))) if m.group(3) else None)
@@ -25,11 +28,10 @@ for line in sys.stdin:
     if m:
         roots.append(int(m.group(1)))
 
-OPERAND = r"\bu\d+\b|\b(?:r|tau|delta|V|gamma|chi|Q)\b"  # HORUS's states
-
 
 def classify(text):
     if text.startswith("piecewise#"): return "select"
+    if text.endswith(" constant]"): return "linear"  # a product with a row constant over the step
     for f, c in (("sin(", "sin/cos"), ("cos(", "sin/cos"), ("sinh(", "sin/cos"), ("cosh(", "sin/cos"),
                  ("exp(", "exp/log"), ("log(", "exp/log"), ("sqrt(", "sqrt"), ("atan2(", "atan2"),
                  ("acos(", "inverse trig"), ("asin(", "inverse trig"), ("atan(", "inverse trig"),
