@@ -74,6 +74,27 @@ TEST(Decomposition, SinAndCosArePaired) {
   }
 }
 
+TEST(Decomposition, RowsAHandDerivationWouldNotWrite) {
+  const auto d = dynamics(
+      "model lean\nparam p = 2\nstate x = 0.5\n"
+      "der x = atan2(sin(3 * x), cos(3 * x)) + sin(acos(0.5 * x)) * cos(acos(0.5 * x)) + x * sin(p) + x * p\n");
+  // atan2(sin u, cos u): u wrapped, no pair, no atan2 recurrence.
+  EXPECT_EQ(count(d, AuxOp::AngleWrap), 1) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Atan2), 0) << to_string(d);
+  // sin and cos of acos(y): sqrt(1 - y^2) and y, rows acos has; the only pair left is sin(p), cos(p).
+  EXPECT_EQ(count(d, AuxOp::Acos), 1) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Sin), 1) << to_string(d);
+  // x * sin(p): sin(p) is constant over a step, one term per order; x * p is a scalar product.
+  EXPECT_EQ(count(d, AuxOp::Scale), 1) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::MulScalar), 3) << to_string(d);  // 3 * x, 0.5 * x, p * x
+  EXPECT_EQ(count(d, AuxOp::Mul), 1) << to_string(d);        // sqrt(1 - y^2) * y
+  for (const AuxVar& a : d.aux)
+    if (a.op == AuxOp::Scale) {
+      EXPECT_EQ(a.args[0], 0);  // the series operand first, the constant row second
+      EXPECT_EQ(d.var(a.args[1]).op, AuxOp::Sin);
+    }
+}
+
 TEST(Decomposition, DeadNodesRemoved) {
   const auto d = dynamics("model dead\nstate x = 1\nlet unused = exp(x) + log(x)\nder x = -x\n");
   EXPECT_EQ(d.aux.size(), 1u) << to_string(d);
