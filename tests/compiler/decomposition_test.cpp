@@ -81,8 +81,10 @@ TEST(Decomposition, RowsAHandDerivationWouldNotWrite) {
   // atan2(sin u, cos u): u wrapped, no pair, no atan2 recurrence.
   EXPECT_EQ(count(d, AuxOp::AngleWrap), 1) << to_string(d);
   EXPECT_EQ(count(d, AuxOp::Atan2), 0) << to_string(d);
-  // sin and cos of acos(y): sqrt(1 - y^2) and y, rows acos has; the only pair left is sin(p), cos(p).
-  EXPECT_EQ(count(d, AuxOp::Acos), 1) << to_string(d);
+  // sin and cos of acos(y): sqrt(1 - y^2) and y, the rows acos's recurrence
+  // reads; acos itself is then dead. The only pair left is sin(p), cos(p).
+  EXPECT_EQ(count(d, AuxOp::Acos), 0) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Sqrt), 1) << to_string(d);
   EXPECT_EQ(count(d, AuxOp::Sin), 1) << to_string(d);
   // x * sin(p): sin(p) is constant over a step, one term per order; x * p is a scalar product.
   EXPECT_EQ(count(d, AuxOp::Scale), 1) << to_string(d);
