@@ -1,10 +1,9 @@
 # Benchmarks: Google Benchmark, -O3 -march=native (the generated kernels they
-# use are built with the same flags, in their own targets).
+# use are built NATIVE: -O3 -march=native, see generated/TaylorcAddModel.cmake).
 set(TAYLORC_BENCH_FLAGS -O3 -march=native)
 
 foreach(m kepler example13)
-  taylorc_add_model(bench_model_${m} ${PROJECT_SOURCE_DIR}/models/${m}.ode UNROLL_ORDERS 10 11 19 20 30)
-  target_compile_options(bench_model_${m} PRIVATE ${TAYLORC_BENCH_FLAGS})
+  taylorc_add_model(bench_model_${m} ${PROJECT_SOURCE_DIR}/models/${m}.ode UNROLL_ORDERS 10 11 19 20 30 NATIVE)
 endforeach()
 
 add_executable(bench_kernels bench_kernels.cpp)
@@ -32,9 +31,16 @@ taylorc_warnings(bench_jit)
 # RKF5(6) vs boost::odeint (dopri5, rkf78) vs Taylor on Kepler. Its own copy
 # of the Kepler kernel, unrolled at the Taylor integrator's automatic orders
 # for the benchmark's tolerances (1e-6, 1e-9, 1e-12 -> 8, 12, 15).
-taylorc_add_model(bench_rk_model_kepler ${PROJECT_SOURCE_DIR}/models/kepler.ode UNROLL_ORDERS 8 12 15)
-target_compile_options(bench_rk_model_kepler PRIVATE ${TAYLORC_BENCH_FLAGS})
+taylorc_add_model(bench_rk_model_kepler ${PROJECT_SOURCE_DIR}/models/kepler.ode UNROLL_ORDERS 8 12 15 NATIVE)
 add_executable(bench_rk bench_rk.cpp)
 target_link_libraries(bench_rk PRIVATE runtime bench_rk_model_kepler Boost::boost benchmark::benchmark)
 target_compile_options(bench_rk PRIVATE ${TAYLORC_BENCH_FLAGS})
 taylorc_warnings(bench_rk)
+
+# N-body at order 19 (issue 10): JIT compile time and µs per step for N = 3,
+# 10, 30; --write-init=DIR writes the models and states for heyoka's anchor.
+add_executable(bench_nbody bench_nbody.cpp)
+target_link_libraries(bench_nbody PRIVATE compiler_llvm benchmark::benchmark)
+target_compile_options(bench_nbody PRIVATE ${TAYLORC_BENCH_FLAGS})
+target_include_directories(bench_nbody PRIVATE ${PROJECT_SOURCE_DIR})
+taylorc_warnings(bench_nbody)

@@ -26,6 +26,7 @@ add_library(compiler
   backend/kernel_info.cpp
   backend/interp/interpreter.cpp
   backend/cpp/emit_cpp.cpp
+  backend/cpp/straight_line.cpp
 )
 target_include_directories(compiler PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(compiler PUBLIC runtime Boost::boost)

@@ -1,13 +1,24 @@
-# taylorc_add_model(<target> <model.ode> [DEPENDS <imported.ode>...] [UNROLL_ORDERS <K>...])
+# taylorc_add_model(<target> <model.ode> [DEPENDS <imported.ode>...] [UNROLL_ORDERS <K>...] [NATIVE])
 #
 # Generates the model's C++ kernel at build time with `taylorc emit-cpp` into
 # ${CMAKE_BINARY_DIR}/generated/<target>/<stem>.{hpp,cpp} (<stem> is the file
 # name without .ode) and builds it as a static library <target>. Consumers
 # `#include "<target>/<stem>.hpp"` and call
 # taylorc::generated::<model name>::make_kernel<T>(). UNROLL_ORDERS: orders
-# for which the double kernel is compiled fully unrolled (small models).
+# for which the double kernel is printed as straight-line code (fast; the
+# code grows with rows x order^2, so for small models).
+#
+# Flags of the kernel library: -O3 (also in RelWithDebInfo/MinSizeRel
+# builds), -fno-math-errno (sqrt and friends inline, no errno),
+# -ffp-contract=off: no FMA fusion even where the CPU has it, so the kernel
+# stays bit-identical to the interpreter and the JIT, and (GCC)
+# -fno-tree-slp-vectorize. No -ffast-math. NATIVE
+# (or the cache option TAYLORC_NATIVE_KERNELS for every model) adds
+# -march=native: only for programs that run on the machine that builds them.
+option(TAYLORC_NATIVE_KERNELS "Build the generated model kernels with -march=native" OFF)
+
 function(taylorc_add_model target model)
-  cmake_parse_arguments(ARG "" "" "DEPENDS;UNROLL_ORDERS" ${ARGN})
+  cmake_parse_arguments(ARG "NATIVE" "" "DEPENDS;UNROLL_ORDERS" ${ARGN})
   set(unroll "")
   if(ARG_UNROLL_ORDERS)
     list(JOIN ARG_UNROLL_ORDERS "," unroll_list)
@@ -30,10 +41,16 @@ function(taylorc_add_model target model)
   add_library(${target} STATIC "${out_dir}/${stem}.cpp" "${out_dir}/${stem}.hpp")
   target_include_directories(${target} PUBLIC "${CMAKE_BINARY_DIR}/generated")
   target_link_libraries(${target} PUBLIC runtime)
-  if(ARG_UNROLL_ORDERS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    # Let GCC unroll the per-coefficient sums completely once the order is a
-    # constant (its default limits stop at 16 iterations / 200 insns).
-    target_compile_options(${target} PRIVATE --param=max-completely-peel-times=64
-                                             --param=max-completely-peeled-insns=8000)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(${target} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fno-math-errno -ffp-contract=off)
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+      # The straight-line jets are latency-bound chains: GCC's SLP packing of
+      # neighbouring rows (vinsertf128/vunpcklpd shuffles) made them ~15 %
+      # slower (Kepler orders 11/19, docs/benchmarks.md).
+      target_compile_options(${target} PRIVATE -fno-tree-slp-vectorize)
+    endif()
+    if(ARG_NATIVE OR TAYLORC_NATIVE_KERNELS)
+      target_compile_options(${target} PRIVATE -march=native)
+    endif()
   endif()
 endfunction()

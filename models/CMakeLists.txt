@@ -3,13 +3,16 @@
 set(TAYLORC_SHIPPED_MODELS example13 kepler pendulum lotka_volterra functions ball)
 add_library(models INTERFACE)
 foreach(m IN LISTS TAYLORC_SHIPPED_MODELS)
-  set(unroll "")
-  # The small models also get fully unrolled double kernels at two orders,
-  # which the tests compare with the interpreter like the loop form.
+  # The small models also get straight-line double kernels at two orders,
+  # which the tests compare with the interpreter like the loop form (every
+  # operation, piecewise branches, tables and modes among them).
+  # (Order 30 straight-line only for the two smallest: GCC's time grows with
+  # rows x order^2.)
+  set(unroll 5 12)
   if(m STREQUAL "kepler" OR m STREQUAL "example13")
-    set(unroll UNROLL_ORDERS 5 30)
+    set(unroll 5 30)
   endif()
-  taylorc_add_model(model_${m} ${m}.ode ${unroll})
+  taylorc_add_model(model_${m} ${m}.ode UNROLL_ORDERS ${unroll})
   target_link_libraries(models INTERFACE model_${m})
 endforeach()
 

@@ -109,7 +109,7 @@ void agree_bitwise() {
     }
     EXPECT_TRUE(actions_of<T>(*compiled) == actions_of<T>(*interpreted));
     for (int branch : {0, 1})
-      for (int order : {0, 1, 5, 30}) {
+      for (int order : {0, 1, 5, 12, 30}) {  // 5, 12, 30: the straight-line kernels (models/CMakeLists.txt)
         const auto ta = tape_of<T>(*compiled, order, T(0.375), branch);
         const auto tb = tape_of<T>(*interpreted, order, T(0.375), branch);
         ASSERT_EQ(ta.size(), tb.size());

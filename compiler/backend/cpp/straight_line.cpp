@@ -1,0 +1,299 @@
+#include "compiler/backend/cpp/straight_line.hpp"
+
+#include <cstddef>
+#include <map>
+#include <set>
+#include <vector>
+
+namespace taylorc {
+
+namespace {
+
+bool reads_scalar(AuxOp op) {
+  switch (op) {
+    case AuxOp::FromScalar:
+    case AuxOp::AddScalar:
+    case AuxOp::SubScalar:
+    case AuxOp::ScalarSub:
+    case AuxOp::MulScalar:
+    case AuxOp::DivScalar:
+    case AuxOp::ScalarDiv: return true;
+    default: return false;
+  }
+}
+
+// Whether print_row expands the operation itself (else: the generic statement).
+bool expanded(AuxOp op) {
+  switch (op) {
+    case AuxOp::Time:
+    case AuxOp::FromScalar:
+    case AuxOp::Add:
+    case AuxOp::AddScalar:
+    case AuxOp::Sub:
+    case AuxOp::SubScalar:
+    case AuxOp::ScalarSub:
+    case AuxOp::Neg:
+    case AuxOp::Mul:
+    case AuxOp::MulScalar:
+    case AuxOp::Div:
+    case AuxOp::DivScalar:
+    case AuxOp::ScalarDiv:
+    case AuxOp::Square:
+    case AuxOp::Pow:
+    case AuxOp::Sqrt:
+    case AuxOp::Exp:
+    case AuxOp::Log:
+    case AuxOp::Sin:
+    case AuxOp::Cos:
+    case AuxOp::Sinh:
+    case AuxOp::Cosh:
+    case AuxOp::Asin:
+    case AuxOp::Acos:
+    case AuxOp::Atan:
+    case AuxOp::Atan2:
+    case AuxOp::Select: return true;
+    default: return false;
+  }
+}
+
+class StraightLinePrinter {
+ public:
+  StraightLinePrinter(std::ostream& o, const Decomposition& d, int order, const GenericRowText& g,
+                      const std::string& indent)
+      : o_(o),
+        d_(d),
+        order_(order),
+        g_(g),
+        indent_(indent),
+        local_(static_cast<std::size_t>(d.n_vars()) * static_cast<std::size_t>(order + 1), false) {}
+
+  void print() {
+    print_inputs();
+    for (int k = 0; k <= order_; ++k) {
+      k_ = k;
+      line("// order " + std::to_string(k));
+      for (int i = 0; i < d_.n_states; ++i) {
+        if (k == 0) declare(i, "tape[" + std::to_string(index(i, 0)) + "]", false);
+        // Eq. 21: (x)_k = (f)_{k-1} / k
+        else define(i, cell(d_.der_var[static_cast<std::size_t>(i)], k - 1) + " / " + fp(k));
+      }
+      print_rows(d_.n_states, d_.n_step_vars);
+    }
+    if (d_.n_step_vars < d_.n_vars()) {
+      line("if (!skip_outputs) {  // rows only the outputs need");
+      indent_ += "  ";
+      for (int k = 0; k <= order_; ++k) {
+        k_ = k;
+        print_rows(d_.n_step_vars, d_.n_vars());
+      }
+      indent_.resize(indent_.size() - 2);
+      line("}");
+    }
+  }
+
+ private:
+  // The step's inputs in locals, read before the first store to the tape.
+  void print_inputs() {
+    std::set<int> branches;
+    bool time = false, generic = false;
+    for (int v = d_.n_states; v < d_.n_vars(); ++v) {
+      const AuxVar& a = d_.var(v);
+      if (a.guard >= 0) branches.insert(a.guard);
+      if (a.op == AuxOp::Select) branches.insert(a.index);
+      if (a.op == AuxOp::Time) time = true;
+      if (!expanded(a.op)) generic = true;
+      if (reads_scalar(a.op) && a.scalar.kind != Scalar::Kind::Const) {
+        const std::string text = g_.scalar(a.scalar);
+        if (scalars_.emplace(text, "in" + std::to_string(scalars_.size())).second)
+          line("const T " + scalars_[text] + " = " + text + ";");
+      }
+    }
+    if (time) line("const T in_t = in.t;");
+    for (int p : branches) line("const std::int32_t " + branch(p) + " = in.branches[" + std::to_string(p) + "];");
+    if (d_.n_step_vars < d_.n_vars()) line("const bool skip_outputs = in.skip_outputs != 0;");
+    if (!generic) return;
+    // Rows printed in the loop form's words need its row pointers.
+    line("constexpr int s = " + std::to_string(order_ + 1) + ";");
+    for (int v = 0; v < d_.n_vars(); ++v)
+      line("[[maybe_unused]] T* const " + g_.row_name(v) + " = tape + " + std::to_string(v) + " * s;");
+  }
+
+  void print_rows(int first, int last) {
+    for (int v = first; v < last; ++v) {
+      const AuxVar& a = d_.var(v);
+      if (a.op == AuxOp::Cos || a.op == AuxOp::Cosh) continue;  // with its partner
+      set_guard(a.guard, a.guard_branch);
+      if (k_ == 0) line("// " + name(v) + " = " + a.text);
+      print_row(v);
+    }
+    set_guard(-1, -1);
+  }
+
+  // Rows only one piecewise branch needs run only while it is active; the
+  // locals of the block go out of scope after it (later reads: the tape).
+  void set_guard(int guard, int branch_index) {
+    if (guard == guard_ && branch_index == guard_branch_) return;
+    if (guard_ >= 0) {
+      indent_.resize(indent_.size() - 2);
+      line("}");
+      for (std::size_t c : scoped_) local_[c] = false;
+      scoped_.clear();
+    }
+    guard_ = guard;
+    guard_branch_ = branch_index;
+    if (guard < 0) return;
+    line("if (" + branch(guard) + " == " + std::to_string(branch_index) + ") {");
+    indent_ += "  ";
+  }
+
+  void print_row(int v) {
+    const AuxVar& a = d_.var(v);
+    const int k = k_;
+    auto arg = [&](std::size_t i, int j) { return cell(a.args[i], j); };
+    auto ak = [&](std::size_t i) { return arg(i, k); };
+    const std::string s = reads_scalar(a.op) ? scalar(a.scalar) : "";
+    switch (a.op) {
+      case AuxOp::Time: return define(v, k == 0 ? "in_t" : k == 1 ? "T(1)" : "T(0)");
+      case AuxOp::FromScalar: return define(v, k == 0 ? s : "T(0)");
+      case AuxOp::Add: return define(v, ak(0) + " + " + ak(1));
+      case AuxOp::AddScalar: return define(v, k == 0 ? ak(0) + " + " + s : ak(0));
+      case AuxOp::Sub: return define(v, ak(0) + " - " + ak(1));
+      case AuxOp::SubScalar: return define(v, k == 0 ? ak(0) + " - " + s : ak(0));
+      case AuxOp::ScalarSub: return define(v, k == 0 ? s + " - " + ak(0) : "-" + ak(0));
+      case AuxOp::Neg: return define(v, "-" + ak(0));
+      case AuxOp::Mul: return define(v, convolution(a.args[0], a.args[1], 0));
+      case AuxOp::MulScalar: return define(v, ak(0) + " * " + s);
+      case AuxOp::Div: return define(v, "(" + ak(0) + " - " + convolution(a.args[1], v, 1) + ") / " + arg(1, 0));
+      case AuxOp::DivScalar: return define(v, ak(0) + " / " + s);
+      case AuxOp::ScalarDiv:
+        return define(v, k == 0 ? s + " / " + ak(0) : "-" + convolution(a.args[0], v, 1) + " / " + arg(0, 0));
+      case AuxOp::Square: return define(v, symmetric_sum(v, a.args[0], 0));
+      case AuxOp::Pow: {
+        if (k == 0) return define(v, "math::pow(" + ak(0) + ", " + g_.literal(a.exponent) + ")");
+        const std::string p1 = "(" + g_.literal(a.exponent) + " + T(1))";
+        std::string sum = "T(0)";
+        for (int j = 1; j <= k; ++j)
+          sum += " + (" + fp(j) + " * " + p1 + " / " + fp(k) + " - T(1)) * " + arg(0, j) + " * " + cell(v, k - j);
+        return define(v, "(" + sum + ") / " + arg(0, 0));
+      }
+      case AuxOp::Sqrt:
+        if (k == 0) return define(v, "math::sqrt(" + ak(0) + ")");
+        return define(v, "(" + ak(0) + " - " + symmetric_sum(v, v, 1) + ") / (T(2) * " + cell(v, 0) + ")");
+      case AuxOp::Exp:
+        if (k == 0) return define(v, "math::exp(" + ak(0) + ")");
+        return define(v, weighted(a.args[0], v, k) + " / " + fp(k));
+      case AuxOp::Log:
+        if (k == 0) return define(v, "math::log(" + ak(0) + ")");
+        return define(v, "(" + ak(0) + " - " + weighted(v, a.args[0], k - 1) + " / " + fp(k) + ") / " + arg(0, 0));
+      case AuxOp::Sin:
+      case AuxOp::Sinh: {
+        const bool trig = a.op == AuxOp::Sin;
+        if (k == 0) {
+          define(v, std::string(trig ? "math::sin(" : "math::sinh(") + ak(0) + ")");
+          return define(a.partner, std::string(trig ? "math::cos(" : "math::cosh(") + ak(0) + ")");
+        }
+        define(v, weighted(a.args[0], a.partner, k) + " / " + fp(k));
+        return define(a.partner, (trig ? "-" : "") + weighted(a.args[0], v, k) + " / " + fp(k));
+      }
+      case AuxOp::Asin:
+      case AuxOp::Acos:
+      case AuxOp::Atan: {
+        const char* fn = a.op == AuxOp::Asin ? "asin" : a.op == AuxOp::Acos ? "acos" : "atan";
+        if (k == 0) return define(v, std::string("math::") + fn + "(" + ak(0) + ")");
+        const std::string sign = a.op == AuxOp::Acos ? "T(-1)" : "T(1)";
+        return define(
+            v, "(" + sign + " * " + ak(0) + " - " + weighted(v, a.args[1], k - 1) + " / " + fp(k) + ") / " + arg(1, 0));
+      }
+      case AuxOp::Atan2: {
+        if (k == 0) return define(v, "math::atan2(" + ak(0) + ", " + ak(1) + ")");
+        const std::string num =
+            "(" + weighted(a.args[0], a.args[1], k) + " - " + weighted(a.args[1], a.args[0], k) + ")";
+        return define(v, "(" + num + " - " + weighted(v, a.args[2], k - 1) + ") / (" + fp(k) + " * " + arg(2, 0) + ")");
+      }
+      case AuxOp::Select: {
+        // As the loop form's switch: branch i picks args[i], anything else the last.
+        std::string e = ak(a.args.size() - 1);
+        for (std::size_t i = a.args.size() - 1; i-- > 0;)
+          e = "(" + branch(a.index) + " == " + std::to_string(i) + " ? " + ak(i) + " : " + e + ")";
+        return define(v, e);
+      }
+      default: break;
+    }
+    // Not expanded here: the loop form's statement at this order; readers
+    // then load its coefficients from the tape.
+    line("{ const int k = " + std::to_string(k) + "; " + g_.statement(v) + " }");
+  }
+
+  // sum_{j=lo..k} a_j b_{k-j}
+  std::string convolution(int a, int b, int lo) const {
+    std::string s = "T(0)";
+    for (int j = lo; j <= k_; ++j) s += " + " + cell(a, j) + " * " + cell(b, k_ - j);
+    return "(" + s + ")";
+  }
+  // sum_{j=1..hi} T(j) a_j b_{k-j}
+  std::string weighted(int a, int b, int hi) const {
+    std::string s = "T(0)";
+    for (int j = 1; j <= hi; ++j) s += " + " + fp(j) + " * " + cell(a, j) + " * " + cell(b, k_ - j);
+    return "(" + s + ")";
+  }
+  // s = sum_{j=lo..(k+1)/2-1} a_j a_{k-j}; s += s; k even: s += a_{k/2}^2
+  // (a temporary, so that s is computed once).
+  std::string symmetric_sum(int v, int a, int lo) {
+    std::string s = "T(0)";
+    for (int j = lo; j < (k_ + 1) / 2; ++j) s += " + " + cell(a, j) + " * " + cell(a, k_ - j);
+    const std::string tmp = "s" + std::to_string(v) + "_" + std::to_string(k_);
+    line("const T " + tmp + " = " + s + ";");
+    std::string r = tmp + " + " + tmp;
+    if (k_ % 2 == 0) r += " + " + cell(a, k_ / 2) + " * " + cell(a, k_ / 2);
+    return "(" + r + ")";
+  }
+
+  // (v)_k = expr, a local and its tape cell.
+  void define(int v, const std::string& expr) { declare(v, expr, true); }
+  void declare(int v, const std::string& expr, bool store) {
+    const std::size_t c = index(v, k_);
+    line("const T " + local_name(v, k_) + " = " + expr + ";" +
+         (store ? " tape[" + std::to_string(c) + "] = " + local_name(v, k_) + ";" : ""));
+    local_[c] = true;
+    if (guard_ >= 0) scoped_.push_back(c);
+  }
+
+  std::string cell(int v, int j) const {
+    const std::size_t c = index(v, j);
+    return local_[c] ? local_name(v, j) : "tape[" + std::to_string(c) + "]";
+  }
+  std::size_t index(int v, int j) const {
+    return static_cast<std::size_t>(v) * static_cast<std::size_t>(order_ + 1) + static_cast<std::size_t>(j);
+  }
+  static std::string local_name(int v, int j) { return "c" + std::to_string(v) + "_" + std::to_string(j); }
+  std::string name(int v) const {
+    return v < d_.n_states ? d_.state_names[static_cast<std::size_t>(v)] : "u" + std::to_string(v);
+  }
+  static std::string fp(int j) { return "T(" + std::to_string(j) + ")"; }
+  static std::string branch(int p) { return "branch" + std::to_string(p); }
+  std::string scalar(const Scalar& s) const {
+    if (s.kind == Scalar::Kind::Const) return g_.scalar(s);
+    return scalars_.at(g_.scalar(s));
+  }
+  void line(const std::string& text) { o_ << indent_ << text << "\n"; }
+
+  std::ostream& o_;
+  const Decomposition& d_;
+  int order_;
+  const GenericRowText& g_;
+  std::string indent_;
+  int k_ = 0;
+  std::vector<bool> local_;  // per tape cell: a local of that name is in scope
+  int guard_ = -1, guard_branch_ = -1;
+  std::vector<std::size_t> scoped_;             // cells declared inside the open guard block
+  std::map<std::string, std::string> scalars_;  // the loop form's text -> the local holding it
+};
+
+}  // namespace
+
+void print_straight_line_jet(std::ostream& o, const Decomposition& d, int order, const GenericRowText& generic,
+                             const std::string& indent) {
+  StraightLinePrinter(o, d, order, generic, indent).print();
+}
+
+}  // namespace taylorc

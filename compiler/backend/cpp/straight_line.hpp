@@ -1,0 +1,42 @@
+// The C++ backend's fixed-order jet: the whole jet of one decomposition at
+// one order K as straight-line code, the way the JIT's unrolled shape is
+// built, so that GCC needs no loop unrolling, inlining or alias analysis to
+// see it:
+//
+//   - every coefficient is a local constant (c<row>_<order>), also stored to
+//     the tape (which is __restrict: nothing else is written);
+//   - the convolutions are printed expanded, with constant indices and
+//     constant factors (T(j), the pow factors), in exactly the operation
+//     order of runtime/kernel/recurrences.hpp (sums from T(0), left to
+//     right), so the results are bit-identical to the interpreter's;
+//   - the step's inputs (t, parameters, modes, table segments, branches) are
+//     read once, before the first store.
+//
+// Rows of an operation this printer does not expand run the generic
+// statement (the rec:: call of the loop form) at a constant k and are read
+// back from the tape.
+#pragma once
+
+#include <functional>
+#include <ostream>
+#include <string>
+
+#include "compiler/decompose/decomposition.hpp"
+
+namespace taylorc {
+
+// How the loop form of the C++ backend prints rows: the fallback.
+struct GenericRowText {
+  std::function<std::string(int v)> statement;  // row v at order `k` (a variable in scope); "" for Cos/Cosh
+  std::function<std::string(int v)> row_name;   // the name of row v's coefficient pointer
+  std::function<std::string(const Scalar&)> scalar;
+  std::function<std::string(double)> literal;  // T(...)
+};
+
+// Prints the body of `void f(T* __restrict tape, const StepInputs<T>& in)`
+// (T a type alias in scope) computing orders 0..order of every row, the
+// output-only rows unless in.skip_outputs; `indent` prefixes every line.
+void print_straight_line_jet(std::ostream& o, const Decomposition& d, int order, const GenericRowText& generic,
+                             const std::string& indent);
+
+}  // namespace taylorc
