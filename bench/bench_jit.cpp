@@ -32,8 +32,9 @@ const taylorc::model::Model& model(const std::string& stem) {
   return it->second;
 }
 
-taylorc::JitOptions options(JitShape shape, int order, const std::string& cache_dir = "") {
+taylorc::JitOptions options(JitShape shape, int order, const std::string& cache_dir = "", bool quick = true) {
   taylorc::JitOptions o;
+  o.quick_codegen = quick;
   o.shape = shape;
   o.order = order;
   o.use_disk_cache = !cache_dir.empty();
@@ -66,24 +67,26 @@ void jet_loop(benchmark::State& state, const taylorc::Kernel<double>& k, int ord
   }
 }
 
-// ns per jet at order range(0); shape: Unrolled/Compact JIT, or the interpreter.
+// ns per jet at order range(0); backend: 0 the interpreter, 1 Unrolled JIT,
+// 2 Compact, 3 Unrolled without quick_codegen.
 void jet(benchmark::State& state, const std::string& stem, int backend) {
   const int order = static_cast<int>(state.range(0));
   std::shared_ptr<const taylorc::Kernel<double>> k;
   if (backend == 0) k = taylorc::make_interpreter<double>(model(stem));
   else
     k = taylorc::JitCompiler::global().get<double>(
-        model(stem), options(backend == 1 ? JitShape::Unrolled : JitShape::Compact, order));
+        model(stem), options(backend == 2 ? JitShape::Compact : JitShape::Unrolled, order, "", backend != 3));
   jet_loop(state, *k, order);
 }
 
 // Wall time of a compilation request. cache: 0 cold (fresh compiler, no
 // disk), 1 disk (fresh compiler, warm disk cache), 2 memory.
-void compile(benchmark::State& state, const std::string& stem, JitShape shape, int cache) {
+// quick: JitOptions::quick_codegen.
+void compile(benchmark::State& state, const std::string& stem, JitShape shape, int cache, bool quick = true) {
   const int order = static_cast<int>(state.range(0));
   const std::string dir =
       (std::filesystem::temp_directory_path() / ("taylorc-bench-jit-" + std::to_string(::getpid()))).string();
-  const auto opts = options(shape, order, cache == 1 ? dir : "");
+  const auto opts = options(shape, order, cache == 1 ? dir : "", quick);
   taylorc::JitCompiler warm;
   if (cache == 1) taylorc::JitCompiler().get<double>(model(stem), opts);  // fills the disk cache
   if (cache == 2) warm.get<double>(model(stem), opts);
@@ -115,6 +118,9 @@ BENCHMARK_CAPTURE(jet, functions_unrolled, "functions", 1)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, functions_compact, "functions", 2)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, horus_interp, "horus", 0)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, horus_compact, "horus", 2)->Arg(11)->Arg(19);
+BENCHMARK_CAPTURE(jet, horus_wind_compact, "horus_wind", 2)->Arg(13);
+BENCHMARK_CAPTURE(jet, horus_wind_unrolled, "horus_wind", 1)->Arg(13);
+BENCHMARK_CAPTURE(jet, horus_wind_unrolled_o3, "horus_wind", 3)->Arg(13);
 
 BENCHMARK_CAPTURE(compile, kepler_unrolled_cold, "kepler", JitShape::Unrolled, 0)
     ->Arg(11)
@@ -144,5 +150,23 @@ BENCHMARK_CAPTURE(compile, kepler_compact_memory, "kepler", JitShape::Compact, 2
     ->Arg(11)
     ->Arg(19)
     ->Unit(benchmark::kMicrosecond);
+
+// horus_wind at reentry simulate's default order (tol 1e-10: 13).
+BENCHMARK_CAPTURE(compile, horus_wind_unrolled_cold, "horus_wind", JitShape::Unrolled, 0)
+    ->Arg(13)
+    ->Iterations(2)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(compile, horus_wind_unrolled_o3_cold, "horus_wind", JitShape::Unrolled, 0, false)
+    ->Arg(13)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(compile, horus_wind_compact_cold, "horus_wind", JitShape::Compact, 0)
+    ->Arg(13)
+    ->Iterations(2)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(compile, horus_wind_unrolled_disk, "horus_wind", JitShape::Unrolled, 1)
+    ->Arg(13)
+    ->Iterations(5)
+    ->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -158,5 +158,25 @@ TEST_F(JitDiskCache, ConcurrentWritersLeaveOneValidEntry) {
   expect_correct(*warm);
 }
 
+// Auto compiles the Compact shape for a model whose unrolled code is costly
+// to compile, but takes the unrolled code once the disk cache holds it (an
+// earlier explicit Unrolled compilation), with the same numbers.
+TEST_F(JitDiskCache, AutoTakesUnrolledCodeFromTheCache) {
+  model_ = load_model_file(test::model_path("functions"));  // ~12600 sum terms at order 25
+  JitOptions automatic = options(JitShape::Auto);
+  automatic.order = 25;
+  EXPECT_EQ(JitCompiler().get<double>(model_, automatic)->stats().shape, JitShape::Compact);
+  JitOptions unrolled = automatic;
+  unrolled.shape = JitShape::Unrolled;
+  EXPECT_EQ(JitCompiler().get<double>(model_, unrolled)->stats().cache, JitCacheHit::None);
+  const auto k = JitCompiler().get<double>(model_, automatic);
+  EXPECT_EQ(k->stats().shape, JitShape::Unrolled);
+  EXPECT_EQ(k->stats().cache, JitCacheHit::Disk);
+  const auto ref = make_interpreter<double>(model_);
+  const auto c =
+      test::compare_tapes(test::tape_of<double>(*k, 25), test::tape_of<double>(*ref, 25), ref->info().n_vars, 25);
+  EXPECT_EQ(c.bitwise_equal, c.coefficients);
+}
+
 }  // namespace
 }  // namespace taylorc

@@ -12,7 +12,7 @@
 namespace taylorc::llvm_backend {
 
 // Bump whenever the generated code or the disk entry layout changes.
-inline constexpr std::uint32_t kCodeFormatVersion = 4;
+inline constexpr std::uint32_t kCodeFormatVersion = 5;
 
 struct CacheKey {
   std::array<std::uint8_t, 32> digest{};  // SHA-256

@@ -42,8 +42,12 @@ ModuleSpec resolve_spec(const Decomposition& dynamics, const JitOptions& opts, S
       break;
     case JitShape::Compact: spec.shape = JitShape::Compact; break;
   }
-  if (spec.shape == JitShape::Unrolled) spec.order = opts.order;
-  else spec.compact_fallback = false;
+  if (spec.shape == JitShape::Unrolled) {
+    spec.order = opts.order;
+    spec.quick_codegen = opts.quick_codegen && cost >= kQuickCodegenMinCost;
+  } else {
+    spec.compact_fallback = false;
+  }
   return spec;
 }
 

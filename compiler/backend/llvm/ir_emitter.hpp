@@ -35,6 +35,7 @@ struct ModuleSpec {
   JitShape shape = JitShape::Compact;  // never Auto
   int order = -1;                      // Unrolled: the compiled order
   bool compact_fallback = true;        // Unrolled: also emit taylorc_jet_any_order
+  bool quick_codegen = false;          // Unrolled: JitOptions::quick_codegen applies
   EmitConfig config;
   InputCounts counts;
 };
@@ -45,6 +46,9 @@ struct ModuleSpec {
 // 25 ~12600). Explicit Unrolled is refused beyond a hard limit, where compile
 // time and memory would explode.
 inline constexpr double kAutoUnrolledMaxCost = 5000.0;
+// From this size on JitOptions::quick_codegen applies (smaller unrolled
+// code compiles in well under 0.1 s with O3 anyway).
+inline constexpr double kQuickCodegenMinCost = 5000.0;
 inline constexpr double kUnrolledMaxCost = 1.0e6;
 inline constexpr int kMaxOrder = 10000;
 

@@ -43,6 +43,13 @@ struct JitOptions {
   // (implies fp_contract). NaN and infinity keep their meaning, so the
   // integrator's non-finite checks still work.
   bool fast_math = false;
+  // Unrolled code of big models (kQuickCodegenMinCost sum terms and more)
+  // is compiled the cheap way: its straight-line segments get a light IR
+  // clean-up (EarlyCSE, InstSimplify) instead of O3, and the module FastISel
+  // code generation. Several times faster to compile, the same numbers (no
+  // pass that changes floating-point results is involved), nearly as fast
+  // to run (docs/benchmarks.md). false: O3 and SelectionDAG throughout.
+  bool quick_codegen = true;
 };
 
 enum class JitCacheHit { None, Memory, Disk };

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <future>
 #include <mutex>
 #include <stdexcept>
@@ -14,6 +15,7 @@
 #include "compiler/backend/llvm/jit.hpp"
 #include "compiler/backend/llvm/model_inputs.hpp"
 #include "compiler/backend/llvm/object_compiler.hpp"
+#include "compiler/source/diagnostic.hpp"
 
 namespace taylorc {
 
@@ -36,6 +38,28 @@ CodePtr link_code(const DiskEntry& entry, const ModuleSpec& spec, const std::str
   code.ir_instructions = entry.ir_instructions;
   code.object_bytes = entry.object.size();
   return std::make_shared<const CompiledCode>(std::move(code));
+}
+
+// Auto chooses Compact for models whose unrolled code is expensive to
+// compile (resolve_spec); but when that unrolled code is already in the disk
+// cache (an earlier `--shape unrolled` run, or JitOptions::shape = Unrolled,
+// compiled it), loading it costs milliseconds and the faster shape wins.
+ModuleSpec prefer_cached_unrolled(const LoweredModel& lowered, const ModuleSpec& spec, const JitOptions& opts,
+                                  ScalarType scalar, const InputCounts& counts) {
+  if (opts.shape != JitShape::Auto || spec.shape != JitShape::Compact || opts.order < 1) return spec;
+  const auto dir = DiskCache::directory_for(opts);
+  if (!dir) return spec;
+  JitOptions unrolled_opts = opts;
+  unrolled_opts.shape = JitShape::Unrolled;
+  ModuleSpec unrolled;
+  try {
+    unrolled = resolve_spec(lowered.dynamics, unrolled_opts, scalar, counts);
+  } catch (const CompileError&) {
+    return spec;  // too big to unroll at all
+  }
+  const CacheKey key = make_cache_key(lowered, unrolled, host_target().description());
+  std::error_code ec;
+  return std::filesystem::exists(DiskCache(*dir).entry_path(key, lowered.dynamics.model_name), ec) ? unrolled : spec;
 }
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -100,7 +124,9 @@ std::shared_ptr<const JitKernel<T>> JitCompiler::get(const model::Model& m, cons
   const auto t0 = std::chrono::steady_clock::now();
   const LoweredModel lowered = lower_for_jit(m);
   KernelInfo info = make_kernel_info(m, lowered.dynamics);
-  const ModuleSpec spec = resolve_spec(lowered.dynamics, opts, scalar_type_of<T>(), input_counts(m));
+  const ModuleSpec spec =
+      prefer_cached_unrolled(lowered, resolve_spec(lowered.dynamics, opts, scalar_type_of<T>(), input_counts(m)), opts,
+                             scalar_type_of<T>(), input_counts(m));
   const CacheKey key = make_cache_key(lowered, spec, host_target().description());
   const std::string id = key.hex();
 

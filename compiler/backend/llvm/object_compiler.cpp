@@ -40,8 +40,12 @@ DiskEntry compile_object(const LoweredModel& lowered, const ModuleSpec& spec, Ji
   auto tm = create_host_machine();
   auto m = emit_for(ctx, *tm, lowered, spec);
   stats.emit_ms = clock.lap_ms();
-  optimise_module(*m, *tm, spec.config.fast_math);
+  optimise_module(*m, *tm, spec.config.fast_math, spec.quick_codegen);
   stats.optimise_ms = clock.lap_ms();
+  // FastISel instead of SelectionDAG: instruction selection was ~40 % of
+  // the unrolled code's generation time. (The -O1 back end would save
+  // another third, but its code ran the HORUS jet 2x slower.)
+  if (spec.quick_codegen) tm->setFastISel(true);
   DiskEntry entry;
   entry.ir_instructions = count_instructions(*m);
   entry.object = emit_object(*m, *tm);
@@ -53,7 +57,7 @@ std::string module_text(const LoweredModel& lowered, const ModuleSpec& spec, boo
   llvm::LLVMContext ctx;
   auto tm = create_host_machine();
   auto m = emit_for(ctx, *tm, lowered, spec);
-  if (optimised) optimise_module(*m, *tm, spec.config.fast_math);
+  if (optimised) optimise_module(*m, *tm, spec.config.fast_math, spec.quick_codegen);
   std::string text;
   llvm::raw_string_ostream os(text);
   m->print(os, nullptr);

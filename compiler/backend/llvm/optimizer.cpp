@@ -5,7 +5,12 @@
 #include <llvm/IR/PassManager.h>
 #include <llvm/IR/Verifier.h>
 #include <llvm/Passes/PassBuilder.h>
+#include <llvm/Passes/StandardInstrumentations.h>
 #include <llvm/Support/raw_ostream.h>
+#include <llvm/Transforms/Scalar/EarlyCSE.h>
+#include <llvm/Transforms/Scalar/InstSimplifyPass.h>
+
+#include <vector>
 
 #include "compiler/source/diagnostic.hpp"
 
@@ -18,7 +23,7 @@ void verify_module(const llvm::Module& m) {
     throw CompileError("taylorc: LLVM backend: invalid IR generated for " + m.getModuleIdentifier() + ":\n" + os.str());
 }
 
-void optimise_module(llvm::Module& m, llvm::TargetMachine& tm, bool slp_vectorise) {
+void optimise_module(llvm::Module& m, llvm::TargetMachine& tm, bool slp_vectorise, bool quick) {
   for (llvm::Function& f : m) {
     if (f.isDeclaration()) continue;
     f.addFnAttr("target-cpu", tm.getTargetCPU());
@@ -31,14 +36,37 @@ void optimise_module(llvm::Module& m, llvm::TargetMachine& tm, bool slp_vectoris
   llvm::PipelineTuningOptions tuning;
   tuning.LoopVectorization = true;
   tuning.SLPVectorization = slp_vectorise;
-  llvm::PassBuilder pb(&tm, tuning);
+  // The standard instrumentations make the pipeline skip optnone functions.
+  llvm::PassInstrumentationCallbacks callbacks;
+  llvm::StandardInstrumentations instrumentations(m.getContext(), false);
+  instrumentations.registerCallbacks(callbacks, &mam);
+  llvm::PassBuilder pb(&tm, tuning, std::nullopt, &callbacks);
   pb.registerModuleAnalyses(mam);
   pb.registerCGSCCAnalyses(cgam);
   pb.registerFunctionAnalyses(fam);
   pb.registerLoopAnalyses(lam);
   pb.crossRegisterProxies(lam, fam, cgam, mam);
+  std::vector<llvm::Function*> light;
+  for (llvm::Function& f : m)
+    if (quick && !f.isDeclaration() && f.hasFnAttribute(kQuickOptimiseAttr) &&
+        f.hasFnAttribute(llvm::Attribute::NoInline))
+      light.push_back(&f);
+  if (!light.empty()) {
+    llvm::FunctionPassManager fpm;
+    fpm.addPass(llvm::EarlyCSEPass());
+    fpm.addPass(llvm::InstSimplifyPass());
+    for (llvm::Function* f : light) {
+      fpm.run(*f, fam);
+      f->addFnAttr(llvm::Attribute::OptimizeNone);  // O3 below passes them by
+    }
+  }
   llvm::ModulePassManager mpm = pb.buildPerModuleDefaultPipeline(llvm::OptimizationLevel::O3);
   mpm.run(m, mam);
+  // Code generation then treats them like every other function. (O3 may
+  // have replaced them, e.g. dead-argument elimination: look them up again.)
+  if (!light.empty())
+    for (llvm::Function& f : m)
+      if (f.hasFnAttribute(kQuickOptimiseAttr)) f.removeFnAttr(llvm::Attribute::OptimizeNone);
 }
 
 std::size_t count_instructions(const llvm::Module& m) {

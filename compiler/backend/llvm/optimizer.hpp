@@ -19,7 +19,16 @@ void verify_module(const llvm::Module& m);
 // out: without reassociation the recurrences' sums are serial chains it
 // rarely packs, and on unrolled code it cost ~40% of the optimisation time
 // for no measured speed-up.
-void optimise_module(llvm::Module& m, llvm::TargetMachine& tm, bool slp_vectorise);
+//
+// quick: functions marked kQuickOptimiseAttr (and noinline) get only
+// EarlyCSE and InstSimplify, the rest O3. For the unrolled shape's
+// straight-line segments O3 finds almost nothing to improve (the emitter
+// already writes SSA values, constant indices and folded factors) but was
+// half of the compile time (HORUS: GVN, DSE and InstCombine ~0.5 s each).
+void optimise_module(llvm::Module& m, llvm::TargetMachine& tm, bool slp_vectorise, bool quick = false);
+
+// The function attribute that marks straight-line code for `quick`.
+inline constexpr const char* kQuickOptimiseAttr = "taylorc-straight-line";
 
 std::size_t count_instructions(const llvm::Module& m);
 

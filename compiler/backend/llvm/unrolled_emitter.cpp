@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "compiler/backend/llvm/optimizer.hpp"
 #include "compiler/backend/llvm/recurrence_ir.hpp"
 
 namespace taylorc::llvm_backend {
@@ -250,6 +251,7 @@ class SegmentedJet {
                                      jet_->getName() + ".part" + std::to_string(segments_.size()), m_);
     f->setDoesNotThrow();
     f->addFnAttr(llvm::Attribute::NoInline);
+    f->addFnAttr(kQuickOptimiseAttr);
     f->addParamAttr(0, llvm::Attribute::NoAlias);
     f->addParamAttr(1, llvm::Attribute::NoAlias);
     segments_.push_back(f);
