@@ -54,7 +54,7 @@ void nbody_compile(benchmark::State& state, JitShape shape) {
 }
 
 // Integrator steps at order 19, tol 1e-15, from the model's initial state
-// over t in [0, 2] (about one inner orbit's third).
+// over t in [0, 20] (about three inner orbits).
 void nbody_step(benchmark::State& state, JitShape shape) {
   const int n = static_cast<int>(state.range(0));
   const auto k = taylorc::JitCompiler::global().get<double>(model(n), options(shape));
@@ -64,13 +64,14 @@ void nbody_step(benchmark::State& state, JitShape shape) {
   std::int64_t steps = 0;
   for (auto _ : state) {
     taylorc::TaylorIntegrator<double> ti(*k, opts);
-    const auto r = ti.propagate_until(2.0);
+    const auto r = ti.propagate_until(20.0);
     steps += r.n_steps;
     benchmark::DoNotOptimize(ti.state().data());
   }
   state.counters["steps"] = static_cast<double>(steps) / static_cast<double>(state.iterations());
+  // CPU seconds / (steps * 1e-6): microseconds per step.
   state.counters["us_per_step"] =
-      benchmark::Counter(static_cast<double>(steps) * 1e6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+      benchmark::Counter(static_cast<double>(steps) * 1e-6, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // --write-init=DIR: the models and their states for nbody_heyoka.
