@@ -9,19 +9,6 @@ namespace taylorc {
 
 namespace {
 
-bool reads_scalar(AuxOp op) {
-  switch (op) {
-    case AuxOp::FromScalar:
-    case AuxOp::AddScalar:
-    case AuxOp::SubScalar:
-    case AuxOp::ScalarSub:
-    case AuxOp::MulScalar:
-    case AuxOp::DivScalar:
-    case AuxOp::ScalarDiv: return true;
-    default: return false;
-  }
-}
-
 // Whether print_row expands the operation itself (else: the generic statement).
 bool expanded(AuxOp op) {
   switch (op) {
@@ -102,7 +89,8 @@ class StraightLinePrinter {
       if (a.op == AuxOp::Select) branches.insert(a.index);
       if (a.op == AuxOp::Time) time = true;
       if (!expanded(a.op)) generic = true;
-      if (reads_scalar(a.op) && a.scalar.kind != Scalar::Kind::Const) {
+      // (Rows without a scalar operand have the default, a Const.)
+      if (a.scalar.kind != Scalar::Kind::Const) {
         const std::string text = g_.scalar(a.scalar);
         if (scalars_.emplace(text, "in" + std::to_string(scalars_.size())).second)
           line("const T " + scalars_[text] + " = " + text + ";");
@@ -151,7 +139,7 @@ class StraightLinePrinter {
     const int k = k_;
     auto arg = [&](std::size_t i, int j) { return cell(a.args[i], j); };
     auto ak = [&](std::size_t i) { return arg(i, k); };
-    const std::string s = reads_scalar(a.op) ? scalar(a.scalar) : "";
+    const std::string s = scalar(a.scalar);  // used by the *Scalar rows only
     switch (a.op) {
       case AuxOp::Time: return define(v, k == 0 ? "in_t" : k == 1 ? "T(1)" : "T(0)");
       case AuxOp::FromScalar: return define(v, k == 0 ? s : "T(0)");
