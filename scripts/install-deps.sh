@@ -6,6 +6,7 @@ packages=(
   libboost-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
   googletest libgtest-dev libbenchmark-dev
   llvm-19-dev libtbb-dev
+  clang-19 libfuzzer-19-dev  # make check-sanitize, make fuzz (docs/hardening.md)
   python3 python3-matplotlib libnlopt-cxx-dev
 )
 missing=()

@@ -10,3 +10,8 @@ add_subdirectory(horus)
 add_subdirectory(gstop)
 add_subdirectory(rk)
 add_subdirectory(reentry)
+# Each folder's tests carry its name as a ctest label (ctest -L llvm):
+# `make check-sanitize` runs a subset of the suites by label.
+foreach(suite frontend runtime compiler llvm events tables horus gstop rk reentry)
+  set_property(DIRECTORY ${suite} PROPERTY LABELS ${suite})
+endforeach()

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/common/number_checks.hpp"
 #include "apps/reentry/bench_paper.hpp"
 #include "apps/reentry/commands.hpp"
 #include "apps/reentry/csv.hpp"
@@ -157,7 +158,8 @@ void run_bench(const BenchOptions& o) {
   std::vector<double> tols;
   for (const auto& t : split(o.tols)) {
     double v = 0;
-    if (!parse_number(t, v) || !(v > 0)) throw std::invalid_argument("--tols: '" + t + "' is not a positive number");
+    if (std::string why = cli_checks::tolerance_problem(t); !why.empty()) throw std::invalid_argument("--tols: " + why);
+    parse_number(t, v);
     tols.push_back(v);
   }
   std::vector<KernelChoice> kernels;
@@ -242,8 +244,12 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--winds", o->winds, "comma-separated: none, seed (the wind profile below)")->capture_default_str();
   add_wind_options(*cmd, o->wind);
   add_profile_options(*cmd, o->profile, o->alpha, o->sigma, "control profile");
-  cmd->add_option("--min-time", o->min_time, "seconds of timed flights per row, at least")->capture_default_str();
-  cmd->add_option("--min-runs", o->min_runs, "timed flights per row, at least")->capture_default_str();
+  cmd->add_option("--min-time", o->min_time, "seconds of timed flights per row, at least")
+      ->check(cli_checks::non_negative())
+      ->capture_default_str();
+  cmd->add_option("--min-runs", o->min_runs, "timed flights per row, at least")
+      ->check(cli_checks::positive())
+      ->capture_default_str();
   cmd->add_option("--json", o->json, "also write the rows as JSON to this file");
   cmd->add_option("--jit-shape", o->jit_shape, "JIT code shape of the Taylor kernels (auto: unrolled when small)")
       ->check(CLI::IsMember({"auto", "unrolled", "compact"}))

@@ -3,6 +3,7 @@
 // Tables 3-4 and Fig. 4.
 #include <iostream>
 
+#include "apps/common/number_checks.hpp"
 #include "apps/reentry/commands.hpp"
 #include "apps/reentry/compare.hpp"
 #include "apps/reentry/csv.hpp"
@@ -103,16 +104,18 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--wind-stats", o->wind.stats_file,
                   "wind statistics (default: <models>/data/wind_statistics_summary.csv)");
   cmd->add_option("--wind-corr-km", o->wind.correlation_km, "vertical correlation length of the perturbations [km]")
-      ->check(CLI::PositiveNumber)
+      ->check(cli_checks::positive())
       ->capture_default_str();
   add_profile_options(*cmd, o->profile, o->alpha, o->sigma, "control profile");
   cmd->add_option("--tol", o->tol, "tolerance of the final-condition tables")
-      ->check(CLI::PositiveNumber)
+      ->check(cli_checks::tolerance())
       ->capture_default_str();
   cmd->add_option("--figure-tol", o->figure_tol, "tolerance of the Fig. 4 flights")
-      ->check(CLI::PositiveNumber)
+      ->check(cli_checks::tolerance())
       ->capture_default_str();
-  cmd->add_option("--figure-dt", o->figure_dt, "time step of the Fig. 4 grid [s]")->capture_default_str();
+  cmd->add_option("--figure-dt", o->figure_dt, "time step of the Fig. 4 grid [s]")
+      ->check(cli_checks::positive())
+      ->capture_default_str();
   cmd->add_flag("--no-figure", o->no_figure, "skip the Fig. 4 flights");
   cmd->add_option("--csv", o->csv,
                   "write the Fig. 4 differences to this CSV (and the discontinuities to <stem>_marks.csv)");
@@ -121,7 +124,7 @@ void add_compare_command(CLI::App& app) {
       ->check(CLI::IsMember({"long-double", "float128", "none"}))
       ->capture_default_str();
   cmd->add_option("--reference-tol", o->reference_tol, "its tolerance (0: 1e-18 long double, 1e-28 float128)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(cli_checks::non_negative())
       ->capture_default_str();
   cmd->add_option("--models", o->models_dir, "folder with the model files and data/");
   cmd->callback([o] { run(*o); });

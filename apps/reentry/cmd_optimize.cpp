@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/common/number_checks.hpp"
 #include "apps/reentry/commands.hpp"
 #include "apps/reentry/optimize.hpp"
 #include "apps/reentry/report.hpp"
@@ -127,19 +128,32 @@ void add_optimize_command(CLI::App& app) {
   auto* cmd =
       app.add_subcommand("optimize", "find the control profile of least heat load to TAEM within the constraints");
   auto c = std::make_shared<OptimizeCli>();
-  cmd->add_option("--tol", c->opt.tol, "integration tolerance of the evaluations")->capture_default_str();
+  cmd->add_option("--tol", c->opt.tol, "integration tolerance of the evaluations")
+      ->check(cli_checks::tolerance())
+      ->capture_default_str();
   cmd->add_option("--margin", c->opt.margin, "relative margin on q_c, n_g, q_bar (and Mach at taem)")
+      ->check(cli_checks::non_negative())
       ->capture_default_str();
   cmd->add_option("--algorithm", c->opt.algorithm, "cobyla (constraints) or sbplx / neldermead (penalty)")
       ->check(CLI::IsMember({"cobyla", "sbplx", "neldermead"}))
       ->capture_default_str();
-  cmd->add_option("--h-end-min", c->opt.h_end_min, "lowest altitude at the end [m]")->capture_default_str();
-  cmd->add_option("--h-end-max", c->opt.h_end_max, "highest altitude at the end [m]")->capture_default_str();
-  cmd->add_option("--mach-end-min", c->opt.mach_end_min, "least Mach number at taem (0: 2.5 (1 + margin))")
+  cmd->add_option("--h-end-min", c->opt.h_end_min, "lowest altitude at the end [m]")
+      ->check(cli_checks::finite())
       ->capture_default_str();
-  cmd->add_option("--max-evals", c->opt.max_evals, "evaluation limit")->capture_default_str();
-  cmd->add_option("--xtol", c->opt.xtol_rel, "relative step tolerance (scaled variables)")->capture_default_str();
+  cmd->add_option("--h-end-max", c->opt.h_end_max, "highest altitude at the end [m]")
+      ->check(cli_checks::finite())
+      ->capture_default_str();
+  cmd->add_option("--mach-end-min", c->opt.mach_end_min, "least Mach number at taem (0: 2.5 (1 + margin))")
+      ->check(cli_checks::non_negative())
+      ->capture_default_str();
+  cmd->add_option("--max-evals", c->opt.max_evals, "evaluation limit")
+      ->check(cli_checks::positive())
+      ->capture_default_str();
+  cmd->add_option("--xtol", c->opt.xtol_rel, "relative step tolerance (scaled variables)")
+      ->check(cli_checks::positive())
+      ->capture_default_str();
   cmd->add_option("--step", c->opt.initial_step, "initial step (scaled variables, 1 = full range)")
+      ->check(cli_checks::positive())
       ->capture_default_str();
   add_profile_options(*cmd, c->profile, c->alpha, c->sigma, "start");
   cmd->add_option("--backend", c->backend, "cpp, jit or interp")

@@ -3,6 +3,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "apps/common/number_checks.hpp"
 #include "apps/reentry/commands.hpp"
 #include "apps/reentry/csv.hpp"
 #include "apps/reentry/report.hpp"
@@ -75,7 +76,7 @@ void add_wind_options(CLI::App& cmd, WindChoice& w) {
   cmd.add_option("--wind-file", w.file, "fly horus_wind.ode with this profile (altitude_m,v_north,v_east,v_down)");
   cmd.add_option("--wind-stats", w.stats_file, "wind statistics (default: <models>/data/wind_statistics_summary.csv)");
   cmd.add_option("--wind-corr-km", w.correlation_km, "vertical correlation length of the perturbations [km]")
-      ->check(CLI::PositiveNumber)
+      ->check(cli_checks::positive())
       ->capture_default_str();
 }
 
@@ -115,7 +116,7 @@ int simulate(const SimulateOptions& o) {
     if (!o.sigma.empty()) p.sigma_deg = parse_nodes(o.sigma, "--sigma");
     check_profile(p);
   }
-  if (o.csv_dt <= 0.0) throw std::invalid_argument("--csv-dt must be positive");
+  if (!o.csv.empty()) cli_checks::grid_points(o.t_max, o.csv_dt, "--csv-dt");
 
   KernelRequest req;
   req.backend = backend;
@@ -177,7 +178,7 @@ void add_simulate_command(CLI::App& app) {
   add_wind_options(*cmd, o->wind);
   cmd->add_option("--export-wind", o->export_wind, "write the wind profile flown (altitude_m,v_north,v_east,v_down)");
   add_profile_options(*cmd, o->profile, o->alpha, o->sigma, "control profile");
-  cmd->add_option("--tol", o->tol, "relative = absolute tolerance")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--tol", o->tol, "relative = absolute tolerance")->check(cli_checks::tolerance())->capture_default_str();
   cmd->add_option("--order", o->order, "Taylor order (0: automatic)")->check(CLI::Range(0, 60))->capture_default_str();
   cmd->add_option("--backend", o->backend, "cpp (build-time C++), jit (LLVM) or interp")
       ->check(CLI::IsMember({"cpp", "jit", "interp"}))
@@ -192,14 +193,18 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--csv", o->csv,
                   "write the trajectory on a time grid to this file (tsi: dense output; the Runge-Kutta "
                   "integrators step onto the grid times, which shortens their steps)");
-  cmd->add_option("--csv-dt", o->csv_dt, "time step of the --csv grid [s]")->capture_default_str();
+  cmd->add_option("--csv-dt", o->csv_dt, "time step of the --csv grid [s]")
+      ->check(cli_checks::positive())
+      ->capture_default_str();
   cmd->add_flag("--json", o->json, "print the final report as JSON");
   cmd->add_flag("--timing", o->timing, "add kernel and flight times to the report (no longer deterministic)");
   cmd->add_option("--jit-shape", o->jit_shape, "JIT code shape (auto: unrolled when small)")
       ->check(CLI::IsMember({"auto", "unrolled", "compact"}))
       ->capture_default_str();
   cmd->add_option("--models", o->models_dir, "folder with horus.ode, horus_wind.ode and data/ (jit, interp)");
-  cmd->add_option("--t-max", o->t_max, "safety bound on the flight time [s]")->capture_default_str();
+  cmd->add_option("--t-max", o->t_max, "safety bound on the flight time [s]")
+      ->check(cli_checks::positive())
+      ->capture_default_str();
   cmd->callback([o] {
     const int rc = simulate(*o);
     if (rc != 0) throw ExitStatus{rc};

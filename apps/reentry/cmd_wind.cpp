@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "apps/common/number_checks.hpp"
 #include "apps/reentry/commands.hpp"
 #include "runtime/tables/table_csv.hpp"
 
@@ -31,7 +32,6 @@ void write_line(std::ofstream& out, std::initializer_list<double> values) {
 }
 
 void run_wind(const WindOptions& o) {
-  if (o.fine_dz <= 0.0) throw std::invalid_argument("--fine-dz must be positive");
   const std::string stats = o.stats_file.empty() ? (o.models_dir.empty() ? default_models_dir() : o.models_dir) +
                                                        "/data/wind_statistics_summary.csv"
                                                  : o.stats_file;
@@ -53,7 +53,7 @@ void run_wind(const WindOptions& o) {
     if (!out) throw std::runtime_error("cannot write '" + o.fine + "'");
     out << "altitude_m,v_north,v_east,v_down\n";
     const double top = g.smoothed.alt_m.back();
-    const int n = static_cast<int>(top / o.fine_dz + 1e-9);
+    const int n = static_cast<int>(cli_checks::grid_points(top, o.fine_dz, "--fine-dz")) - 1;
     for (int i = 0; i <= n; ++i) {
       const double z = i * o.fine_dz;
       write_line(out, {z, tabs[0].evaluate(z), tabs[1].evaluate(z), tabs[2].evaluate(z)});
@@ -83,11 +83,13 @@ void add_wind_command(CLI::App& app) {
                   "wind statistics (default: <models>/data/wind_statistics_summary.csv)");
   cmd->add_option("--models", o->models_dir, "models folder (for the default statistics)");
   cmd->add_option("--wind-corr-km", o->correlation_km, "vertical correlation length [km]")
-      ->check(CLI::PositiveNumber)
+      ->check(cli_checks::positive())
       ->capture_default_str();
   cmd->add_option("--csv", o->csv, "write the 2-km samples: mean, raw (mean + perturbation), smoothed, per component");
   cmd->add_option("--fine", o->fine, "write the splines through the smoothed samples on a fine altitude grid");
-  cmd->add_option("--fine-dz", o->fine_dz, "altitude step of --fine [m]")->capture_default_str();
+  cmd->add_option("--fine-dz", o->fine_dz, "altitude step of --fine [m]")
+      ->check(cli_checks::positive())
+      ->capture_default_str();
   cmd->add_option("--export", o->export_file, "write the profile (altitude_m,v_north,v_east,v_down) for --wind-file");
   cmd->add_option("--coeffs", o->coeffs, "write the spline segments PREFIX_{north,east,down}.csv (x,c0,c1,c2,c3)");
   cmd->callback([o] { run_wind(*o); });

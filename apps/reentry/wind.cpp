@@ -80,8 +80,10 @@ double WindStatistics::interp(const std::vector<double>& column, double alt) con
   return column[i] + w * (column[i + 1] - column[i]);
 }
 
-WindStatistics read_wind_statistics(const std::string& path) {
-  const CsvTable t = read_csv(path);
+WindStatistics read_wind_statistics(const std::string& path) { return wind_statistics_from_csv(read_csv(path)); }
+
+WindStatistics wind_statistics_from_csv(const CsvTable& t) {
+  const std::string& path = t.source;
   const auto col = [&](const std::string& name) { return t.column(name); };
   WindStatistics s;
   for (double km : col("alt_km")) s.alt_m.push_back(km * 1000.0);
@@ -151,8 +153,10 @@ std::array<tables::Table, 3> wind_tables(const WindSamples& w) {
   return {table(0), table(1), table(2)};
 }
 
-WindSamples read_wind_csv(const std::string& path) {
-  const CsvTable t = read_csv(path);
+WindSamples read_wind_csv(const std::string& path) { return wind_from_csv(read_csv(path)); }
+
+WindSamples wind_from_csv(const CsvTable& t) {
+  const std::string& path = t.source;
   const std::vector<std::string> expected = {"altitude_m", "v_north", "v_east", "v_down"};
   if (t.header != expected)
     throw std::runtime_error(path + ":" + std::to_string(t.header_line) +

@@ -44,6 +44,7 @@
 #include <Eigen/Core>
 
 #include "runtime/tables/table.hpp"
+#include "apps/reentry/csv.hpp"
 
 namespace taylorc::reentry {
 
@@ -60,6 +61,7 @@ struct WindStatistics {
 // Reads the summary CSV (columns by header name). Throws std::runtime_error
 // with file:line on bad input.
 WindStatistics read_wind_statistics(const std::string& path);
+WindStatistics wind_statistics_from_csv(const CsvTable& t);  // the same from a parsed file
 
 struct WindGeneratorOptions {
   double top_m = 150000.0;
@@ -96,6 +98,7 @@ std::array<tables::Table, 3> wind_tables(const WindSamples& w);
 // The profile file format (see above). read throws std::runtime_error
 // "<path>:<line>: <what>".
 WindSamples read_wind_csv(const std::string& path);
+WindSamples wind_from_csv(const CsvTable& t);  // the same from a parsed file
 void write_wind_csv(const WindSamples& w, const std::string& path);
 
 // Portable random numbers (see the file comment).

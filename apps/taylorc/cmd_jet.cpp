@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/common/number_checks.hpp"
 #include "apps/taylorc/backend_choice.hpp"
 #include "apps/taylorc/commands.hpp"
 #include "apps/taylorc/overrides.hpp"
@@ -69,7 +70,9 @@ void add_jet_command(CLI::App& app) {
   auto o = std::make_shared<JetOptions>();
   cmd->add_option("FILE", o->file, "model file (.ode)")->required();
   cmd->add_option("--order", o->order, "highest order K")->check(CLI::Range(0, 1000))->capture_default_str();
-  cmd->add_option("--time", o->time, "time t of the expansion point")->capture_default_str();
+  cmd->add_option("--time", o->time, "time t of the expansion point")
+      ->check(cli_checks::finite())
+      ->capture_default_str();
   cmd->add_option("--set", o->sets, "NAME=VALUE: a parameter (NAME[i]=V, or ARRAY=v0,v1,..) or initial state");
   cmd->add_flag("--json", o->json, "print JSON");
   add_backend_options(*cmd, o->backend);

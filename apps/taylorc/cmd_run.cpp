@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "apps/common/number_checks.hpp"
 #include "apps/taylorc/backend_choice.hpp"
 #include "apps/taylorc/commands.hpp"
 #include "apps/taylorc/overrides.hpp"
@@ -102,8 +103,7 @@ int run(const RunOptions& o) {
   std::int64_t steps = 0;
   if (o.grid > 0.0) {
     std::vector<double> times;
-    const double n = std::floor(std::fabs(o.t_end) / o.grid + 1e-9);
-    if (n > 1e8) throw std::invalid_argument("--grid: more than 1e8 output points");
+    const double n = cli_checks::grid_points(o.t_end, o.grid, "--grid") - 1;
     for (double i = 0; i <= n; ++i) times.push_back(std::copysign(i * o.grid, o.t_end));
     if (times.back() != o.t_end) times.push_back(o.t_end);
     StateMatrix<double> states;
@@ -212,17 +212,19 @@ void add_run_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("run", "integrate a model from t = 0 to --t-end");
   auto o = std::make_shared<RunOptions>();
   cmd->add_option("FILE", o->file, "model file (.ode)")->required();
-  cmd->add_option("--t-end", o->t_end, "final time (may be negative)")->required();
+  cmd->add_option("--t-end", o->t_end, "final time (may be negative)")->required()->check(cli_checks::finite());
   cmd->add_option("--tol", o->tol, "relative and absolute tolerance")
-      ->check(CLI::PositiveNumber)
+      ->check(cli_checks::tolerance())
       ->capture_default_str();
   cmd->add_option("--order", o->order, "Taylor order (0: automatic)")->check(CLI::Range(0, 200))->capture_default_str();
   cmd->add_option("--controller", o->controller, "step-size controller")
       ->check(CLI::IsMember({"jorba-zou", "paper"}))
       ->capture_default_str();
-  cmd->add_option("--max-steps", o->max_steps, "step limit (0: none)")->capture_default_str();
+  cmd->add_option("--max-steps", o->max_steps, "step limit (0: none)")
+      ->check(cli_checks::non_negative())
+      ->capture_default_str();
   cmd->add_option("--set", o->sets, "NAME=VALUE: a parameter (NAME[i]=V, or ARRAY=v0,v1,..) or initial state");
-  cmd->add_option("--grid", o->grid, "output spacing DT for --csv")->check(CLI::PositiveNumber);
+  cmd->add_option("--grid", o->grid, "output spacing DT for --csv")->check(cli_checks::positive());
   cmd->add_option("--csv", o->csv, "write t, states and outputs on the --grid to this file");
   cmd->add_flag("--json", o->json,
                 "print the final report as JSON (with outcome, modes, the events and G-stops in time order, "
@@ -233,7 +235,9 @@ void add_run_command(CLI::App& app) {
                 "step's start and held over the step (for comparison)");
   cmd->add_option("--finder", o->finder, "root finder for every event, overriding `using`")
       ->check(CLI::IsMember({"poly", "ratio", "muller", "newton"}));
-  cmd->add_option("--max-events", o->max_events, "event limit (0: none)")->capture_default_str();
+  cmd->add_option("--max-events", o->max_events, "event limit (0: none)")
+      ->check(cli_checks::non_negative())
+      ->capture_default_str();
   add_backend_options(*cmd, o->backend);
   cmd->callback([o] {
     if (!o->csv.empty() && o->grid <= 0.0) throw std::invalid_argument("--csv needs --grid DT");

@@ -17,7 +17,10 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and friends as CLI11 prints them; a bad option as one line, exit 2.
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "taylorc: error: " << e.what() << '\n';
+    return 2;
   } catch (const taylorc::cli::ExitStatus& e) {
     return e.code;
   } catch (const taylorc::CompileError& e) {

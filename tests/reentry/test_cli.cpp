@@ -204,9 +204,9 @@ TEST(Cli, CompareWritesTheFigureCsvAndItsMarks) {
 TEST(Cli, IntegratorAndCompareErrors) {
   expect_error("simulate --backend cpp --cartesian --wind-seed 1", "--cartesian flies the model without wind", 2);
   expect_error("simulate --backend cpp --integrator rkf56 --order 10", "--order is the Taylor order", 2);
-  expect_error("simulate --backend cpp --integrator dopri5 --tol 1e-20", "out of reach in double", 2);
+  expect_error("simulate --backend cpp --integrator dopri5 --tol 1e-20", "below the rounding unit of double", 2);
   expect_error("compare --seeds 1,x", "--seeds: 'x' is not a seed", 2);
-  expect_error("compare --figure-dt 0", "--figure-dt must be positive", 2);
+  expect_error("compare --figure-dt 0", "--figure-dt: must be > 0, got 0", 2);
   expect_error("compare --no-figure --csv " + temp("nofig.csv"), "not with --no-figure", 2);
   expect_error("compare --reference-tol 1e-30", "below 10 x the rounding unit of long-double", 2);
   // CLI11's own checks.
@@ -217,6 +217,37 @@ TEST(Cli, IntegratorAndCompareErrors) {
   const Result s = run("simulate --integrator euler");
   EXPECT_NE(s.rc, 0);
   EXPECT_NE(s.err.find("--integrator"), std::string::npos) << s.err;
+}
+
+// Numeric options: one line naming the option and the rule, exit 2, before
+// any kernel is loaded (no 309-digit ranges, no silent runs at tolerances
+// below the rounding unit of double, no grids that fill the memory).
+TEST(Cli, NumericOptionsAreChecked) {
+  expect_error("simulate --tol 0", "--tol: must be > 0, got 0", 2);
+  expect_error("simulate --tol -1e-8", "--tol: must be > 0", 2);
+  expect_error("simulate --tol nan", "--tol: must be a finite number", 2);
+  expect_error("simulate --tol 1e-30", "--tol: 1e-30 is below the rounding unit of double (1.11e-16)", 2);
+  expect_error("simulate --csv-dt 0", "--csv-dt: must be > 0", 2);
+  expect_error("simulate --csv " + temp("grid.csv") + " --csv-dt 1e-300", "--csv-dt 1e-300 gives", 2);
+  expect_error("simulate --t-max inf", "--t-max: must be a finite number", 2);
+  expect_error("simulate --wind-corr-km 0", "--wind-corr-km: must be > 0", 2);
+  expect_error("compare --tol 0", "--tol: must be > 0", 2);
+  expect_error("compare --figure-tol 1e-17", "--figure-tol: 1e-17 is below the rounding unit", 2);
+  expect_error("compare --reference-tol -1", "--reference-tol: must be >= 0", 2);
+  expect_error("bench --tols 1e-8,0", "--tols: must be > 0, got 0", 2);
+  expect_error("bench --tols 1e-8,1e-20", "--tols: 1e-20 is below the rounding unit", 2);
+  expect_error("bench --min-runs 0", "--min-runs: must be > 0", 2);
+  expect_error("bench --min-time -1", "--min-time: must be >= 0", 2);
+  expect_error("wind --fine " + temp("fine.csv") + " --fine-dz 0", "--fine-dz: must be > 0", 2);
+  expect_error("wind --fine " + temp("fine.csv") + " --fine-dz 1e-300", "--fine-dz 1e-300 gives", 2);
+  expect_error("optimize --tol 0", "--tol: must be > 0", 2);
+  expect_error("optimize --max-evals 0", "--max-evals: must be > 0", 2);
+  expect_error("optimize --margin -0.1", "--margin: must be >= 0", 2);
+  // Any digit run as long as DBL_MAX's would be CLI11's range message.
+  const Result r = run("simulate --tol 0");
+  EXPECT_EQ(r.err.find("000000000000"), std::string::npos) << r.err;
+  // The rounding unit itself is a (hard) tolerance, not an error.
+  EXPECT_EQ(run("simulate --backend cpp --tol 2e-16").rc, 0);
 }
 
 TEST(Cli, ParseErrorsAreNonZero) {

@@ -24,6 +24,7 @@ add_library(compiler_llvm
   jit_kernel.cpp
   # caches and API
   cache_key.cpp
+  cache_directory.cpp
   disk_cache.cpp
   kernel_cache.cpp
   jit_api.cpp
@@ -33,3 +34,4 @@ separate_arguments(TAYLORC_LLVM_DEFINITIONS NATIVE_COMMAND "${LLVM_DEFINITIONS}"
 target_compile_definitions(compiler_llvm PRIVATE ${TAYLORC_LLVM_DEFINITIONS})
 target_link_libraries(compiler_llvm PUBLIC compiler PRIVATE LLVM)
 taylorc_warnings(compiler_llvm)
+taylorc_no_vptr_check(compiler_llvm)

@@ -5,6 +5,8 @@
 
 #include <llvm/Support/SHA256.h>
 
+#include "compiler/backend/llvm/ir_emitter.hpp"
+
 namespace taylorc::llvm_backend {
 
 namespace {

@@ -7,9 +7,11 @@
 #include <cstdint>
 #include <string>
 
-#include "compiler/backend/llvm/ir_emitter.hpp"
+#include "compiler/decompose/decomposition.hpp"
 
 namespace taylorc::llvm_backend {
+
+struct ModuleSpec;  // ir_emitter.hpp (LLVM-free here: the disk cache's tests include this)
 
 // Bump whenever the generated code or the disk entry layout changes.
 inline constexpr std::uint32_t kCodeFormatVersion = 4;

@@ -1,17 +1,20 @@
 #include "compiler/backend/llvm/disk_cache.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <system_error>
+#include <utility>
 
 #include <llvm/Support/xxhash.h>
+
+#include "compiler/backend/llvm/cache_directory.hpp"
 
 namespace taylorc::llvm_backend {
 
@@ -51,6 +54,41 @@ std::string sanitise(const std::string& name) {
 
 void warn(const std::string& message) { std::fprintf(stderr, "taylorc: warning: %s\n", message.c_str()); }
 
+// Closes a file descriptor on every path out.
+struct Fd {
+  int fd;
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+// The whole file behind `fd` (of `size` bytes), or nullopt on a read error.
+std::optional<std::string> read_all(int fd, std::size_t size) {
+  std::string bytes(size, '\0');
+  std::size_t got = 0;
+  while (got < size) {
+    const ssize_t n = ::read(fd, bytes.data() + got, size - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return std::nullopt;
+    if (n == 0) break;  // shorter than fstat said: validate() reports it
+    got += static_cast<std::size_t>(n);
+  }
+  bytes.resize(got);
+  return bytes;
+}
+
+// False (errno set) unless every byte was written.
+bool write_all(int fd, const char* data, std::size_t size) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
 // Why the bytes are not a valid entry for `key`, or empty if they are.
 std::string validate(const std::string& bytes, const CacheKey& key, Header& h) {
   if (bytes.size() < sizeof(Header))
@@ -72,6 +110,27 @@ std::string validate(const std::string& bytes, const CacheKey& key, Header& h) {
 
 }  // namespace
 
+std::string encode_entry(const CacheKey& key, const DiskEntry& entry) {
+  Header h{};
+  std::memcpy(h.magic, kMagic, sizeof kMagic);
+  h.format_version = kCodeFormatVersion;
+  h.header_bytes = sizeof(Header);
+  std::memcpy(h.key, key.digest.data(), sizeof h.key);
+  h.payload_bytes = entry.object.size();
+  h.payload_checksum = checksum(entry.object.data(), entry.object.size());
+  h.ir_instructions = entry.ir_instructions;
+  h.header_checksum = header_checksum(h);
+  std::string bytes(reinterpret_cast<const char*>(&h), sizeof h);
+  return bytes + entry.object;
+}
+
+std::optional<DiskEntry> decode_entry(const std::string& bytes, const CacheKey& key, std::string& why) {
+  Header h{};
+  why = validate(bytes, key, h);
+  if (!why.empty()) return std::nullopt;
+  return DiskEntry{bytes.substr(sizeof(Header)), static_cast<std::size_t>(h.ir_instructions)};
+}
+
 std::optional<fs::path> DiskCache::directory_for(const JitOptions& opts) {
   if (!opts.use_disk_cache) return std::nullopt;
   const char* env = std::getenv("TAYLORC_CACHE");
@@ -81,6 +140,14 @@ std::optional<fs::path> DiskCache::directory_for(const JitOptions& opts) {
   if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg) return fs::path(xdg) / "taylorc";
   if (const char* home = std::getenv("HOME"); home && *home) return fs::path(home) / ".cache" / "taylorc";
   return std::nullopt;
+}
+
+std::optional<DiskCache> DiskCache::open(const JitOptions& opts) {
+  const auto dir = directory_for(opts);
+  if (!dir) return std::nullopt;
+  const auto usable = open_cache_directory(*dir);
+  if (!usable) return std::nullopt;
+  return DiskCache(*usable, cache_max_bytes());
 }
 
 fs::path DiskCache::entry_path(const CacheKey& key, const std::string& model_name) const {
@@ -93,54 +160,63 @@ void DiskCache::warn_corrupt(const fs::path& path, const std::string& why) {
 
 std::optional<DiskEntry> DiskCache::load(const CacheKey& key, const std::string& model_name) const {
   const fs::path path = entry_path(key, model_name);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;  // no entry yet
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) {
+  // Not through a symbolic link: the entry itself must be ours.
+  Fd in{::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC)};
+  if (in.fd < 0) {
+    if (errno == ENOENT) return std::nullopt;  // no entry yet
+    warn("cache entry " + path.string() + " is not safe (" +
+         (errno == ELOOP ? std::string("a symbolic link") : std::string(std::strerror(errno))) +
+         "); not loaded, rebuilding");
+    return std::nullopt;
+  }
+  struct stat st {};
+  if (::fstat(in.fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    warn("cache entry " + path.string() + " is not safe (not a regular file); not loaded, rebuilding");
+    return std::nullopt;
+  }
+  if (std::string why = untrusted_because(st); !why.empty()) {
+    warn("cache entry " + path.string() + " is not safe (" + why + "); not loaded, rebuilding");
+    return std::nullopt;
+  }
+  const auto bytes = read_all(in.fd, static_cast<std::size_t>(st.st_size));
+  if (!bytes) {
     warn_corrupt(path, "unreadable");
     return std::nullopt;
   }
-  Header h{};
-  if (std::string why = validate(bytes, key, h); !why.empty()) {
+  std::string why;
+  auto entry = decode_entry(*bytes, key, why);
+  if (!entry) {
     warn_corrupt(path, why);
     return std::nullopt;
   }
-  return DiskEntry{bytes.substr(sizeof(Header)), static_cast<std::size_t>(h.ir_instructions)};
+  ::futimens(in.fd, nullptr);  // last use, for the eviction order (read-only caches: best effort)
+  return entry;
 }
 
 void DiskCache::store(const CacheKey& key, const std::string& model_name, const DiskEntry& entry) const {
-  Header h{};
-  std::memcpy(h.magic, kMagic, sizeof kMagic);
-  h.format_version = kCodeFormatVersion;
-  h.header_bytes = sizeof(Header);
-  std::memcpy(h.key, key.digest.data(), sizeof h.key);
-  h.payload_bytes = entry.object.size();
-  h.payload_checksum = checksum(entry.object.data(), entry.object.size());
-  h.ir_instructions = entry.ir_instructions;
-  h.header_checksum = header_checksum(h);
-
+  const std::string bytes = encode_entry(key, entry);
+  // A private (0600), uniquely named temporary file, renamed into place when
+  // complete: readers see no entry or a whole one, never a torn one.
   const fs::path path = entry_path(key, model_name);
-  static std::atomic<unsigned> counter{0};
-  const fs::path tmp = path.string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  std::error_code ec;
-  fs::create_directories(dir_, ec);
-  if (ec) return warn("cannot create cache directory " + dir_.string() + ": " + ec.message());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(&h), sizeof h);
-    out.write(entry.object.data(), static_cast<std::streamsize>(entry.object.size()));
-    out.close();
-    if (!out) {
-      fs::remove(tmp, ec);
-      return warn("cannot write cache entry " + tmp.string());
-    }
+  std::string tmp = path.string() + ".tmp.XXXXXX";
+  auto fail = [&](const std::string& what) {
+    warn_once("cache write " + dir_.string(), "cannot write the cache directory " + dir_.string() + " (" + what +
+                                                  "); compiling in memory");
+  };
+  Fd out{::mkstemp(tmp.data())};
+  if (out.fd < 0) return fail(std::strerror(errno));
+  const bool written = write_all(out.fd, bytes.data(), bytes.size());
+  const int write_errno = errno;
+  if (::close(std::exchange(out.fd, -1)) != 0 || !written) {
+    ::unlink(tmp.c_str());
+    return fail(std::strerror(written ? errno : write_errno));
   }
-  fs::rename(tmp, path, ec);  // atomic replacement on POSIX
-  if (ec) {
-    const std::string why = ec.message();
-    fs::remove(tmp, ec);
-    warn("cannot install cache entry " + path.string() + ": " + why);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {  // atomic replacement on POSIX
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    return fail(std::strerror(e));
   }
+  evict_least_recently_used(dir_, max_bytes_, path);
 }
 
 }  // namespace taylorc::llvm_backend

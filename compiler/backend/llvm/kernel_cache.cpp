@@ -46,9 +46,7 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
 CodePtr build(const LoweredModel& lowered, const ModuleSpec& spec, const CacheKey& key, const JitOptions& opts,
               JitStats& stats) {
   const std::string& name = lowered.dynamics.model_name;
-  const auto dir = DiskCache::directory_for(opts);
-  std::optional<DiskCache> disk;
-  if (dir) disk.emplace(*dir);
+  const std::optional<DiskCache> disk = DiskCache::open(opts);
   if (disk) {
     if (auto entry = disk->load(key, name)) {
       const auto t0 = std::chrono::steady_clock::now();
