@@ -241,6 +241,7 @@ void add_run_command(CLI::App& app) {
   add_backend_options(*cmd, o->backend);
   cmd->callback([o] {
     if (!o->csv.empty() && o->grid <= 0.0) throw std::invalid_argument("--csv needs --grid DT");
+    if (o->grid > 0.0) cli_checks::grid_points(o->t_end, o->grid, "--grid");  // before the kernel is built
     const int rc = run(*o);
     if (rc != 0) throw ExitStatus{rc};
   });

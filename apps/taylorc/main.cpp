@@ -1,6 +1,7 @@
 // taylorc: compile ODE models to Taylor-series recurrences and integrate them.
 #include <exception>
 #include <iostream>
+#include <stdexcept>
 
 #include "apps/taylorc/commands.hpp"
 #include "compiler/source/diagnostic.hpp"
@@ -27,6 +28,9 @@ int main(int argc, char** argv) {
     std::cerr << e.what();
     if (std::string(e.what()).back() != '\n') std::cerr << '\n';
     return 1;
+  } catch (const std::invalid_argument& e) {  // a bad option value, as CLI11's own errors
+    std::cerr << "taylorc: error: " << e.what() << '\n';
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "taylorc: error: " << e.what() << '\n';
     return 1;

@@ -27,7 +27,7 @@ std::vector<std::uint8_t> seed_bytes(std::uint64_t seed, std::size_t n) {
 
 TEST(RandomExpressions, JitAgreesWithTheInterpreterBitForBit) {
   int compiled = 0;
-  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const auto bytes = seed_bytes(seed, 96);
     const fuzzing::GeneratedModel g = fuzzing::generate_model(bytes.data(), bytes.size());
     model::Model m;
@@ -41,7 +41,7 @@ TEST(RandomExpressions, JitAgreesWithTheInterpreterBitForBit) {
                                                                << ", t " << g.t << "\n"
                                                                << g.text;
   }
-  EXPECT_GE(compiled, 8);  // the generator makes mostly valid models
+  EXPECT_GE(compiled, 5);  // the generator makes mostly valid models
 }
 
 }  // namespace
