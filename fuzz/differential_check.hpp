@@ -31,8 +31,8 @@ inline std::string backends_disagree(const model::Model& m, int order, double t)
     const auto got = test::tape_of<double>(*jit, order, t, inputs);
     const auto c = test::compare_tapes(got, expected, interp->info().n_vars, order);
     if (c.bitwise_equal != c.coefficients)
-      return std::string("JIT ") + to_string(shape) + ": " + std::to_string(c.coefficients - c.bitwise_equal) +
-             " of " + std::to_string(c.coefficients) + " coefficients differ from the interpreter (worst relative " +
+      return std::string("JIT ") + to_string(shape) + ": " + std::to_string(c.coefficients - c.bitwise_equal) + " of " +
+             std::to_string(c.coefficients) + " coefficients differ from the interpreter (worst relative " +
              std::to_string(c.worst) + ")";
   }
   return {};

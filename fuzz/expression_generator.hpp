@@ -91,7 +91,8 @@ inline GeneratedModel generate_model(const std::uint8_t* data, std::size_t size)
   g.t = static_cast<double>(in.pick(64)) / 16.0 - 2.0;
   const int depth = 1 + static_cast<int>(in.pick(5));
   std::string s = "model fuzz\nparam p = " + in.number() + "\n";
-  for (const char* v : {"x", "y", "z"}) s += std::string("state ") + v + " = " + (in.pick(2) ? "-" : "") + in.number() + "\n";
+  for (const char* v : {"x", "y", "z"})
+    s += std::string("state ") + v + " = " + (in.pick(2) ? "-" : "") + in.number() + "\n";
   for (const char* v : {"x", "y", "z"}) s += std::string("der ") + v + " = " + expression(in, depth) + "\n";
   s += "output o = " + expression(in, depth) + "\n";
   g.text = s;

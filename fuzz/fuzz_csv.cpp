@@ -27,8 +27,7 @@ void expect_documented_errors(F&& f) {
   try {
     f();
   } catch (const std::runtime_error&) {
-  } catch (const std::invalid_argument&) {
-  }
+  } catch (const std::invalid_argument&) {}
 }
 
 // A table accepted from finite numbers evaluates to finite numbers at its
@@ -50,7 +49,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // arithmetic; finiteness is checked on moderate data only.
     bool tame = p.x.cwiseAbs().maxCoeff() < 1e6 && p.y.cwiseAbs().maxCoeff() < 1e6;
     for (Eigen::Index i = 1; i < p.x.size(); ++i) tame = tame && p.x[i] - p.x[i - 1] > 1e-6;
-    for (auto kind : {tables::Interpolation::linear, tables::Interpolation::natural_spline, tables::Interpolation::pchip})
+    for (auto kind :
+         {tables::Interpolation::linear, tables::Interpolation::natural_spline, tables::Interpolation::pchip})
       expect_documented_errors([&] {
         const tables::Table t = tables::make_table(kind, p.x, p.y);
         if (tame) probe(t, lo, hi);

@@ -178,7 +178,9 @@ void add_simulate_command(CLI::App& app) {
   add_wind_options(*cmd, o->wind);
   cmd->add_option("--export-wind", o->export_wind, "write the wind profile flown (altitude_m,v_north,v_east,v_down)");
   add_profile_options(*cmd, o->profile, o->alpha, o->sigma, "control profile");
-  cmd->add_option("--tol", o->tol, "relative = absolute tolerance")->check(cli_checks::tolerance())->capture_default_str();
+  cmd->add_option("--tol", o->tol, "relative = absolute tolerance")
+      ->check(cli_checks::tolerance())
+      ->capture_default_str();
   cmd->add_option("--order", o->order, "Taylor order (0: automatic)")->check(CLI::Range(0, 60))->capture_default_str();
   cmd->add_option("--backend", o->backend, "cpp (build-time C++), jit (LLVM) or interp")
       ->check(CLI::IsMember({"cpp", "jit", "interp"}))

@@ -43,8 +43,8 @@
 
 #include <Eigen/Core>
 
-#include "runtime/tables/table.hpp"
 #include "apps/reentry/csv.hpp"
+#include "runtime/tables/table.hpp"
 
 namespace taylorc::reentry {
 

@@ -2,8 +2,8 @@
 // succeeds with the same kernel, no torn or half-written entry is ever read
 // (entries are renamed into place when complete), and one entry per key
 // remains, which the next process loads.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -68,7 +68,7 @@ void wait_for(Child& r) {
 }
 
 std::vector<std::string> jet_args(const std::string& backend, const std::string& shape) {
-  return {"jet", test::model_path("kepler"), "--order", "11", "--json", "--backend", backend, "--shape", shape,
+  return {"jet",      test::model_path("kepler"), "--order", "11", "--json", "--backend", backend, "--shape", shape,
           "--verbose"};
 }
 

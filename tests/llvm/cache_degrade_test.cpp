@@ -54,8 +54,8 @@ class JitCacheDegrades : public ::testing::Test {
     for (int round = 0; round < 2; ++round)
       for (JitShape shape : {JitShape::Unrolled, JitShape::Compact}) {
         const auto k = test::compile_fresh(model_, test::disk_options(cache_.path(), shape));
-        const auto c = test::compare_tapes(test::tape_of<double>(*k, 11), test::tape_of<double>(*ref, 11),
-                                           ref->info().n_vars, 11);
+        const auto c =
+            test::compare_tapes(test::tape_of<double>(*k, 11), test::tape_of<double>(*ref, 11), ref->info().n_vars, 11);
         correct = correct && c.bitwise_equal == c.coefficients && k->stats().cache != JitCacheHit::Disk;
       }
     std::fflush(stderr);
@@ -79,9 +79,8 @@ class JitCacheDegrades : public ::testing::Test {
 TEST_F(JitCacheDegrades, ReadOnlyDirectoryCompilesInMemory) {
   fs::create_directories(cache_.path());
   ASSERT_EQ(::chmod(cache_.path().c_str(), 0500), 0);
-  const std::string warning =
-      "taylorc: warning: cannot write the cache directory " + cache_.path().string() +
-      " (Permission denied); compiling in memory";
+  const std::string warning = "taylorc: warning: cannot write the cache directory " + cache_.path().string() +
+                              " (Permission denied); compiling in memory";
   EXPECT_EXIT(
       {
         // root writes anywhere: be an ordinary user that owns the (read-only) directory.

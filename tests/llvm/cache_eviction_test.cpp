@@ -28,7 +28,9 @@ CacheKey key_of(int i) {
   return k;
 }
 
-DiskEntry payload(int i) { return DiskEntry{std::string(1000, static_cast<char>('a' + i)), static_cast<std::size_t>(i)}; }
+DiskEntry payload(int i) {
+  return DiskEntry{std::string(1000, static_cast<char>('a' + i)), static_cast<std::size_t>(i)};
+}
 
 class JitCacheEviction : public ::testing::Test {
  protected:

@@ -37,9 +37,9 @@ TEST(RandomExpressions, JitAgreesWithTheInterpreterBitForBit) {
       continue;  // a constant folding to a non-finite value, say
     }
     ++compiled;
-    EXPECT_EQ(fuzzing::backends_disagree(m, g.order, g.t), "") << "seed " << seed << ", order " << g.order
-                                                               << ", t " << g.t << "\n"
-                                                               << g.text;
+    EXPECT_EQ(fuzzing::backends_disagree(m, g.order, g.t), "")
+        << "seed " << seed << ", order " << g.order << ", t " << g.t << "\n"
+        << g.text;
   }
   EXPECT_GE(compiled, 5);  // the generator makes mostly valid models
 }

@@ -63,8 +63,7 @@ std::uintmax_t cache_max_bytes() {
   if (const char* env = std::getenv("TAYLORC_CACHE_MAX_MB"); env && *env) {
     char* end = nullptr;
     const double v = std::strtod(env, &end);
-    if (end != env && *end == '\0' && std::isfinite(v) && v > 0.0 && v < 1e12)
-      mb = v;
+    if (end != env && *end == '\0' && std::isfinite(v) && v > 0.0 && v < 1e12) mb = v;
     else
       warn_once("TAYLORC_CACHE_MAX_MB", "TAYLORC_CACHE_MAX_MB='" + std::string(env) +
                                             "' is not a positive number of MiB; using " +

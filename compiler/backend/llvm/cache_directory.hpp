@@ -10,11 +10,11 @@
 //   taylorc: warning: cache directory D is not safe (WHY); compiling in memory
 #pragma once
 
+#include <sys/stat.h>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
-#include <sys/stat.h>
 
 namespace taylorc::llvm_backend {
 

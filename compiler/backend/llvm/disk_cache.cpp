@@ -200,8 +200,8 @@ void DiskCache::store(const CacheKey& key, const std::string& model_name, const 
   const fs::path path = entry_path(key, model_name);
   std::string tmp = path.string() + ".tmp.XXXXXX";
   auto fail = [&](const std::string& what) {
-    warn_once("cache write " + dir_.string(), "cannot write the cache directory " + dir_.string() + " (" + what +
-                                                  "); compiling in memory");
+    warn_once("cache write " + dir_.string(),
+              "cannot write the cache directory " + dir_.string() + " (" + what + "); compiling in memory");
   };
   Fd out{::mkstemp(tmp.data())};
   if (out.fd < 0) return fail(std::strerror(errno));
