@@ -2,8 +2,9 @@
 # The main job of `make run`: a short taylorc demonstration, then the
 # reentry application (docs/reentry.md): the reference HORUS trajectory
 # without and with wind, its plots (paper Figs. 1-3, ground track) in out/,
-# the TSI-vs-RKF comparison (paper Tables 3-4, Fig. 4) and a short timing
-# table.
+# the TSI-vs-RKF comparison (paper Tables 3-4, Fig. 4), small Monte Carlo
+# campaigns with their plots, the paper's Tables 2/5/6 with a small batch,
+# a work-precision diagram and a short timing table.
 set -euo pipefail
 build=${1:-build}
 tc="$build/apps/taylorc"
@@ -44,6 +45,20 @@ echo "== reentry compare: TSI vs RKF5(6) with and without G-stop vs a long doubl
 "$re" compare --csv "$out/fig4_compare.csv"
 
 echo
+echo "== reentry montecarlo: 300 dispersed profiles, each through its own random wind (docs/reentry.md)"
+"$re" montecarlo --n 300 --wind --backend cpp --tol 1e-8 --out "$out/mc_wind.csv" --summary "$out/mc_wind_summary.json"
+"$re" montecarlo --n 300 --backend cpp --tol 1e-8 --out "$out/mc.csv" --summary "$out/mc_summary.json"
+
+echo
+echo "== reentry tables: the paper's Tables 2, 5, 6 with a small batch (N = 20; docs/paper-tables.md has a larger run)"
+"$re" tables --n 20 --tols 1e-6,1e-10,1e-14 --orders 6-18 --json "$out/tables.json" --markdown "$out/tables.md"
+sed -n '/## Table 2/,/## Table 5/p' "$out/tables.md" | head -12
+
+echo
+echo "== reentry workprecision: error vs a long double reference against CPU time (5 trajectories)"
+"$re" workprecision --n 5 --tols 1e-6,1e-8,1e-10,1e-12,1e-14 --json "$out/workprecision.json"
+
+echo
 echo "== plots"
 if "$py" -c "import matplotlib" 2> /dev/null; then
   "$py" scripts/plot_trajectory.py --csv "no wind=$out/reference.csv" --csv "wind 1=$out/wind1_traj.csv" \
@@ -57,6 +72,12 @@ if "$py" -c "import matplotlib" 2> /dev/null; then
     --csv "wind 2=$out/wind2_traj.csv" --csv "wind 3=$out/wind3_traj.csv" --csv "wind 4=$out/wind4_traj.csv" \
     --out "$out/groundtrack.png"
   "$py" scripts/plot_compare.py --csv "$out/fig4_compare.csv" --out "$out/fig4_compare.png"
+  "$py" scripts/plot_montecarlo.py --csv "$out/mc_wind.csv" --track "$out/reference.csv" \
+    --footprint "$out/mc_wind_footprint.png" --histograms "$out/mc_wind_histograms.png" \
+    --title "300 dispersed flights, random winds"
+  "$py" scripts/plot_montecarlo.py --csv "$out/mc.csv" --track "$out/reference.csv" \
+    --footprint "$out/mc_footprint.png" --histograms "$out/mc_histograms.png" --title "300 dispersed flights, no wind"
+  "$py" scripts/plot_workprecision.py --json "$out/workprecision.json" --out "$out/workprecision.png"
   ls -1 "$out"/*.png
 else
   echo "(matplotlib not found: no plots)"

@@ -1,6 +1,8 @@
 # The reentry application (docs/reentry.md): reentry_lib (everything, for
 # the tests in tests/reentry) and the `reentry` executable.
 find_package(NLopt CONFIG QUIET PATHS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx)
+# Monte Carlo campaigns on every core (libtbb-dev).
+find_package(TBB REQUIRED)
 
 add_library(reentry_lib STATIC
   csv.cpp
@@ -19,11 +21,28 @@ add_library(reentry_lib STATIC
   cmd_bench.cpp
   cmd_optimize.cpp
   optimize.cpp
+  option_checks.hpp
+  campaign.cpp
+  campaign_csv.cpp
+  campaign_runner.cpp
+  campaign_writer.cpp
+  campaign_summary.cpp
+  progress.cpp
+  interrupt.cpp
+  cmd_montecarlo.cpp
+  tables.cpp
+  tables_markdown.cpp
+  cmd_tables.cpp
+  workprecision.cpp
+  cmd_workprecision.cpp
 )
 target_include_directories(reentry_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(reentry_lib PUBLIC compiler compiler_llvm runtime model_horus model_horus_wind model_horus_cartesian
-                      CLI11::CLI11 nlohmann_json::nlohmann_json Boost::boost)
+                      CLI11::CLI11 nlohmann_json::nlohmann_json Boost::boost TBB::tbb)
 target_compile_definitions(reentry_lib PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+# `reentry workprecision --png` runs scripts/plot_workprecision.py.
+set_source_files_properties(cmd_workprecision.cpp PROPERTIES COMPILE_DEFINITIONS
+                            TAYLORC_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 # The wind generator rounds every operation as IEEE-754 says (portable seeds).
 set_source_files_properties(wind.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 if(TARGET NLopt::nlopt_cxx)

@@ -1,7 +1,7 @@
-// The paper's RKF5(6)/TSI time ratios per tolerance (Bergsma & Mooij 2016
-// Tables 5 and 6 as /work/shared/spec/experiments.md E2-E3 quotes them:
-// 5,000 trajectories on an Intel Core i7 at 1.60 GHz), for `reentry bench`
-// to print next to the ratios measured here.
+// The paper's batch results (Bergsma & Mooij 2016 Tables 2, 5 and 6 as
+// /work/shared/spec/experiments.md E1-E3 quotes them: 5,000 trajectories on
+// an Intel Core i7 at 1.60 GHz, one thread), for `reentry bench` and
+// `reentry tables` to print next to what is measured here.
 #pragma once
 
 #include <optional>
@@ -20,12 +20,44 @@ inline constexpr PaperRatio kPaperRatios[] = {
     {1e-14, 11.98, 4.79, 9.77, 8.80},
 };
 
+// Table 2: the optimal fixed TSI order and its batch time [s] per tolerance;
+// Tables 5 and 6: the RKF5(6) batch times [s] (without, with G-stop).
+struct PaperBatch {
+  double tol;
+  int order_no_wind;
+  double tsi_s_no_wind;
+  int order_wind;
+  double tsi_s_wind;
+  double rkf_s_no_wind, rkf_s_wind;              // Table 5
+  double rkf_gstop_s_no_wind, rkf_gstop_s_wind;  // Table 6
+};
+
+inline constexpr PaperBatch kPaperBatches[] = {
+    {1e-5, 8, 1.491, 6, 5.358, 3.276, 3.603, 6.162, 56.03},
+    {1e-6, 8, 1.785, 6, 5.976, 4.228, 4.817, 7.119, 59.72},
+    {1e-7, 10, 2.187, 8, 6.656, 5.819, 6.374, 8.299, 61.42},
+    {1e-8, 10, 2.596, 8, 7.309, 8.034, 8.596, 9.927, 63.94},
+    {1e-10, 12, 3.463, 10, 9.157, 16.21, 17.33, 15.46, 69.96},
+    {1e-12, 16, 4.527, 11, 12.010, 32.93, 35.97, 28.41, 95.89},
+    {1e-14, 18, 5.891, 13, 15.821, 70.57, 75.72, 57.54, 139.2},
+};
+inline constexpr int kPaperBatchSize = 5000;
+
+inline bool same_tol(double a, double b) { return a > 0.99 * b && a < 1.01 * b; }
+
 // The paper's ratio at `tol` (within 1 %), if it has one.
 inline std::optional<double> paper_ratio(double tol, bool gstop, bool wind) {
   for (const PaperRatio& r : kPaperRatios)
-    if (tol > 0.99 * r.tol && tol < 1.01 * r.tol)
+    if (same_tol(tol, r.tol))
       return gstop ? (wind ? r.gstop_wind : r.gstop_no_wind) : (wind ? r.no_gstop_wind : r.no_gstop_no_wind);
   return std::nullopt;
+}
+
+// The paper's batch row at `tol`, if it has one.
+inline const PaperBatch* paper_batch(double tol) {
+  for (const PaperBatch& b : kPaperBatches)
+    if (same_tol(tol, b.tol)) return &b;
+  return nullptr;
 }
 
 }  // namespace taylorc::reentry

@@ -1,4 +1,5 @@
-// The reentry subcommands (CLI11): simulate, wind, bench, optimize, compare. Each
+// The reentry subcommands (CLI11): simulate, wind, bench, optimize, compare,
+// montecarlo, tables, workprecision. Each
 // registers itself on the app and runs from its callback; errors are thrown
 // (std::exception) and reported once, in main(), as one line.
 #pragma once
@@ -9,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/reentry/campaign.hpp"
 #include "apps/reentry/flight.hpp"
 #include "apps/reentry/kernels.hpp"
 #include "apps/reentry/wind.hpp"
@@ -25,6 +27,9 @@ void add_wind_command(CLI::App& app);
 void add_bench_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
+void add_montecarlo_command(CLI::App& app);
+void add_tables_command(CLI::App& app);
+void add_workprecision_command(CLI::App& app);
 
 // "a1,a2,...,a6" -> 6 numbers; throws std::invalid_argument naming `option`.
 std::array<double, 6> parse_nodes(const std::string& text, const std::string& option);
@@ -48,5 +53,10 @@ struct WindChoice {
 void add_wind_options(CLI::App& cmd, WindChoice& w);
 // The samples the choice names (none without wind); throws on bad input.
 std::optional<WindSamples> load_wind(const WindChoice& w, const std::string& models_dir);
+
+// The options that draw a campaign's trajectories (montecarlo, tables,
+// workprecision): --seed, --controls, --alpha-spread, --sigma-spread,
+// --models, --t-max.
+void add_campaign_draw_options(CLI::App& cmd, CampaignOptions& c, std::string& controls);
 
 }  // namespace taylorc::reentry

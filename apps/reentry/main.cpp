@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   taylorc::reentry::add_bench_command(app);
   taylorc::reentry::add_optimize_command(app);
   taylorc::reentry::add_compare_command(app);
+  taylorc::reentry::add_montecarlo_command(app);
+  taylorc::reentry::add_tables_command(app);
+  taylorc::reentry::add_workprecision_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,8 @@ add_executable(reentry_tests
   test_flight.cpp
   test_cli.cpp
   test_compare.cpp
+  test_campaign.cpp
+  test_montecarlo.cpp
 )
 target_link_libraries(reentry_tests PRIVATE reentry_lib GTest::gtest_main)
 target_compile_definitions(reentry_tests PRIVATE

@@ -1,0 +1,106 @@
+// reentry tables: the paper's Tables 2, 5 and 6 from batches of random
+// trajectories (tables.hpp), as JSON and Markdown.
+#include <fstream>
+#include <iostream>
+
+#include "apps/reentry/commands.hpp"
+#include "apps/reentry/csv.hpp"
+#include "apps/reentry/option_checks.hpp"
+#include "apps/reentry/progress.hpp"
+#include "apps/reentry/tables.hpp"
+
+namespace taylorc::reentry {
+
+namespace {
+
+struct TablesArgs {
+  CampaignOptions draw;
+  std::string controls = "dispersed", backend = "jit";
+  std::string tols = "1e-5,1e-6,1e-7,1e-8,1e-10,1e-12,1e-14", orders = "5-25", winds = "none,random";
+  bool no_extras = false;
+  int threads = 0;
+  std::string json, markdown, progress = "auto";
+};
+
+std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out(1);
+  for (char c : s) {
+    if (c == ',') out.emplace_back();
+    else out.back() += c;
+  }
+  return out;
+}
+
+TablesOptions tables_options(const TablesArgs& a) {
+  TablesOptions o;
+  o.draw = a.draw;
+  o.draw.controls = parse_control_draw(a.controls);
+  o.backend = parse_backend(a.backend);
+  o.threads = a.threads;
+  o.extras = !a.no_extras;
+  require_at_least("--threads", a.threads, 0);
+  o.tols.clear();
+  for (const std::string& t : split_commas(a.tols)) {
+    double v = 0;
+    if (!parse_number(t, v)) throw std::invalid_argument("--tols: '" + t + "' is not a number");
+    require_positive("--tols", v);
+    o.tols.push_back(v);
+  }
+  const auto dash = a.orders.find('-');
+  double lo = 0, hi = 0;
+  if (!parse_number(a.orders.substr(0, dash), lo) ||
+      !parse_number(dash == std::string::npos ? a.orders : a.orders.substr(dash + 1), hi) ||
+      lo != static_cast<int>(lo) || hi != static_cast<int>(hi) || lo < 1 || hi < lo || hi > 60)
+    throw std::invalid_argument("--orders: '" + a.orders + "' (a range lo-hi, 1 <= lo <= hi <= 60, e.g. 5-25)");
+  o.order_min = static_cast<int>(lo);
+  o.order_max = static_cast<int>(hi);
+  o.winds.clear();
+  for (const std::string& w : split_commas(a.winds)) {
+    if (w == "none") o.winds.push_back(false);
+    else if (w == "random") o.winds.push_back(true);
+    else throw std::invalid_argument("--winds: '" + w + "' (none, random)");
+  }
+  return o;
+}
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+}  // namespace
+
+void add_tables_command(CLI::App& app) {
+  auto* cmd = app.add_subcommand("tables", "the paper's Tables 2, 5 and 6 from batches of random trajectories");
+  auto a = std::make_shared<TablesArgs>();
+  a->draw.n = 5000;
+  cmd->add_option("--n", a->draw.n, "trajectories per batch (the paper: 5000)")->capture_default_str();
+  add_campaign_draw_options(*cmd, a->draw, a->controls);
+  cmd->add_option("--tols", a->tols, "tolerances")->capture_default_str();
+  cmd->add_option("--orders", a->orders, "fixed Taylor orders of Table 2, lo-hi")->capture_default_str();
+  cmd->add_option("--winds", a->winds, "none, random (one random wind profile per trajectory)")->capture_default_str();
+  cmd->add_option("--backend", a->backend,
+                  "jit (the LLVM JIT, compact code: one kernel for every order) or cpp (the generated C++)")
+      ->capture_default_str();
+  cmd->add_flag("--no-extras", a->no_extras, "skip TSI with automatic order, dopri5 and rkf78");
+  cmd->add_option("--threads", a->threads, "threads (0: all cores); cpu_s is summed over them")->capture_default_str();
+  cmd->add_option("--json", a->json, "write the tables as JSON");
+  cmd->add_option("--markdown", a->markdown, "write the tables in Markdown with the paper's numbers");
+  cmd->add_option("--progress", a->progress, "auto, on or off")->capture_default_str();
+  cmd->callback([a] {
+    const TablesOptions o = tables_options(*a);
+    ProgressBar bar(parse_progress_mode(a->progress), 0, "tables (batches)");
+    const TablesResult r = compute_tables(o, [&](int done, int total) {
+      bar.set_total(total);
+      bar.update(done);
+    });
+    bar.finish();
+    const std::string md = tables_markdown(o, r);
+    if (!a->json.empty()) write_text(a->json, tables_json(o, r).dump(2) + "\n");
+    if (!a->markdown.empty()) write_text(a->markdown, md);
+    if (a->json.empty() && a->markdown.empty()) std::cout << md;
+  });
+}
+
+}  // namespace taylorc::reentry

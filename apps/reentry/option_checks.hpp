@@ -1,0 +1,39 @@
+// Checks of numeric command-line values, one line each, naming the option
+// (std::invalid_argument, which main() reports as "reentry: error: ..."
+// with exit code 2). For every reentry command's options.
+#pragma once
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace taylorc::reentry {
+
+inline std::string option_value_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+// v finite and > 0.
+inline void require_positive(const std::string& option, double v) {
+  if (!(v > 0.0) || !std::isfinite(v))
+    throw std::invalid_argument(option + " must be > 0 (got " + option_value_text(v) + ")");
+}
+
+// v finite and >= lo.
+inline void require_at_least(const std::string& option, double v, double lo) {
+  if (!(v >= lo) || !std::isfinite(v))
+    throw std::invalid_argument(option + " must be >= " + option_value_text(lo) + " (got " + option_value_text(v) +
+                                ")");
+}
+
+// lo <= v <= hi.
+inline void require_in_range(const std::string& option, double v, double lo, double hi) {
+  if (!(v >= lo && v <= hi))
+    throw std::invalid_argument(option + " must be in [" + option_value_text(lo) + ", " + option_value_text(hi) +
+                                "] (got " + option_value_text(v) + ")");
+}
+
+}  // namespace taylorc::reentry

@@ -1,0 +1,71 @@
+// The paper's batch experiments (experiments.md E1-E3): one set of random
+// trajectories per wind case (campaign.hpp's draws, the same for every
+// cell), flown with every fixed Taylor order per tolerance (Table 2: the
+// optimal order and its batch time), with RKF5(6) without G-stop (Table 5:
+// Cartesian and spherical states without wind, the faster of the two;
+// spherical with wind) and with G-stop (Table 6), and beside them TSI with
+// its automatic order and boost::odeint's dopri5 and rkf78.
+// A cell's cpu_s is the CPU time of the whole batch summed over the threads
+// that flew it (each flight on its thread's CPU clock), so it compares with
+// the paper's single-core column whatever the thread count.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/reentry/campaign.hpp"
+
+namespace taylorc::reentry {
+
+struct TablesOptions {
+  CampaignOptions draw;  // n, seed, controls, spreads, models_dir, t_max
+  std::vector<double> tols{1e-5, 1e-6, 1e-7, 1e-8, 1e-10, 1e-12, 1e-14};
+  int order_min = 5, order_max = 25;
+  std::vector<bool> winds{false, true};
+  // The JIT's compact kernel: one for every order (the unrolled shape is
+  // compiled for one order).
+  Backend backend = Backend::jit;
+  bool extras = true;  // TSI automatic order, dopri5, rkf78
+  int threads = 0;
+};
+
+// One batch: N flights of one method at one tolerance.
+struct BatchCell {
+  double eps = 0;
+  bool wind = false;
+  std::string method;  // tsi, rkf56, rkf56-gstop, dopri5, rkf78
+  std::string model;   // horus, horus_wind, horus_cartesian
+  int order = 0;       // tsi: the fixed order, 0 automatic
+  double cpu_s = 0;
+  std::int64_t terminal = 0, taem = 0;  // flights that ended on a model event / at the TAEM interface
+};
+
+struct RatioRow {
+  double eps = 0;
+  bool wind = false;
+  double rkf_cpu_s = 0, tsi_cpu_s = 0, ratio = 0;
+  std::string rkf_model;                            // the faster model
+  double spherical_cpu_s = 0, cartesian_cpu_s = 0;  // cartesian: 0 with wind
+};
+
+struct TablesResult {
+  std::int64_t n = 0;
+  std::vector<BatchCell> sweep;   // every TSI fixed-order cell
+  std::vector<BatchCell> table2;  // the fastest order per (eps, wind)
+  std::vector<RatioRow> table5, table6;
+  std::vector<BatchCell> extras;  // tsi automatic order, dopri5, rkf78, and the RKF cells
+};
+
+// `progress(done, total)` after every cell (may be empty).
+TablesResult compute_tables(const TablesOptions& o, const std::function<void(int, int)>& progress = {});
+
+// {"n", "seed", "backend", "table2":[{"eps","wind","order","cpu_s"}], "table2_sweep":[...],
+//  "table5":[{"eps","wind","rkf_cpu_s","tsi_cpu_s","ratio",...}], "table6":[...], "extras":[...]}
+nlohmann::ordered_json tables_json(const TablesOptions& o, const TablesResult& r);
+// The tables in Markdown with the paper's numbers beside ours.
+std::string tables_markdown(const TablesOptions& o, const TablesResult& r);
+
+}  // namespace taylorc::reentry
