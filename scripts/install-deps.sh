@@ -5,7 +5,7 @@ packages=(
   cmake make g++ pkg-config
   libboost-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
   googletest libgtest-dev libbenchmark-dev
-  llvm-19-dev libtbb-dev
+  llvm-19-dev libtbb-dev libopenmpi-dev openmpi-bin
   python3 python3-matplotlib libnlopt-cxx-dev
 )
 missing=()

@@ -35,7 +35,30 @@ add_library(reentry_lib STATIC
   cmd_tables.cpp
   workprecision.cpp
   cmd_workprecision.cpp
+  campaign_manifest.cpp
 )
+# The campaign's manifest names the code that wrote the rows.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} describe --always --dirty OUTPUT_VARIABLE TAYLORC_GIT_DESCRIBE
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+set_source_files_properties(campaign_manifest.cpp PROPERTIES COMPILE_DEFINITIONS
+                            TAYLORC_CODE_VERSION="taylorc ${PROJECT_VERSION} ${TAYLORC_GIT_DESCRIBE}")
+
+# Campaigns over MPI ranks (docs/scaling.md): Open MPI (libopenmpi-dev). Only
+# campaign_mpi.cpp sees mpi.h (its include directories on that file alone).
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI COMPONENTS CXX QUIET)
+include(CMakeDependentOption)
+cmake_dependent_option(TAYLORC_WITH_MPI "reentry montecarlo under mpirun (Open MPI)" ON "MPI_CXX_FOUND" OFF)
+if(TAYLORC_WITH_MPI)
+  target_sources(reentry_lib PRIVATE campaign_mpi.cpp)
+  set_source_files_properties(campaign_mpi.cpp PROPERTIES INCLUDE_DIRECTORIES "${MPI_CXX_INCLUDE_DIRS}"
+                              COMPILE_DEFINITIONS "OMPI_SKIP_MPICXX=1;MPICH_SKIP_MPICXX=1")
+  target_link_libraries(reentry_lib PUBLIC ${MPI_CXX_LIBRARIES})
+  message(STATUS "reentry: MPI campaigns on (${MPIEXEC_EXECUTABLE})")
+else()
+  target_sources(reentry_lib PRIVATE campaign_no_mpi.cpp)
+  message(STATUS "reentry: MPI campaigns off (TAYLORC_WITH_MPI, libopenmpi-dev)")
+endif()
 target_include_directories(reentry_lib PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(reentry_lib PUBLIC compiler compiler_llvm runtime model_horus model_horus_wind model_horus_cartesian
                       CLI11::CLI11 nlohmann_json::nlohmann_json Boost::boost TBB::tbb)

@@ -124,6 +124,7 @@ nlohmann::ordered_json campaign_summary(const CampaignOptions& o, const std::vec
   const auto flown = static_cast<double>(rows.size()) - static_cast<double>(run.resumed_rows);
   j["trajectories_per_s"] = run.wall_s > 0 ? flown / run.wall_s : 0.0;
   j["threads"] = run.threads;
+  j["threads_total"] = run.threads_total > 0 ? run.threads_total : run.threads;
   j["ranks"] = run.ranks;
   j["resumed_rows"] = run.resumed_rows;
   j["interrupted"] = run.interrupted;

@@ -23,7 +23,8 @@ double quantile_sorted(const std::vector<double>& sorted, double q);
 
 struct RunInfo {
   double wall_s = 0;
-  int threads = 1;
+  int threads = 1;        // per rank
+  int threads_total = 0;  // over all ranks (0: threads)
   int ranks = 1;
   bool interrupted = false;
   std::int64_t resumed_rows = 0;  // rows read back from the file (--resume)

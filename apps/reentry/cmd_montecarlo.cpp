@@ -1,10 +1,16 @@
-// reentry montecarlo: a campaign of random flights on every core
-// (campaign.hpp: what trajectory i is; campaign_runner.hpp: the threads;
-// campaign_writer.hpp: the file in index order; campaign_summary.hpp).
+// reentry montecarlo: a campaign of random flights on every core and, under
+// mpirun, on every rank (campaign.hpp: what trajectory i is;
+// campaign_runner.hpp: the threads; campaign_mpi.hpp: the ranks;
+// campaign_writer.hpp: the file in index order, the checkpoint;
+// campaign_manifest.hpp: what --resume checks; campaign_summary.hpp).
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 
+#include "apps/reentry/campaign_csv.hpp"
+#include "apps/reentry/campaign_manifest.hpp"
+#include "apps/reentry/campaign_mpi.hpp"
 #include "apps/reentry/campaign_runner.hpp"
 #include "apps/reentry/campaign_summary.hpp"
 #include "apps/reentry/campaign_writer.hpp"
@@ -19,7 +25,7 @@ namespace {
 
 struct MonteCarloArgs {
   CampaignOptions campaign;
-  bool wind = false, no_wind = false;
+  bool wind = false, no_wind = false, resume = false;
   std::string controls = "dispersed", integrator = "tsi", backend = "jit";
   int threads = 0;
   std::int64_t chunk = 0;
@@ -37,41 +43,93 @@ CampaignOptions campaign_options(const MonteCarloArgs& a) {
   return o;
 }
 
+// Where the run starts: the rows already in --out (--resume) and the
+// bytes of them; the manifest written.
+struct Checkpoint {
+  std::vector<CampaignRow> rows;
+  std::size_t valid_bytes = 0;
+  bool resume = false;
+};
+
+Checkpoint open_checkpoint(const CampaignOptions& o, const MonteCarloArgs& a) {
+  Checkpoint cp;
+  if (a.out.empty()) {
+    if (a.resume) throw std::invalid_argument("--resume needs --out (the file to complete)");
+    return cp;
+  }
+  const CampaignManifest here = make_manifest(o);
+  const std::string mpath = manifest_path(a.out);
+  if (a.resume && std::filesystem::exists(a.out)) {
+    const std::optional<CampaignManifest> there = read_manifest(mpath);
+    if (!there) throw std::invalid_argument("--resume: '" + mpath + "' is missing: not a campaign to resume");
+    check_same_campaign(here, *there, a.out);
+    CampaignFile f = read_campaign_csv(a.out);
+    for (std::size_t i = 0; i < f.rows.size(); ++i)
+      if (f.rows[i].index != static_cast<std::int64_t>(i) || f.rows[i].index >= o.n)
+        throw std::invalid_argument("--resume: '" + a.out + "' row " + std::to_string(i + 2) + " has index " +
+                                    std::to_string(f.rows[i].index) + " (expected the indices 0, 1, ... in order)");
+    cp.rows = std::move(f.rows);
+    cp.valid_bytes = f.valid_bytes;
+    cp.resume = true;
+    return cp;
+  }
+  write_manifest(here, mpath);
+  return cp;
+}
+
 int montecarlo(const MonteCarloArgs& a) {
-  const CampaignOptions o = campaign_options(a);
-  require_at_least("--threads", a.threads, 0);
-  require_at_least("--chunk", static_cast<double>(a.chunk), 0);
-  const ProgressMode progress_mode = parse_progress_mode(a.progress);
-  const auto wall0 = std::chrono::steady_clock::now();
+  const MpiSession mpi;
+  const bool root = mpi.rank() == 0;
+  try {
+    const CampaignOptions o = campaign_options(a);
+    require_at_least("--threads", a.threads, 0);
+    require_at_least("--chunk", static_cast<double>(a.chunk), 0);
+    const ProgressMode progress_mode = parse_progress_mode(a.progress);
+    const auto wall0 = std::chrono::steady_clock::now();
 
-  const Campaign campaign(o);
-  RunInfo run;
-  run.threads = resolve_threads(a.threads);
-  OrderedRowWriter writer(a.out, 0, false, 0);
-  ProgressBar bar(progress_mode, o.n, "montecarlo");
-  {
-    const InterruptGuard guard;
-    ChunkQueue queue(0, o.n, a.chunk > 0 ? a.chunk : default_chunk_size(o.n, run.threads));
-    fly_chunks(
-        campaign, queue, run.threads,
-        [&](const Chunk& c, std::vector<CampaignRow>&& rows) {
-          writer.put(c.first, std::move(rows));
-          bar.update(writer.next_index());
-        },
-        &InterruptGuard::flag());
-    run.interrupted = InterruptGuard::requested() && writer.next_index() < o.n;
-  }
-  writer.finish();
-  bar.finish();
-  run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    // Rank 0 alone reads and writes the files.
+    Checkpoint cp = root ? open_checkpoint(o, a) : Checkpoint{};
+    const Campaign campaign(o);
+    RunInfo run;
+    run.ranks = mpi.size();
+    run.threads = resolve_threads(a.threads);
+    run.resumed_rows = static_cast<std::int64_t>(cp.rows.size());
+    const auto begin = static_cast<std::int64_t>(cp.rows.size());
+    OrderedRowWriter writer(root ? a.out : std::string(), begin, cp.resume, cp.valid_bytes);
+    ProgressBar bar(root ? progress_mode : ProgressMode::off, o.n, "montecarlo");
+    {
+      const InterruptGuard guard;
+      const std::int64_t workers = static_cast<std::int64_t>(run.threads) * mpi.size();
+      ChunkQueue queue(begin, o.n, a.chunk > 0 ? a.chunk : default_chunk_size(o.n, static_cast<int>(workers)));
+      run.threads_total = fly_chunks_mpi(
+          mpi, campaign, queue, run.threads,
+          [&](const Chunk& c, std::vector<CampaignRow>&& rows) {
+            writer.put(c.first, std::move(rows));
+            bar.update(writer.next_index());
+          },
+          &InterruptGuard::flag());
+      run.interrupted = InterruptGuard::requested() && writer.next_index() < o.n;
+    }
+    if (!root) return 0;
+    writer.finish();
+    bar.finish();
+    run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  if (!a.summary.empty()) {
-    std::ofstream s(a.summary);
-    s << campaign_summary(o, writer.rows(), run).dump(2) << '\n';
-    if (!s) throw std::runtime_error("cannot write '" + a.summary + "'");
+    std::vector<CampaignRow> rows = std::move(cp.rows);
+    rows.insert(rows.end(), writer.rows().begin(), writer.rows().end());
+    if (!a.summary.empty()) {
+      std::ofstream s(a.summary);
+      s << campaign_summary(o, rows, run).dump(2) << '\n';
+      if (!s) throw std::runtime_error("cannot write '" + a.summary + "'");
+    }
+    std::cout << "montecarlo: " << campaign_one_line(rows, run) << '\n';
+    return run.interrupted ? 130 : 0;
+  } catch (const std::exception& e) {
+    if (!root) throw ExitStatus{2};  // rank 0 reports it
+    // Under mpirun the session aborts the job on the way out: say why first.
+    if (mpi.size() > 1) std::cerr << "reentry: error: " << e.what() << std::endl;
+    throw;
   }
-  std::cout << "montecarlo: " << campaign_one_line(writer.rows(), run) << '\n';
-  return run.interrupted ? 130 : 0;
 }
 
 }  // namespace
@@ -108,6 +166,8 @@ void add_montecarlo_command(CLI::App& app) {
   cmd->add_option("--chunk", a->chunk, "trajectories per chunk handed to a thread (0: automatic)");
   cmd->add_option("--out", a->out, "CSV, one row per trajectory in index order (docs/reentry.md)");
   cmd->add_option("--summary", a->summary, "summary JSON: counts, statistics, percentiles, times");
+  cmd->add_flag("--resume", a->resume,
+                "complete the campaign in --out (killed or interrupted): fly only the missing trajectories");
   cmd->add_option("--progress", a->progress, "progress bar on stderr: auto (when a terminal), on or off")
       ->capture_default_str();
   cmd->callback([a] {

@@ -7,6 +7,7 @@ add_executable(reentry_tests
   test_compare.cpp
   test_campaign.cpp
   test_montecarlo.cpp
+  test_resume.cpp
 )
 target_link_libraries(reentry_tests PRIVATE reentry_lib GTest::gtest_main)
 target_compile_definitions(reentry_tests PRIVATE
@@ -15,3 +16,7 @@ target_compile_definitions(reentry_tests PRIVATE
 add_dependencies(reentry_tests reentry)
 taylorc_warnings(reentry_tests)
 gtest_discover_tests(reentry_tests TEST_PREFIX "reentry." DISCOVERY_TIMEOUT 60)
+if(TAYLORC_WITH_MPI)
+  # test_resume.cpp runs campaigns under mpirun -np 2 --oversubscribe.
+  set_source_files_properties(test_resume.cpp PROPERTIES COMPILE_DEFINITIONS TAYLORC_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
