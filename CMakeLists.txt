@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TAYLORC_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TAYLORC_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(TAYLORC_BUILD_PYTHON "Build the Python module taylorc (pybind11, NumPy)" ON)
 
 include(cmake/Dependencies.cmake)
 include(cmake/Warnings.cmake)
@@ -26,7 +27,14 @@ add_subdirectory(models)
 if(TAYLORC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+  # The examples, built and run against a staging install (docs/cmake.md).
+  add_subdirectory(examples)
 endif()
+if(TAYLORC_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+# Install rules and the CMake package for other projects (docs/cmake.md).
+include(cmake/Package.cmake)
 if(TAYLORC_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -10,4 +10,6 @@ add_executable(taylorc
 )
 target_link_libraries(taylorc PRIVATE compiler compiler_llvm runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
 taylorc_warnings(taylorc)
+# The name taylorc_add_model() runs, in this tree and in installed packages.
+add_executable(taylorc::taylorc ALIAS taylorc)
 add_subdirectory(reentry)

@@ -27,7 +27,8 @@ add_library(compiler
   backend/interp/interpreter.cpp
   backend/cpp/emit_cpp.cpp
 )
-target_include_directories(compiler PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(compiler PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/taylorc>)
+add_library(taylorc::compiler ALIAS compiler)
 target_link_libraries(compiler PUBLIC runtime Boost::boost)
 taylorc_warnings(compiler)
 add_subdirectory(backend/llvm)

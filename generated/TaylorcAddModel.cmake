@@ -6,6 +6,10 @@
 # `#include "<target>/<stem>.hpp"` and call
 # taylorc::generated::<model name>::make_kernel<T>(). UNROLL_ORDERS: orders
 # for which the double kernel is compiled fully unrolled (small models).
+#
+# The same file serves this tree and installed packages (taylorcConfig.cmake
+# includes it): taylorc::taylorc and taylorc::runtime are aliases here and
+# imported targets there.
 function(taylorc_add_model target model)
   cmake_parse_arguments(ARG "" "" "DEPENDS;UNROLL_ORDERS" ${ARGN})
   set(unroll "")
@@ -23,13 +27,13 @@ function(taylorc_add_model target model)
   endforeach()
   add_custom_command(
     OUTPUT "${out_dir}/${stem}.hpp" "${out_dir}/${stem}.cpp"
-    COMMAND taylorc emit-cpp "${model_abs}" -o "${out_dir}" --stem "${stem}" ${unroll}
-    DEPENDS taylorc ${deps}
+    COMMAND taylorc::taylorc emit-cpp "${model_abs}" -o "${out_dir}" --stem "${stem}" ${unroll}
+    DEPENDS taylorc::taylorc ${deps}
     COMMENT "taylorc: generating C++ kernel of ${model}"
     VERBATIM)
   add_library(${target} STATIC "${out_dir}/${stem}.cpp" "${out_dir}/${stem}.hpp")
   target_include_directories(${target} PUBLIC "${CMAKE_BINARY_DIR}/generated")
-  target_link_libraries(${target} PUBLIC runtime)
+  target_link_libraries(${target} PUBLIC taylorc::runtime)
   if(ARG_UNROLL_ORDERS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # Let GCC unroll the per-coefficient sums completely once the order is a
     # constant (its default limits stop at 16 iterations / 200 insns).

@@ -10,7 +10,14 @@ add_library(runtime
   rk/kernel_rhs.cpp
   rk/rkf_integrator.cpp
 )
-target_include_directories(runtime PUBLIC ${PROJECT_SOURCE_DIR})
+# Headers are included as "runtime/...", "compiler/..." from the source root
+# in the tree and from include/taylorc in an install (cmake/Package.cmake),
+# where include/ has the umbrella header <taylorc/taylorc.hpp> (in the tree:
+# include/taylorc/taylorc.hpp).
+target_include_directories(runtime PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                          $<INSTALL_INTERFACE:include/taylorc> $<INSTALL_INTERFACE:include>)
+target_compile_features(runtime PUBLIC cxx_std_20)
+add_library(taylorc::runtime ALIAS runtime)
 target_link_libraries(runtime PUBLIC Eigen3::Eigen quadmath)
 # Eigen types cross this library's API and its users may be built with other
 # SIMD flags (bench: -march=native). Eigen's heap allocator depends on them:

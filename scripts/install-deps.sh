@@ -7,6 +7,7 @@ packages=(
   googletest libgtest-dev libbenchmark-dev
   llvm-19-dev libtbb-dev
   python3 python3-matplotlib libnlopt-cxx-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 missing=()
 for p in "${packages[@]}"; do

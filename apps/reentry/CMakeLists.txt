@@ -15,6 +15,7 @@ add_library(reentry_lib STATIC
   cmd_compare.cpp
   report.cpp
   cmd_simulate.cpp
+  simulate_run.cpp
   cmd_wind.cpp
   cmd_bench.cpp
   cmd_optimize.cpp

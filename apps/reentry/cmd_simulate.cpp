@@ -1,12 +1,11 @@
 // reentry simulate: one flight, its report, optionally its trajectory CSV.
-#include <chrono>
 #include <iostream>
 #include <sstream>
 
 #include "apps/reentry/commands.hpp"
 #include "apps/reentry/csv.hpp"
 #include "apps/reentry/report.hpp"
-#include "runtime/integrator/step_control.hpp"
+#include "apps/reentry/simulate_run.hpp"
 
 namespace taylorc::reentry {
 
@@ -81,88 +80,36 @@ void add_wind_options(CLI::App& cmd, WindChoice& w) {
 
 namespace {
 
-void check_nodes_syntax(const std::string& text, const std::string& option) { (void)parse_nodes(text, option); }
-
 struct SimulateOptions {
-  WindChoice wind;
+  SimulateRequest run;
   std::string export_wind;
-  std::string profile = "reference", alpha, sigma;
-  double tol = 1e-10;
-  int order = 0;
-  std::string backend = "jit";
-  std::string integrator = "tsi";
-  bool cartesian = false;
   std::string csv;
   double csv_dt = 1.0;
   bool json = false;
   bool timing = false;
-  std::string models_dir;
-  std::string jit_shape = "auto";
-  double t_max = 1e4;
 };
 
 int simulate(const SimulateOptions& o) {
-  // Everything that can be checked before the (possibly slow) kernel.
-  const Backend backend = parse_backend(o.backend);
-  const Integrator integrator = parse_integrator(o.integrator);
-  const std::optional<WindSamples> wind = load_wind(o.wind, o.models_dir);
-  if (!o.export_wind.empty() && !wind) throw std::invalid_argument("--export-wind needs --wind-seed or --wind-file");
-  if (!o.alpha.empty()) check_nodes_syntax(o.alpha, "--alpha");
-  if (!o.sigma.empty()) check_nodes_syntax(o.sigma, "--sigma");
-  if (o.profile == "reference") {  // checkable before the kernel
-    Profile p = reference_profile();
-    if (!o.alpha.empty()) p.alpha_deg = parse_nodes(o.alpha, "--alpha");
-    if (!o.sigma.empty()) p.sigma_deg = parse_nodes(o.sigma, "--sigma");
-    check_profile(p);
-  }
+  if (!o.export_wind.empty() && !o.run.wind.any())
+    throw std::invalid_argument("--export-wind needs --wind-seed or --wind-file");
   if (o.csv_dt <= 0.0) throw std::invalid_argument("--csv-dt must be positive");
-
-  KernelRequest req;
-  req.backend = backend;
-  req.wind = wind.has_value();
-  req.cartesian = o.cartesian;
-  if (req.wind && req.cartesian) throw std::invalid_argument("--cartesian flies the model without wind");
-  if (integrator != Integrator::tsi && o.order != 0)
-    throw std::invalid_argument("--order is the Taylor order (tsi only)");
-  req.order = o.order > 0 ? o.order : automatic_order(o.tol);
-  req.models_dir = o.models_dir;
-  req.jit_shape = o.jit_shape;
-  const LoadedKernel k = load_horus_kernel(req);
-  const Simulator sim(k.kernel);
-
-  FlightSpec spec;
-  spec.profile = choose_profile(sim, o.profile, o.alpha, o.sigma);
-  spec.wind = wind;
-  spec.integrator = integrator;
-  spec.tol = o.tol;
-  spec.order = o.order;
-  spec.t_max = o.t_max;
-  spec.csv_dt = o.csv.empty() ? 0.0 : o.csv_dt;
-
-  const auto start = std::chrono::steady_clock::now();
-  const FlightResult r = sim.fly(spec);
-  const double flight_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  SimulateRequest request = o.run;
+  request.samples_dt = o.csv.empty() ? 0.0 : o.csv_dt;
+  const SimulateRun run = run_simulate(request);
+  const FlightResult& r = run.result;
 
   if (!o.csv.empty()) write_trajectory_csv(r, o.csv);
-  if (!o.export_wind.empty()) write_wind_csv(*wind, o.export_wind);
+  if (!o.export_wind.empty()) write_wind_csv(*run.wind, o.export_wind);
 
-  RunContext ctx;
-  ctx.model = model_name(req);
-  ctx.integrator = o.integrator;
-  ctx.backend = o.backend;
-  ctx.tol = o.tol;
-  ctx.wind_seed = o.wind.seed;
-  ctx.wind_file = o.wind.file;
-  ctx.profile = spec.profile;
-  ctx.energy_nodes = sim.energy_nodes();
+  const LoadedKernel& k = run.kernel;
   if (o.json) {
-    nlohmann::ordered_json j = json_report(r, ctx);
-    if (o.timing) j["timing"] = {{"kernel_ms", k.load_ms}, {"flight_ms", flight_ms}, {"kernel", k.detail}};
+    nlohmann::ordered_json j = json_report(r, run.context);
+    if (o.timing) j["timing"] = {{"kernel_ms", k.load_ms}, {"flight_ms", run.flight_ms}, {"kernel", k.detail}};
     std::cout << j.dump(2) << '\n';
   } else {
-    std::cout << text_summary(r, ctx);
+    std::cout << text_summary(r, run.context);
     if (o.timing)
-      std::cout << "timing: kernel " << k.load_ms << " ms (" << k.detail << "), flight " << flight_ms << " ms\n";
+      std::cout << "timing: kernel " << k.load_ms << " ms (" << k.detail << "), flight " << run.flight_ms << " ms\n";
   }
   // A flight that ended on a model event is a result, whatever the event;
   // an integrator failure (non-finite state, step limit, ...) is not.
@@ -174,20 +121,24 @@ int simulate(const SimulateOptions& o) {
 void add_simulate_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("simulate", "fly the HORUS entry (Table 1 initial state) to its terminal event");
   auto o = std::make_shared<SimulateOptions>();
-  add_wind_options(*cmd, o->wind);
+  add_wind_options(*cmd, o->run.wind);
   cmd->add_option("--export-wind", o->export_wind, "write the wind profile flown (altitude_m,v_north,v_east,v_down)");
-  add_profile_options(*cmd, o->profile, o->alpha, o->sigma, "control profile");
-  cmd->add_option("--tol", o->tol, "relative = absolute tolerance")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--order", o->order, "Taylor order (0: automatic)")->check(CLI::Range(0, 60))->capture_default_str();
-  cmd->add_option("--backend", o->backend, "cpp (build-time C++), jit (LLVM) or interp")
+  add_profile_options(*cmd, o->run.profile, o->run.alpha, o->run.sigma, "control profile");
+  cmd->add_option("--tol", o->run.tol, "relative = absolute tolerance")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--order", o->run.order, "Taylor order (0: automatic)")
+      ->check(CLI::Range(0, 60))
+      ->capture_default_str();
+  cmd->add_option("--backend", o->run.backend, "cpp (build-time C++), jit (LLVM) or interp")
       ->check(CLI::IsMember({"cpp", "jit", "interp"}))
       ->capture_default_str();
-  cmd->add_option("--integrator", o->integrator,
+  cmd->add_option("--integrator", o->run.integrator,
                   "tsi (Taylor, G-stop), rkf56 (RKF5(6) without G-stop, as the paper's), rkf56-gstop, "
                   "dopri5 or rkf78 (boost::odeint, no G-stop)")
       ->check(CLI::IsMember({"tsi", "rkf56", "rkf56-gstop", "dopri5", "rkf78"}))
       ->capture_default_str();
-  cmd->add_flag("--cartesian", o->cartesian,
+  cmd->add_flag("--cartesian", o->run.cartesian,
                 "fly horus_cartesian.ode: the same physics in Earth-fixed Cartesian states (no wind)");
   cmd->add_option("--csv", o->csv,
                   "write the trajectory on a time grid to this file (tsi: dense output; the Runge-Kutta "
@@ -195,11 +146,11 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--csv-dt", o->csv_dt, "time step of the --csv grid [s]")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the final report as JSON");
   cmd->add_flag("--timing", o->timing, "add kernel and flight times to the report (no longer deterministic)");
-  cmd->add_option("--jit-shape", o->jit_shape, "JIT code shape (auto: unrolled when small)")
+  cmd->add_option("--jit-shape", o->run.jit_shape, "JIT code shape (auto: unrolled when small)")
       ->check(CLI::IsMember({"auto", "unrolled", "compact"}))
       ->capture_default_str();
-  cmd->add_option("--models", o->models_dir, "folder with horus.ode, horus_wind.ode and data/ (jit, interp)");
-  cmd->add_option("--t-max", o->t_max, "safety bound on the flight time [s]")->capture_default_str();
+  cmd->add_option("--models", o->run.models_dir, "folder with horus.ode, horus_wind.ode and data/ (jit, interp)");
+  cmd->add_option("--t-max", o->run.t_max, "safety bound on the flight time [s]")->capture_default_str();
   cmd->callback([o] {
     const int rc = simulate(*o);
     if (rc != 0) throw ExitStatus{rc};

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
 
 #include "compiler/backend/interp/interpreter.hpp"
@@ -35,7 +36,15 @@ const char* to_string(Backend b) {
 
 std::string default_models_dir() {
   const char* dir = std::getenv("TAYLORC_MODELS_DIR");
-  return dir && *dir ? dir : TAYLORC_MODELS_DIR;
+  if (dir && *dir) return dir;
+  // An installed executable (cmake --install): P/bin/reentry finds P/share/taylorc/models.
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "taylorc" / "models";
+    if (std::filesystem::exists(installed / "horus.ode", ec)) return installed.string();
+  }
+  return TAYLORC_MODELS_DIR;
 }
 
 std::string model_name(const KernelRequest& req) {

@@ -19,7 +19,8 @@ Backend parse_backend(const std::string& name);  // throws std::invalid_argument
 const char* to_string(Backend b);
 
 // The folder with horus.ode, horus_wind.ode and data/: $TAYLORC_MODELS_DIR,
-// else the source tree's models/ (compiled in).
+// else, for an installed executable, <prefix>/share/taylorc/models next to
+// its bin/, else the source tree's models/ (compiled in).
 std::string default_models_dir();
 
 struct KernelRequest {

@@ -33,3 +33,6 @@ separate_arguments(TAYLORC_LLVM_DEFINITIONS NATIVE_COMMAND "${LLVM_DEFINITIONS}"
 target_compile_definitions(compiler_llvm PRIVATE ${TAYLORC_LLVM_DEFINITIONS})
 target_link_libraries(compiler_llvm PUBLIC compiler PRIVATE LLVM)
 taylorc_warnings(compiler_llvm)
+add_library(taylorc::jit ALIAS compiler_llvm)
+# For the installed package's find_dependency(LLVM) (cmake/Package.cmake).
+set(TAYLORC_LLVM_VERSION "${LLVM_VERSION_MAJOR}.${LLVM_VERSION_MINOR}" CACHE INTERNAL "")
