@@ -10,6 +10,7 @@ endif()
 find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.6 REQUIRED CONFIG)
 
+include(GNUInstallDirs)  # CMAKE_INSTALL_DATADIR: the installed models
 set(TAYLORC_PYTHON_DIR ${PROJECT_BINARY_DIR}/python)
 set(TAYLORC_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/site-packages"
     CACHE STRING "where cmake --install puts the Python package taylorc (relative to the prefix)")
