@@ -15,6 +15,9 @@
 # -fno-tree-slp-vectorize. No -ffast-math. NATIVE
 # (or the cache option TAYLORC_NATIVE_KERNELS for every model) adds
 # -march=native: only for programs that run on the machine that builds them.
+# The same file serves this tree and installed packages (taylorcConfig.cmake
+# includes it): taylorc::taylorc and taylorc::runtime are aliases here and
+# imported targets there.
 option(TAYLORC_NATIVE_KERNELS "Build the generated model kernels with -march=native" OFF)
 
 function(taylorc_add_model target model)
@@ -34,13 +37,13 @@ function(taylorc_add_model target model)
   endforeach()
   add_custom_command(
     OUTPUT "${out_dir}/${stem}.hpp" "${out_dir}/${stem}.cpp"
-    COMMAND taylorc emit-cpp "${model_abs}" -o "${out_dir}" --stem "${stem}" ${unroll}
-    DEPENDS taylorc ${deps}
+    COMMAND taylorc::taylorc emit-cpp "${model_abs}" -o "${out_dir}" --stem "${stem}" ${unroll}
+    DEPENDS taylorc::taylorc ${deps}
     COMMENT "taylorc: generating C++ kernel of ${model}"
     VERBATIM)
   add_library(${target} STATIC "${out_dir}/${stem}.cpp" "${out_dir}/${stem}.hpp")
   target_include_directories(${target} PUBLIC "${CMAKE_BINARY_DIR}/generated")
-  target_link_libraries(${target} PUBLIC runtime)
+  target_link_libraries(${target} PUBLIC taylorc::runtime)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     target_compile_options(${target} PRIVATE $<$<NOT:$<CONFIG:Debug>>:-O3> -fno-math-errno -ffp-contract=off)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -8,6 +8,7 @@ packages=(
   llvm-19-dev libtbb-dev libopenmpi-dev openmpi-bin
   clang-19 libfuzzer-19-dev  # make check-sanitize, make fuzz (docs/hardening.md)
   python3 python3-matplotlib libnlopt-cxx-dev
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 missing=()
 for p in "${packages[@]}"; do

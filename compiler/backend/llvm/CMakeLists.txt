@@ -35,3 +35,6 @@ target_compile_definitions(compiler_llvm PRIVATE ${TAYLORC_LLVM_DEFINITIONS})
 target_link_libraries(compiler_llvm PUBLIC compiler PRIVATE LLVM)
 taylorc_warnings(compiler_llvm)
 taylorc_no_vptr_check(compiler_llvm)
+add_library(taylorc::jit ALIAS compiler_llvm)
+# For the installed package's find_dependency(LLVM) (cmake/Package.cmake).
+set(TAYLORC_LLVM_VERSION "${LLVM_VERSION_MAJOR}.${LLVM_VERSION_MINOR}" CACHE INTERNAL "")
