@@ -1,6 +1,7 @@
 // taylorc jet: the Taylor coefficients of states and outputs at one point.
 #include <iomanip>
 #include <iostream>
+#include <stdexcept>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +25,10 @@ struct JetOptions {
 void run_jet(const JetOptions& o) {
   const auto kernel = load_kernel(o.file, o.backend, o.order);
   const KernelInfo& info = kernel->info();
+  // A kernel call needs the branch of every piecewise definition and the
+  // segment of every table in force, which only an integrator chooses.
+  if (!info.piecewise.empty() || !info.tables.empty())
+    throw std::invalid_argument("jet: models with piecewise definitions or tables are not supported (use run)");
   const RunInputs inputs = resolve_inputs(*kernel, parse_overrides(o.sets, info));
 
   const int stride = o.order + 1;
