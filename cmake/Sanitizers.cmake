@@ -24,11 +24,19 @@ if(TAYLORC_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-# UBSan's vptr check reads the type information of every polymorphic object
-# it sees; LLVM's classes have none (LLVM is built with -fno-rtti), so it
-# is off where LLVM's headers are compiled.
-function(taylorc_no_vptr_check target)
+# Exclusions for compiler_llvm, the code that includes LLVM's headers and
+# calls the JIT's machine code:
+#  - UBSan's vptr check reads the type information of every polymorphic
+#    object it sees; LLVM's classes have none (LLVM is built with -fno-rtti);
+#  - clang's function check reads a signature word just before the callee of
+#    every indirect call; JIT-generated functions have none (found by
+#    fuzz_expressions: a kernel at the start of a page made the check read
+#    the unmapped page before it, SEGV).
+function(taylorc_sanitizer_exclusions_for_jit target)
   if(TAYLORC_SANITIZE MATCHES "undefined|vptr")
     target_compile_options(${target} PRIVATE -fno-sanitize=vptr)
+  endif()
+  if(TAYLORC_SANITIZE MATCHES "undefined|function" AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    target_compile_options(${target} PRIVATE -fno-sanitize=function)
   endif()
 endfunction()

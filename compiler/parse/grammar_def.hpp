@@ -181,9 +181,9 @@ auto const factor_def = (+sign > operand) | (attr(std::string()) >> operand);
 auto const operand_def = number | piecewise | call | index | name | paren;
 auto const paren_def = '(' > expr > ')';
 auto const expr_list_def = expr >> *(',' > expr);
-auto const call_def = name >> '(' > -expr_list > close_args;
+auto const call_def = (name >> '(') > -expr_list > close_args;
 auto const close_args_def = lit(')');
-auto const index_def = name >> '[' > expr > ']';
+auto const index_def = (name >> '[') > expr > ']';
 
 auto const piecewise_def = kw("piecewise") > '(' > expr > ')' > '{' > branches > otherwise > '}';
 auto const branches_def = +branch;

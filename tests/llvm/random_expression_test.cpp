@@ -44,5 +44,17 @@ TEST(RandomExpressions, JitAgreesWithTheInterpreterBitForBit) {
   EXPECT_GE(compiled, 5);  // the generator makes mostly valid models
 }
 
+// fuzz_expressions' first finding, the empty input: every derivative and the
+// output a bare state (no auxiliary row at all). The crash was in the
+// sanitizer build only (UBSan's function check reads the word before a
+// JIT-compiled callee: cmake/Sanitizers.cmake); the model stays as a case.
+TEST(RandomExpressions, ModelWithoutAuxiliaryRows) {
+  const fuzzing::GeneratedModel g = fuzzing::generate_model(nullptr, 0);
+  EXPECT_EQ(g.text,
+            "model fuzz\nparam p = 0.5\nstate x = 0.5\nstate y = 0.5\nstate z = 0.5\nder x = x\nder y = x\nder z = "
+            "x\noutput o = x\n");
+  EXPECT_EQ(fuzzing::backends_disagree(load_model_string(g.text), g.order, g.t), "");
+}
+
 }  // namespace
 }  // namespace taylorc

@@ -34,4 +34,4 @@ separate_arguments(TAYLORC_LLVM_DEFINITIONS NATIVE_COMMAND "${LLVM_DEFINITIONS}"
 target_compile_definitions(compiler_llvm PRIVATE ${TAYLORC_LLVM_DEFINITIONS})
 target_link_libraries(compiler_llvm PUBLIC compiler PRIVATE LLVM)
 taylorc_warnings(compiler_llvm)
-taylorc_no_vptr_check(compiler_llvm)
+taylorc_sanitizer_exclusions_for_jit(compiler_llvm)
