@@ -21,7 +21,7 @@ add_library(reentry_lib STATIC
   cmd_bench.cpp
   cmd_optimize.cpp
   optimize.cpp
-  option_checks.hpp
+  option_checks.cpp
   campaign.cpp
   campaign_csv.cpp
   campaign_runner.cpp

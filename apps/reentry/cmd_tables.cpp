@@ -22,15 +22,6 @@ struct TablesArgs {
   std::string json, markdown, progress = "auto";
 };
 
-std::vector<std::string> split_commas(const std::string& s) {
-  std::vector<std::string> out(1);
-  for (char c : s) {
-    if (c == ',') out.emplace_back();
-    else out.back() += c;
-  }
-  return out;
-}
-
 TablesOptions tables_options(const TablesArgs& a) {
   TablesOptions o;
   o.draw = a.draw;
@@ -39,13 +30,7 @@ TablesOptions tables_options(const TablesArgs& a) {
   o.threads = a.threads;
   o.extras = !a.no_extras;
   require_at_least("--threads", a.threads, 0);
-  o.tols.clear();
-  for (const std::string& t : split_commas(a.tols)) {
-    double v = 0;
-    if (!parse_number(t, v)) throw std::invalid_argument("--tols: '" + t + "' is not a number");
-    require_positive("--tols", v);
-    o.tols.push_back(v);
-  }
+  o.tols = parse_positive_list("--tols", a.tols);
   const auto dash = a.orders.find('-');
   double lo = 0, hi = 0;
   if (!parse_number(a.orders.substr(0, dash), lo) ||

@@ -28,15 +28,6 @@ struct WorkPrecisionArgs {
   std::string json, png;
 };
 
-std::vector<std::string> fields(const std::string& s) {
-  std::vector<std::string> out(1);
-  for (char c : s) {
-    if (c == ',') out.emplace_back();
-    else out.back() += c;
-  }
-  return out;
-}
-
 // The script beside the sources ($TAYLORC_SCRIPTS_DIR overrides).
 std::string script_path(const std::string& name) {
   const char* dir = std::getenv("TAYLORC_SCRIPTS_DIR");
@@ -49,14 +40,8 @@ void workprecision(const WorkPrecisionArgs& a) {
   o.draw.controls = parse_control_draw(a.controls);
   require_at_least("--threads", a.threads, 0);
   o.threads = a.threads;
-  o.tols.clear();
-  for (const std::string& t : fields(a.tols)) {
-    double v = 0;
-    if (!parse_number(t, v)) throw std::invalid_argument("--tols: '" + t + "' is not a number");
-    require_positive("--tols", v);
-    o.tols.push_back(v);
-  }
-  o.methods = fields(a.methods);
+  o.tols = parse_positive_list("--tols", a.tols);
+  o.methods = split_commas(a.methods);
   check_campaign_options(o.draw);
   const WorkPrecisionResult r = compute_workprecision(o);
   const nlohmann::ordered_json j = workprecision_json(o, r);

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace taylorc::reentry {
 
@@ -35,5 +36,18 @@ inline void require_in_range(const std::string& option, double v, double lo, dou
     throw std::invalid_argument(option + " must be in [" + option_value_text(lo) + ", " + option_value_text(hi) +
                                 "] (got " + option_value_text(v) + ")");
 }
+
+// "a,b,c" -> {"a", "b", "c"} (empty fields kept: the caller rejects them).
+inline std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> out(1);
+  for (char c : text) {
+    if (c == ',') out.emplace_back();
+    else out.back() += c;
+  }
+  return out;
+}
+
+// "1e-6,1e-8" -> {1e-6, 1e-8}, each a number > 0 (e.g. --tols).
+std::vector<double> parse_positive_list(const std::string& option, const std::string& text);
 
 }  // namespace taylorc::reentry

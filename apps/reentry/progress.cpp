@@ -37,8 +37,10 @@ std::string ProgressBar::format(const std::string& label, std::int64_t done, std
     else std::snprintf(eta, sizeof eta, "ETA %.0f min", left / 60.0);
   }
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%s [%s] %lld/%lld %5.1f%%  %.0f/s  %s", label.c_str(), bar.c_str(),
-                static_cast<long long>(done), static_cast<long long>(total), 100.0 * frac, rate, eta);
+  // Slow items (tables' batches) get decimals.
+  std::snprintf(
+      buf, sizeof buf, rate < 10 ? "%s [%s] %lld/%lld %5.1f%%  %.2f/s  %s" : "%s [%s] %lld/%lld %5.1f%%  %.0f/s  %s",
+      label.c_str(), bar.c_str(), static_cast<long long>(done), static_cast<long long>(total), 100.0 * frac, rate, eta);
   return buf;
 }
 

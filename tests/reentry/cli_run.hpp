@@ -50,4 +50,18 @@ inline int count_lines(const std::string& s) {
   return n;
 }
 
+// Every line of a campaign CSV without its last field (cpu_us, the only timing).
+inline std::string without_time_column(const std::string& csv) {
+  std::string out, line;
+  for (char c : csv) {
+    if (c != '\n') {
+      line += c;
+      continue;
+    }
+    out += line.substr(0, line.rfind(',')) + "\n";
+    line.clear();
+  }
+  return out;
+}
+
 }  // namespace taylorc::reentry::testing

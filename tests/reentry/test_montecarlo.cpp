@@ -20,20 +20,7 @@ using testing::count_lines;
 using testing::read_text;
 using testing::run_reentry;
 using testing::temp_path;
-
-// Every line without its last field (cpu_us, the only timing).
-std::string without_time_column(const std::string& csv) {
-  std::string out, line;
-  for (char c : csv) {
-    if (c != '\n') {
-      line += c;
-      continue;
-    }
-    out += line.substr(0, line.rfind(',')) + "\n";
-    line.clear();
-  }
-  return out;
-}
+using testing::without_time_column;
 
 const std::string kFast = " --backend cpp --tol 1e-6 --progress off";
 
