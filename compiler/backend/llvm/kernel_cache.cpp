@@ -47,8 +47,9 @@ CodePtr link_code(const DiskEntry& entry, const ModuleSpec& spec, const std::str
 ModuleSpec prefer_cached_unrolled(const LoweredModel& lowered, const ModuleSpec& spec, const JitOptions& opts,
                                   ScalarType scalar, const InputCounts& counts) {
   if (opts.shape != JitShape::Auto || spec.shape != JitShape::Compact || opts.order < 1) return spec;
-  const auto dir = DiskCache::directory_for(opts);
-  if (!dir) return spec;
+  // Only a trusted, usable cache counts (open() checks it, warning once).
+  const std::optional<DiskCache> disk = DiskCache::open(opts);
+  if (!disk) return spec;
   JitOptions unrolled_opts = opts;
   unrolled_opts.shape = JitShape::Unrolled;
   ModuleSpec unrolled;
@@ -59,7 +60,7 @@ ModuleSpec prefer_cached_unrolled(const LoweredModel& lowered, const ModuleSpec&
   }
   const CacheKey key = make_cache_key(lowered, unrolled, host_target().description());
   std::error_code ec;
-  return std::filesystem::exists(DiskCache(*dir).entry_path(key, lowered.dynamics.model_name), ec) ? unrolled : spec;
+  return std::filesystem::exists(disk->entry_path(key, lowered.dynamics.model_name), ec) ? unrolled : spec;
 }
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
