@@ -49,5 +49,5 @@ def test_jet_equals_taylorc_jet():
 def test_jet_of_a_piecewise_model_is_an_error_not_a_crash():
     out = subprocess.run([executable("TAYLORC_EXE"), "jet", os.path.join(MODELS, "ball.ode"), "--order", "3"],
                          capture_output=True, text=True)
-    assert out.returncode == 1  # taylorc: every error
+    assert out.returncode == 2  # a request the command cannot serve, as a bad option (README: exit codes)
     assert out.stderr == "taylorc: error: jet: models with piecewise definitions or tables are not supported (use run)\n"
