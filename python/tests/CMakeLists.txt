@@ -9,7 +9,7 @@ set(TAYLORC_PYTEST_ENV
   TAYLORC_CACHE=off
   MPLBACKEND=Agg
   PYTHONDONTWRITEBYTECODE=1)
-foreach(suite model integrator events_tables errors cli reentry example)
+foreach(suite model integrator events_tables errors cli reentry montecarlo example)
   add_test(NAME python_${suite}
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/test_${suite}.py)
   set_tests_properties(python_${suite} PROPERTIES ENVIRONMENT "${TAYLORC_PYTEST_ENV}" LABELS python)
