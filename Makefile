@@ -13,9 +13,11 @@ SANITIZE ?= address,undefined
 SANITIZE_CXX ?= $(shell command -v clang++-19 >/dev/null 2>&1 && echo clang++-19 || echo c++)
 # The suites of `make check-sanitize` (ctest labels = folders of tests/) and
 # the targets they need; all suites: SANITIZE_LABELS=. SANITIZE_TARGETS=all
-SANITIZE_LABELS ?= frontend|compiler|llvm|events|tables|runtime|gstop|rk
-SANITIZE_TARGETS ?= frontend_tests compiler_tests llvm_tests test_events test_tables runtime_tests gstop_tests \
-                    rk_tests taylorc
+# runtime, gstop and rk are not in the default yet: their tests use
+# __float128 through libquadmath's overloads, which the clang build lacks
+# (runtime/kernel/scalar_math.hpp); docs/hardening.md.
+SANITIZE_LABELS ?= frontend|compiler|llvm|events|tables
+SANITIZE_TARGETS ?= frontend_tests compiler_tests llvm_tests test_events test_tables taylorc
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
 
@@ -58,7 +60,7 @@ check-sanitize: $(SANITIZE_BUILD)/CMakeCache.txt
 fuzz: $(SANITIZE_BUILD)/CMakeCache.txt
 	@grep -q 'TAYLORC_FUZZ:BOOL=ON' $(SANITIZE_BUILD)/CMakeCache.txt || \
 	  { echo "make fuzz: needs clang-19 and libfuzzer-19-dev ($(SANITIZE_BUILD) was configured without)"; exit 2; }
-	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target fuzz_targets
+	cmake --build $(SANITIZE_BUILD) -j $(JOBS) --target $(if $(FUZZ_TARGETS),$(FUZZ_TARGETS),fuzz_targets)
 	LSAN_OPTIONS=suppressions=$(CURDIR)/cmake/lsan.supp bash fuzz/run.sh $(SANITIZE_BUILD) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
 format:
