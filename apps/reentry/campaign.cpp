@@ -54,20 +54,15 @@ TrajectoryDraw draw_trajectory(const CampaignOptions& o, std::int64_t index) {
   PortableNormal rng(stream_seed(o.seed, index));
   const Profile ref = reference_profile();
   TrajectoryDraw d;
-  for (std::size_t k = 0; k < 6; ++k) {
+  // One node: uniform over [lo, hi], or the reference node +- spread, clipped.
+  const auto node = [&](double reference, double spread, double lo, double hi) {
     const double u = rng.uniform();
-    d.profile.alpha_deg[k] =
-        o.controls == ControlDraw::uniform
-            ? kAlphaMinDeg + u * (kAlphaMaxDeg - kAlphaMinDeg)
-            : clip(ref.alpha_deg[k] + (2.0 * u - 1.0) * o.alpha_spread_deg, kAlphaMinDeg, kAlphaMaxDeg);
-  }
-  for (std::size_t k = 0; k < 6; ++k) {
-    const double u = rng.uniform();
-    d.profile.sigma_deg[k] =
-        o.controls == ControlDraw::uniform
-            ? kSigmaMinDeg + u * (kSigmaMaxDeg - kSigmaMinDeg)
-            : clip(ref.sigma_deg[k] + (2.0 * u - 1.0) * o.sigma_spread_deg, kSigmaMinDeg, kSigmaMaxDeg);
-  }
+    return o.controls == ControlDraw::uniform ? lo + u * (hi - lo) : clip(reference + (2.0 * u - 1.0) * spread, lo, hi);
+  };
+  for (std::size_t k = 0; k < 6; ++k)
+    d.profile.alpha_deg[k] = node(ref.alpha_deg[k], o.alpha_spread_deg, kAlphaMinDeg, kAlphaMaxDeg);
+  for (std::size_t k = 0; k < 6; ++k)
+    d.profile.sigma_deg[k] = node(ref.sigma_deg[k], o.sigma_spread_deg, kSigmaMinDeg, kSigmaMaxDeg);
   // uniform() is (k + 1/2) 2^-53 with k 53 random bits: k is exact.
   if (o.wind) d.wind_seed = static_cast<std::uint64_t>(std::floor(rng.uniform() * 0x1.0p53));
   return d;
