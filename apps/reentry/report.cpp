@@ -9,12 +9,6 @@ namespace taylorc::reentry {
 
 namespace {
 
-std::string fmt(const char* f, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
 nlohmann::ordered_json array6(const std::array<double, 6>& a) {
   nlohmann::ordered_json j = nlohmann::ordered_json::array();
   for (double v : a) j.push_back(v);
@@ -22,6 +16,12 @@ nlohmann::ordered_json array6(const std::array<double, 6>& a) {
 }
 
 }  // namespace
+
+std::string format_number(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
 
 nlohmann::ordered_json json_report(const FlightResult& r, const RunContext& ctx) {
   nlohmann::ordered_json j;
@@ -75,29 +75,33 @@ std::string text_summary(const FlightResult& r, const RunContext& ctx) {
   if (ctx.wind_seed) o << " (wind seed " << *ctx.wind_seed << ")";
   else if (!ctx.wind_file.empty()) o << " (wind file " << ctx.wind_file << ")";
   else o << " (no wind)";
-  o << ", backend " << ctx.backend << ", integrator " << ctx.integrator << ", tol " << fmt("%g", ctx.tol) << ", order "
-    << r.order << "\n";
-  o << "outcome: " << r.outcome << " at t = " << fmt("%.3f", r.t) << " s: H = " << fmt("%.3f", r.H / 1000.0)
-    << " km, Mach " << fmt("%.4f", r.mach) << ", d = " << fmt("%.4f", r.d / kDeg) << " deg\n";
-  o << "  final V = " << fmt("%.3f", r.state[3]) << " m/s, gamma = " << fmt("%.4f", r.state[4] / kDeg)
-    << " deg, heat load Q = " << fmt("%.6g", r.state[6] / 1e6) << " MJ/m^2\n";
+  o << ", backend " << ctx.backend << ", integrator " << ctx.integrator << ", tol " << format_number("%g", ctx.tol)
+    << ", order " << r.order << "\n";
+  o << "outcome: " << r.outcome << " at t = " << format_number("%.3f", r.t)
+    << " s: H = " << format_number("%.3f", r.H / 1000.0) << " km, Mach " << format_number("%.4f", r.mach)
+    << ", d = " << format_number("%.4f", r.d / kDeg) << " deg\n";
+  o << "  final V = " << format_number("%.3f", r.state[3])
+    << " m/s, gamma = " << format_number("%.4f", r.state[4] / kDeg)
+    << " deg, heat load Q = " << format_number("%.6g", r.state[6] / 1e6) << " MJ/m^2\n";
   o << "bank reversals: " << r.reversals.size() << " (initial sign " << (r.bank_sign0 > 0 ? "+1" : "-1") << ")";
   if (!r.reversals.empty()) {
     o << " at t =";
-    for (std::size_t i = 0; i < r.reversals.size(); ++i) o << (i ? ", " : " ") << fmt("%.2f", r.reversals[i]);
+    for (std::size_t i = 0; i < r.reversals.size(); ++i) o << (i ? ", " : " ") << format_number("%.2f", r.reversals[i]);
     o << " s";
   }
   o << "\n";
-  o << "maxima: q_c " << fmt("%.2f", r.q_c.value / 1e3) << " kW/m^2 (t = " << fmt("%.2f", r.q_c.t) << " s), n_g "
-    << fmt("%.4f", r.n_g.value) << " g (t = " << fmt("%.2f", r.n_g.t) << " s), q_bar " << fmt("%.2f", r.q_bar.value)
-    << " Pa (t = " << fmt("%.2f", r.q_bar.t) << " s)\n";
+  o << "maxima: q_c " << format_number("%.2f", r.q_c.value / 1e3) << " kW/m^2 (t = " << format_number("%.2f", r.q_c.t)
+    << " s), n_g " << format_number("%.4f", r.n_g.value) << " g (t = " << format_number("%.2f", r.n_g.t)
+    << " s), q_bar " << format_number("%.2f", r.q_bar.value) << " Pa (t = " << format_number("%.2f", r.q_bar.t)
+    << " s)\n";
   o << "  limits 530 kW/m^2, 2.5 g, 10000 Pa\n";
   if (r.violations.empty()) {
     o << "violations: none\n";
   } else {
     o << "violations: " << r.violations.size() << "\n";
     for (const auto& v : r.violations)
-      o << "  " << v.constraint << " from t = " << fmt("%.3f", v.t_start) << " to " << fmt("%.3f", v.t_end) << " s\n";
+      o << "  " << v.constraint << " from t = " << format_number("%.3f", v.t_start) << " to "
+        << format_number("%.3f", v.t_end) << " s\n";
   }
   o << "steps " << r.steps;
   if (ctx.integrator != "tsi") o << " (" << r.rejected_steps << " rejected, " << r.rhs_calls << " RHS calls)";

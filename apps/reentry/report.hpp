@@ -32,6 +32,9 @@ struct RunContext {
 // [{name, t, direction}]. Deterministic: no timing (add it yourself).
 nlohmann::ordered_json json_report(const FlightResult& r, const RunContext& ctx);
 
+// One number through a printf format ("%.3f"), for the text and Markdown reports.
+std::string format_number(const char* format, double v);
+
 // The readable summary (several lines, ends with '\n').
 std::string text_summary(const FlightResult& r, const RunContext& ctx);
 

@@ -3,17 +3,12 @@
 #include <sstream>
 
 #include "apps/reentry/bench_paper.hpp"
+#include "apps/reentry/report.hpp"
 #include "apps/reentry/tables.hpp"
 
 namespace taylorc::reentry {
 
 namespace {
-
-std::string f(const char* fmt, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, v);
-  return buf;
-}
 
 void ratio_table(std::ostringstream& o, const std::vector<RatioRow>& rows, bool gstop, double scale) {
   o << "| eps | wind | RKF [s] ours (per 5,000) | model | TSI [s] ours (per 5,000) | RKF/TSI ours | RKF [s] paper | "
@@ -22,13 +17,14 @@ void ratio_table(std::ostringstream& o, const std::vector<RatioRow>& rows, bool 
   for (const RatioRow& r : rows) {
     const PaperBatch* p = paper_batch(r.eps);
     const auto paper = paper_ratio(r.eps, gstop, r.wind);
-    o << "| " << f("%.0e", r.eps) << " | " << (r.wind ? "random" : "none") << " | " << f("%.3f", r.rkf_cpu_s * scale)
-      << " | " << r.rkf_model << " | " << f("%.3f", r.tsi_cpu_s * scale) << " | " << f("%.2f", r.ratio) << " | ";
+    o << "| " << format_number("%.0e", r.eps) << " | " << (r.wind ? "random" : "none") << " | "
+      << format_number("%.3f", r.rkf_cpu_s * scale) << " | " << r.rkf_model << " | "
+      << format_number("%.3f", r.tsi_cpu_s * scale) << " | " << format_number("%.2f", r.ratio) << " | ";
     if (p)
-      o << f("%.4g", gstop ? (r.wind ? p->rkf_gstop_s_wind : p->rkf_gstop_s_no_wind)
-                           : (r.wind ? p->rkf_s_wind : p->rkf_s_no_wind));
+      o << format_number("%.4g", gstop ? (r.wind ? p->rkf_gstop_s_wind : p->rkf_gstop_s_no_wind)
+                                       : (r.wind ? p->rkf_s_wind : p->rkf_s_no_wind));
     else o << "-";
-    o << " | " << (paper ? f("%.2f", *paper) : "-") << " |\n";
+    o << " | " << (paper ? format_number("%.2f", *paper) : "-") << " |\n";
   }
 }
 
@@ -40,19 +36,19 @@ std::string tables_markdown(const TablesOptions& o, const TablesResult& r) {
   out << "# reentry tables: N = " << r.n << " trajectories per batch (seed " << o.draw.seed << ", controls "
       << to_string(o.draw.controls) << ", backend " << to_string(o.backend) << ")\n\n";
   out << "Times: CPU seconds of the whole batch summed over threads, scaled to 5,000 trajectories (x"
-      << f("%.4g", scale)
+      << format_number("%.4g", scale)
       << "); the paper's: 5,000 trajectories on an Intel Core i7 at 1.60 GHz (Bergsma & Mooij 2016).\n\n";
   out << "## Table 2: optimal fixed TSI order\n\n";
   out << "| eps | wind | order ours | TSI [s] ours | order paper | TSI [s] paper | ours / paper | taem |\n";
   out << "|---|---|---|---|---|---|---|---|\n";
   for (const BatchCell& c : r.table2) {
     const PaperBatch* p = paper_batch(c.eps);
-    out << "| " << f("%.0e", c.eps) << " | " << (c.wind ? "random" : "none") << " | " << c.order << " | "
-        << f("%.3f", c.cpu_s * scale) << " | ";
+    out << "| " << format_number("%.0e", c.eps) << " | " << (c.wind ? "random" : "none") << " | " << c.order << " | "
+        << format_number("%.3f", c.cpu_s * scale) << " | ";
     if (p) {
       const double ps = c.wind ? p->tsi_s_wind : p->tsi_s_no_wind;
-      out << (c.wind ? p->order_wind : p->order_no_wind) << " | " << f("%.3f", ps) << " | "
-          << f("%.3f", c.cpu_s * scale / ps);
+      out << (c.wind ? p->order_wind : p->order_no_wind) << " | " << format_number("%.3f", ps) << " | "
+          << format_number("%.3f", c.cpu_s * scale / ps);
     } else {
       out << "- | - | -";
     }
@@ -66,9 +62,9 @@ std::string tables_markdown(const TablesOptions& o, const TablesResult& r) {
     out << "\n## Beside them: every method's batch [s per 5,000]\n\n";
     out << "| eps | wind | method | model | order | CPU [s] | terminal | taem |\n|---|---|---|---|---|---|---|---|\n";
     for (const BatchCell& c : r.extras)
-      out << "| " << f("%.0e", c.eps) << " | " << (c.wind ? "random" : "none") << " | " << c.method << " | " << c.model
-          << " | " << (c.method == "tsi" ? (c.order ? std::to_string(c.order) : "auto") : "-") << " | "
-          << f("%.3f", c.cpu_s * scale) << " | " << c.terminal << " | " << c.taem << " |\n";
+      out << "| " << format_number("%.0e", c.eps) << " | " << (c.wind ? "random" : "none") << " | " << c.method << " | "
+          << c.model << " | " << (c.method == "tsi" ? (c.order ? std::to_string(c.order) : "auto") : "-") << " | "
+          << format_number("%.3f", c.cpu_s * scale) << " | " << c.terminal << " | " << c.taem << " |\n";
   }
   return out.str();
 }
