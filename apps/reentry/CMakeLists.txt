@@ -32,6 +32,7 @@ add_library(reentry_lib STATIC
   interrupt.cpp
   cmd_montecarlo.cpp
   tables.cpp
+  tables_checkpoint.cpp
   tables_markdown.cpp
   cmd_tables.cpp
   workprecision.cpp

@@ -2,12 +2,15 @@
 // trajectories (tables.hpp), as JSON and Markdown.
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "apps/reentry/commands.hpp"
 #include "apps/reentry/csv.hpp"
+#include "apps/reentry/interrupt.hpp"
 #include "apps/reentry/option_checks.hpp"
 #include "apps/reentry/progress.hpp"
 #include "apps/reentry/tables.hpp"
+#include "apps/reentry/tables_checkpoint.hpp"
 
 namespace taylorc::reentry {
 
@@ -17,9 +20,10 @@ struct TablesArgs {
   CampaignOptions draw;
   std::string controls = "dispersed", backend = "jit";
   std::string tols = "1e-5,1e-6,1e-7,1e-8,1e-10,1e-12,1e-14", orders = "5-25", winds = "none,random";
-  bool no_extras = false;
+  bool no_extras = false, resume = false;
   int threads = 0;
-  std::string json, markdown, progress = "auto";
+  std::int64_t chunk = 50;
+  std::string json, markdown, checkpoint, progress = "auto";
 };
 
 TablesOptions tables_options(const TablesArgs& a) {
@@ -29,7 +33,10 @@ TablesOptions tables_options(const TablesArgs& a) {
   o.backend = parse_backend(a.backend);
   o.threads = a.threads;
   o.extras = !a.no_extras;
+  o.chunk = a.chunk;
   require_at_least("--threads", a.threads, 0);
+  require_at_least("--chunk", static_cast<double>(a.chunk), 1);
+  if (a.resume && a.checkpoint.empty()) throw std::invalid_argument("--resume needs --checkpoint FILE");
   o.tols = parse_positive_list("--tols", a.tols);
   const auto dash = a.orders.find('-');
   double lo = 0, hi = 0;
@@ -70,21 +77,41 @@ void add_tables_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-extras", a->no_extras, "skip TSI with automatic order, dopri5 and rkf78");
   cmd->add_option("--threads", a->threads, "threads (0: all cores); cpu_s is summed over them")->capture_default_str();
+  cmd->add_option("--chunk", a->chunk,
+                  "trajectories per chunk: each is flown with every cell before the next (interleaving)")
+      ->capture_default_str();
+  cmd->add_option("--checkpoint", a->checkpoint, "keep every chunk flown in FILE (JSON lines)");
+  cmd->add_flag("--resume", a->resume, "go on with --checkpoint FILE: fly only the chunks it lacks");
   cmd->add_option("--json", a->json, "write the tables as JSON");
   cmd->add_option("--markdown", a->markdown, "write the tables in Markdown with the paper's numbers");
   cmd->add_option("--progress", a->progress, "auto, on or off")->capture_default_str();
   cmd->callback([a] {
     const TablesOptions o = tables_options(*a);
-    ProgressBar bar(parse_progress_mode(a->progress), 0, "tables (batches)");
-    const TablesResult r = compute_tables(o, [&](int done, int total) {
-      bar.set_total(total);
-      bar.update(done);
-    });
+    const ProgressMode mode = parse_progress_mode(a->progress);
+    std::optional<TablesCheckpoint> checkpoint;
+    if (!a->checkpoint.empty()) checkpoint.emplace(a->checkpoint, tables_identity(o), a->resume);
+    ProgressBar bar(mode, 0, "tables (chunks)");
+    TablesResult r;
+    {
+      const InterruptGuard guard;
+      TablesRun run;
+      run.checkpoint = checkpoint ? &*checkpoint : nullptr;
+      run.stop = &InterruptGuard::flag();
+      run.progress = [&](int done, int total) {
+        bar.set_total(total);
+        bar.update(done);
+      };
+      r = compute_tables(o, run);
+    }
     bar.finish();
+    if (!r.complete)
+      std::cerr << "reentry tables: stopped; the tables are of the first " << r.n << " of " << o.draw.n
+                << " trajectories" << (checkpoint ? " (--resume goes on)" : "") << '\n';
     const std::string md = tables_markdown(o, r);
     if (!a->json.empty()) write_text(a->json, tables_json(o, r).dump(2) + "\n");
     if (!a->markdown.empty()) write_text(a->markdown, md);
     if (a->json.empty() && a->markdown.empty()) std::cout << md;
+    if (!r.complete) throw ExitStatus{130};
   });
 }
 

@@ -3,24 +3,53 @@
 
 #include <algorithm>
 #include <limits>
+#include <map>
+#include <optional>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "apps/reentry/campaign_runner.hpp"
+#include "apps/reentry/tables_checkpoint.hpp"
 
 namespace taylorc::reentry {
 
 namespace {
 
-// One wind case's trajectories on one model, ready to fly.
-struct Batch {
-  std::unique_ptr<Campaign> campaign;
-  std::vector<FlightSpec> specs;
+// One cell of a wind case's plan: a method at a tolerance.
+struct CellPlan {
+  double eps = 0;
+  Integrator integrator = Integrator::tsi;
+  bool cartesian = false;
+  int order = 0;  // tsi: fixed order, 0 automatic
 };
 
-Batch make_batch(const TablesOptions& o, bool wind, bool cartesian) {
+// Every cell of one wind case, in the order the tables are assembled from.
+std::vector<CellPlan> plan_cells(const TablesOptions& o, bool wind) {
+  std::vector<CellPlan> plan;
+  for (double eps : o.tols) {
+    for (int k = o.order_min; k <= o.order_max; ++k) plan.push_back({eps, Integrator::tsi, false, k});
+    for (const Integrator rk : {Integrator::rkf56, Integrator::rkf56_gstop}) {
+      plan.push_back({eps, rk, false, 0});
+      if (!wind) plan.push_back({eps, rk, true, 0});
+    }
+    if (o.extras)
+      for (const Integrator m : {Integrator::tsi, Integrator::dopri5, Integrator::rkf78})
+        plan.push_back({eps, m, false, 0});
+  }
+  return plan;
+}
+
+// One wind case: its trajectories' draws on the spherical model (and, without
+// wind, the same draws on the Cartesian one) and its cell plan.
+struct WindCase {
+  bool wind = false;
+  std::unique_ptr<Campaign> spherical, cartesian;
+  std::vector<CellPlan> plan;
+};
+
+std::unique_ptr<Campaign> make_campaign(const TablesOptions& o, bool wind, bool cartesian) {
   CampaignOptions c = o.draw;
   c.wind = wind;
   c.cartesian = cartesian;
@@ -28,127 +57,201 @@ Batch make_batch(const TablesOptions& o, bool wind, bool cartesian) {
   c.jit_shape = "compact";
   c.integrator = Integrator::tsi;
   c.order = 0;
-  Batch b;
-  b.campaign = std::make_unique<Campaign>(c);
-  b.specs.reserve(static_cast<std::size_t>(c.n));
-  for (std::int64_t i = 0; i < c.n; ++i) {
-    FlightSpec s = b.campaign->spec(i);
-    s.track = false;  // the integrator alone, as the paper times it
-    b.specs.push_back(std::move(s));
-  }
-  return b;
+  return std::make_unique<Campaign>(c);
 }
 
-BatchCell time_batch(Batch& b, Integrator integ, double eps, int order, int threads) {
-  for (FlightSpec& s : b.specs) {
-    s.integrator = integ;
-    s.tol = eps;
-    s.order = integ == Integrator::tsi ? order : 0;
-  }
-  const std::size_t n = b.specs.size();
-  std::vector<double> cpu(n, 0.0);
-  std::vector<char> terminal(n, 0), taem(n, 0);
-  const Simulator& sim = b.campaign->simulator();
-  tbb::task_arena arena(resolve_threads(threads));
+// Flies trajectories [first, first + count) of `wc` with every cell of its
+// plan, trajectory by trajectory (the interleaving of tables.hpp).
+ChunkSums fly_chunk(const WindCase& wc, std::int64_t first, std::int64_t count, tbb::task_arena& arena) {
+  const std::size_t cells = wc.plan.size();
+  std::vector<double> cpu(static_cast<std::size_t>(count) * cells, 0.0);
+  std::vector<char> terminal(cpu.size(), 0), taem(cpu.size(), 0);
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+    tbb::parallel_for(std::int64_t{0}, count, [&](std::int64_t i) {
+      FlightSpec spherical = wc.spherical->spec(first + i);
+      spherical.track = false;  // the integrator alone, as the paper times it
+      std::optional<FlightSpec> cartesian;
+      if (wc.cartesian) {
+        cartesian = wc.cartesian->spec(first + i);
+        cartesian->track = false;
+      }
+      for (std::size_t j = 0; j < cells; ++j) {
+        const CellPlan& c = wc.plan[j];
+        FlightSpec& s = c.cartesian ? *cartesian : spherical;
+        s.integrator = c.integrator;
+        s.tol = c.eps;
+        s.order = c.order;
+        const Simulator& sim = (c.cartesian ? wc.cartesian : wc.spherical)->simulator();
         const double c0 = thread_cpu_seconds();
         FlightResult res;
         try {
-          res = sim.fly(b.specs[i]);
+          res = sim.fly(s);
         } catch (const std::exception&) {
           res.outcome = "error";
         }
-        cpu[i] = thread_cpu_seconds() - c0;
-        terminal[i] = res.terminal;
-        taem[i] = res.outcome == "taem";
+        const std::size_t at = static_cast<std::size_t>(i) * cells + j;
+        cpu[at] = thread_cpu_seconds() - c0;
+        terminal[at] = res.terminal;
+        taem[at] = res.outcome == "taem";
       }
     });
   });
-  BatchCell cell;
-  cell.eps = eps;
-  cell.wind = b.campaign->options().wind;
-  cell.method = to_string(integ);
-  cell.model = b.campaign->model();
-  cell.order = integ == Integrator::tsi ? order : 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    cell.cpu_s += cpu[i];
-    cell.terminal += terminal[i];
-    cell.taem += taem[i];
+  ChunkSums out;
+  out.wind = wc.wind;
+  out.first = first;
+  out.count = count;
+  out.cells.assign(cells, CellSums{});
+  for (std::int64_t i = 0; i < count; ++i)  // in index order: the same sums whatever the threads
+    for (std::size_t j = 0; j < cells; ++j) {
+      const std::size_t at = static_cast<std::size_t>(i) * cells + j;
+      out.cells[j].cpu_s += cpu[at];
+      out.cells[j].terminal += terminal[at];
+      out.cells[j].taem += taem[at];
+    }
+  return out;
+}
+
+// The trajectories 0 .. n-1 that `chunks` cover for one wind case without a gap.
+std::int64_t covered(const std::vector<ChunkSums>& chunks, bool wind) {
+  std::map<std::int64_t, std::int64_t> by_first;
+  for (const ChunkSums& c : chunks)
+    if (c.wind == wind) by_first[c.first] = c.count;
+  std::int64_t n = 0;
+  for (auto it = by_first.find(0); it != by_first.end(); it = by_first.find(n)) n += it->second;
+  return n;
+}
+
+// The tables of one wind case from its chunks over trajectories 0 .. n-1.
+void assemble(const TablesOptions& o, const WindCase& wc, const std::vector<ChunkSums>& chunks, std::int64_t n,
+              TablesResult& out) {
+  std::vector<BatchCell> cells(wc.plan.size());
+  for (std::size_t j = 0; j < wc.plan.size(); ++j) {
+    const CellPlan& p = wc.plan[j];
+    cells[j].eps = p.eps;
+    cells[j].wind = wc.wind;
+    cells[j].method = to_string(p.integrator);
+    cells[j].model = (p.cartesian ? wc.cartesian : wc.spherical)->model();
+    cells[j].order = p.order;
   }
-  return cell;
+  std::vector<const ChunkSums*> used;
+  for (const ChunkSums& c : chunks)
+    if (c.wind == wc.wind && c.first + c.count <= n) used.push_back(&c);
+  std::sort(used.begin(), used.end(), [](const ChunkSums* a, const ChunkSums* b) { return a->first < b->first; });
+  for (const ChunkSums* c : used) {
+    if (c->cells.size() != cells.size())
+      throw std::invalid_argument("a checkpoint chunk has " + std::to_string(c->cells.size()) + " cells, expected " +
+                                  std::to_string(cells.size()));
+    for (std::size_t j = 0; j < cells.size(); ++j) {
+      cells[j].cpu_s += c->cells[j].cpu_s;
+      cells[j].terminal += c->cells[j].terminal;
+      cells[j].taem += c->cells[j].taem;
+    }
+  }
+  std::size_t j = 0;
+  for (double eps : o.tols) {
+    BatchCell best;
+    best.cpu_s = std::numeric_limits<double>::infinity();
+    for (int k = o.order_min; k <= o.order_max; ++k, ++j) {
+      out.sweep.push_back(cells[j]);
+      if (cells[j].cpu_s < best.cpu_s) best = cells[j];
+    }
+    out.table2.push_back(best);
+    for (int gstop = 0; gstop < 2; ++gstop) {
+      RatioRow row;
+      row.eps = eps;
+      row.wind = wc.wind;
+      const BatchCell& s = cells[j++];
+      out.extras.push_back(s);
+      row.spherical_cpu_s = row.rkf_cpu_s = s.cpu_s;
+      row.rkf_model = s.model;
+      if (!wc.wind) {
+        const BatchCell& c = cells[j++];
+        out.extras.push_back(c);
+        row.cartesian_cpu_s = c.cpu_s;
+        if (c.cpu_s < row.rkf_cpu_s) {
+          row.rkf_cpu_s = c.cpu_s;
+          row.rkf_model = c.model;
+        }
+      }
+      row.tsi_cpu_s = best.cpu_s;
+      row.ratio = row.rkf_cpu_s / best.cpu_s;
+      (gstop ? out.table6 : out.table5).push_back(row);
+    }
+    if (o.extras)
+      for (int e = 0; e < 3; ++e) out.extras.push_back(cells[j++]);
+  }
 }
 
 }  // namespace
 
-TablesResult compute_tables(const TablesOptions& o, const std::function<void(int, int)>& progress) {
+nlohmann::ordered_json tables_identity(const TablesOptions& o) {
+  nlohmann::ordered_json winds = nlohmann::ordered_json::array();
+  for (bool w : o.winds) winds.push_back(w ? "random" : "none");
+  return {{"n", o.draw.n},
+          {"seed", o.draw.seed},
+          {"controls", to_string(o.draw.controls)},
+          {"alpha_spread_deg", o.draw.alpha_spread_deg},
+          {"sigma_spread_deg", o.draw.sigma_spread_deg},
+          {"t_max", o.draw.t_max},
+          {"tols", o.tols},
+          {"orders", {o.order_min, o.order_max}},
+          {"winds", winds},
+          {"backend", to_string(o.backend)},
+          {"extras", o.extras},
+          {"chunk", o.chunk}};
+}
+
+TablesResult compute_tables(const TablesOptions& o, const TablesRun& run) {
   check_campaign_options(o.draw);
   if (o.order_min < 1 || o.order_max < o.order_min || o.order_max > 60)
     throw std::invalid_argument("--orders: a range lo-hi with 1 <= lo <= hi <= 60");
   if (o.tols.empty() || o.winds.empty()) throw std::invalid_argument("--tols and --winds need at least one value");
-  const int n_orders = o.order_max - o.order_min + 1;
-  const int per_tol_wind = n_orders + 2 + (o.extras ? 3 : 0);  // + rkf56, rkf56-gstop (+ auto, dopri5, rkf78)
-  int cartesian_cells = 0;
-  for (bool w : o.winds) cartesian_cells += w ? 0 : 2;
-  const int total =
-      static_cast<int>(o.tols.size()) * (static_cast<int>(o.winds.size()) * per_tol_wind + cartesian_cells);
-  int done = 0;
-  const auto tick = [&] {
-    ++done;
-    if (progress) progress(done, total);
+  if (o.chunk < 1) throw std::invalid_argument("--chunk must be >= 1");
+
+  std::vector<WindCase> cases;
+  for (bool wind : o.winds) {
+    WindCase wc;
+    wc.wind = wind;
+    wc.spherical = make_campaign(o, wind, false);
+    if (!wind) wc.cartesian = make_campaign(o, false, true);
+    wc.plan = plan_cells(o, wind);
+    cases.push_back(std::move(wc));
+  }
+
+  std::vector<ChunkSums> local;
+  const auto chunks = [&]() -> const std::vector<ChunkSums>& {
+    return run.checkpoint ? run.checkpoint->chunks() : local;
   };
+  const auto have = [&](bool wind, std::int64_t first) {
+    for (const ChunkSums& c : chunks())
+      if (c.wind == wind && c.first == first) return true;
+    return false;
+  };
+  const std::int64_t n = o.draw.n;
+  const int per_case = static_cast<int>((n + o.chunk - 1) / o.chunk);
+  const int total = per_case * static_cast<int>(cases.size());
+  int done = 0;
+  tbb::task_arena arena(resolve_threads(o.threads));
+  // Chunk-major, so that a stopped run has every wind case to about the same N.
+  for (std::int64_t first = 0; first < n; first += o.chunk) {
+    for (const WindCase& wc : cases) {
+      if (!have(wc.wind, first)) {
+        if (run.stop && run.stop->load()) break;
+        const ChunkSums c = fly_chunk(wc, first, std::min(o.chunk, n - first), arena);
+        if (run.checkpoint) run.checkpoint->append(c);
+        else local.push_back(c);
+      }
+      ++done;
+      if (run.progress) run.progress(done, total);
+    }
+    if (run.stop && run.stop->load()) break;
+  }
 
   TablesResult out;
-  out.n = o.draw.n;
-  for (bool wind : o.winds) {
-    Batch spherical = make_batch(o, wind, false);
-    std::unique_ptr<Batch> cartesian;
-    if (!wind) cartesian = std::make_unique<Batch>(make_batch(o, false, true));
-    for (double eps : o.tols) {
-      BatchCell best;
-      best.cpu_s = std::numeric_limits<double>::infinity();
-      for (int k = o.order_min; k <= o.order_max; ++k) {
-        const BatchCell c = time_batch(spherical, Integrator::tsi, eps, k, o.threads);
-        out.sweep.push_back(c);
-        if (c.cpu_s < best.cpu_s) best = c;
-        tick();
-      }
-      out.table2.push_back(best);
-      for (const Integrator rk : {Integrator::rkf56, Integrator::rkf56_gstop}) {
-        RatioRow row;
-        row.eps = eps;
-        row.wind = wind;
-        const BatchCell s = time_batch(spherical, rk, eps, 0, o.threads);
-        out.extras.push_back(s);
-        tick();
-        row.spherical_cpu_s = s.cpu_s;
-        row.rkf_cpu_s = s.cpu_s;
-        row.rkf_model = s.model;
-        if (cartesian) {
-          const BatchCell c = time_batch(*cartesian, rk, eps, 0, o.threads);
-          out.extras.push_back(c);
-          tick();
-          row.cartesian_cpu_s = c.cpu_s;
-          if (c.cpu_s < row.rkf_cpu_s) {
-            row.rkf_cpu_s = c.cpu_s;
-            row.rkf_model = c.model;
-          }
-        }
-        row.tsi_cpu_s = best.cpu_s;
-        row.ratio = row.rkf_cpu_s / best.cpu_s;
-        (rk == Integrator::rkf56 ? out.table5 : out.table6).push_back(row);
-      }
-      if (o.extras) {
-        out.extras.push_back(time_batch(spherical, Integrator::tsi, eps, 0, o.threads));
-        tick();
-        for (const Integrator rk : {Integrator::dopri5, Integrator::rkf78}) {
-          out.extras.push_back(time_batch(spherical, rk, eps, 0, o.threads));
-          tick();
-        }
-      }
-    }
-  }
+  out.n = n;
+  for (const WindCase& wc : cases) out.n = std::min(out.n, covered(chunks(), wc.wind));
+  out.complete = out.n == n;
+  for (const WindCase& wc : cases) assemble(o, wc, chunks(), out.n, out);
   return out;
 }
 
@@ -178,6 +281,8 @@ nlohmann::ordered_json ratio_json(const RatioRow& r) {
 nlohmann::ordered_json tables_json(const TablesOptions& o, const TablesResult& r) {
   nlohmann::ordered_json j;
   j["n"] = r.n;
+  j["complete"] = r.complete;
+  j["n_requested"] = o.draw.n;
   j["seed"] = o.draw.seed;
   j["controls"] = to_string(o.draw.controls);
   j["backend"] = to_string(o.backend);

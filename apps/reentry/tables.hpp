@@ -8,8 +8,16 @@
 // A cell's cpu_s is the CPU time of the whole batch summed over the threads
 // that flew it (each flight on its thread's CPU clock), so it compares with
 // the paper's single-core column whatever the thread count.
+//
+// The cells are interleaved: the batch is flown in chunks of trajectories,
+// and each trajectory of a chunk is flown with every cell's method before
+// the next one, so a drift of the machine's speed (up to 1.7x between
+// minutes here) falls on every cell alike, and the chunks done so far are
+// always a complete, smaller set of tables (a stopped run reports them; a
+// checkpoint file lets the next run go on from there).
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <string>
 #include <vector>
@@ -30,6 +38,7 @@ struct TablesOptions {
   Backend backend = Backend::jit;
   bool extras = true;  // TSI automatic order, dopri5, rkf78
   int threads = 0;
+  std::int64_t chunk = 50;  // trajectories per chunk (the unit of interleaving and of the checkpoint)
 };
 
 // One batch: N flights of one method at one tolerance.
@@ -52,19 +61,30 @@ struct RatioRow {
 };
 
 struct TablesResult {
-  std::int64_t n = 0;
+  std::int64_t n = 0;             // trajectories per batch in these tables
+  bool complete = true;           // false: stopped before options.draw.n
   std::vector<BatchCell> sweep;   // every TSI fixed-order cell
   std::vector<BatchCell> table2;  // the fastest order per (eps, wind)
   std::vector<RatioRow> table5, table6;
   std::vector<BatchCell> extras;  // tsi automatic order, dopri5, rkf78, and the RKF cells
 };
 
-// `progress(done, total)` after every cell (may be empty).
-TablesResult compute_tables(const TablesOptions& o, const std::function<void(int, int)>& progress = {});
+// Where compute_tables keeps the chunks it has flown (tables_checkpoint.hpp).
+class TablesCheckpoint;
 
-// {"n", "seed", "backend", "table2":[{"eps","wind","order","cpu_s"}], "table2_sweep":[...],
+struct TablesRun {
+  TablesCheckpoint* checkpoint = nullptr;   // null: nothing kept
+  const std::atomic<bool>* stop = nullptr;  // set: finish the chunk in flight and return the chunks done
+  std::function<void(int, int)> progress;   // (chunks done, chunks in all) after every chunk
+};
+
+TablesResult compute_tables(const TablesOptions& o, const TablesRun& run = {});
+
+// {"n", "complete", "seed", "backend", "table2":[{"eps","wind","order","cpu_s"}], "table2_sweep":[...],
 //  "table5":[{"eps","wind","rkf_cpu_s","tsi_cpu_s","ratio",...}], "table6":[...], "extras":[...]}
 nlohmann::ordered_json tables_json(const TablesOptions& o, const TablesResult& r);
+// The options a checkpoint must have been written with to be resumed.
+nlohmann::ordered_json tables_identity(const TablesOptions& o);
 // The tables in Markdown with the paper's numbers beside ours.
 std::string tables_markdown(const TablesOptions& o, const TablesResult& r);
 

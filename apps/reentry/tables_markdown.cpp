@@ -35,6 +35,9 @@ std::string tables_markdown(const TablesOptions& o, const TablesResult& r) {
   std::ostringstream out;
   out << "# reentry tables: N = " << r.n << " trajectories per batch (seed " << o.draw.seed << ", controls "
       << to_string(o.draw.controls) << ", backend " << to_string(o.backend) << ")\n\n";
+  if (!r.complete)
+    out << "Stopped before the end: these tables are of the first " << r.n << " of the " << o.draw.n
+        << " trajectories asked for (the same draws; `--checkpoint FILE --resume` goes on).\n\n";
   out << "Times: CPU seconds of the whole batch summed over threads, scaled to 5,000 trajectories (x"
       << format_number("%.4g", scale)
       << "); the paper's: 5,000 trajectories on an Intel Core i7 at 1.60 GHz (Bergsma & Mooij 2016).\n\n";

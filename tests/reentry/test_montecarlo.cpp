@@ -6,7 +6,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -249,6 +252,64 @@ TEST(Tables, TheOptimalOrderIsTheSweepsFastest) {
   EXPECT_NE(text.find("Table 2"), std::string::npos);
   EXPECT_NE(text.find("| 1e-06 | none |"), std::string::npos) << text;
   EXPECT_NE(text.find("1.785"), std::string::npos) << text;  // the paper's Table 2 time at 1e-6
+}
+
+// The flights' outcomes of every cell (the times differ from run to run).
+std::vector<std::string> cell_outcomes(const nlohmann::json& j) {
+  std::vector<std::string> out;
+  for (const char* key : {"table2_sweep", "extras"})
+    for (const auto& c : j[key])
+      out.push_back(c["method"].get<std::string>() + c["model"].get<std::string>() +
+                    std::to_string(c["eps"].get<double>()) + "/" + std::to_string(c["order"].get<int>()) + ":" +
+                    std::to_string(c["terminal"].get<int>()) + "," + std::to_string(c["taem"].get<int>()));
+  return out;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+TEST(Tables, ACheckpointCutMidLineResumesToTheSameTables) {
+  const std::string grid =
+      "tables --n 4 --chunk 2 --tols 1e-6 --orders 7-8 --winds none,random --threads 2 --progress off";
+  const std::string full = temp_path("tables_full.json"), ck = temp_path("tables.ck");
+  std::filesystem::remove(ck);
+  auto r = run_reentry(grid + " --checkpoint " + ck + " --json " + full);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::vector<std::string> lines = lines_of(read_text(ck));
+  ASSERT_EQ(lines.size(), 5u);  // the header, 2 chunks x 2 wind cases
+  EXPECT_NE(lines[1].find("\"wind\":\"none\",\"first\":0"), std::string::npos) << lines[1];
+  EXPECT_NE(lines[2].find("\"wind\":\"random\",\"first\":0"), std::string::npos) << lines[2];  // chunk-major
+
+  // A run killed while it wrote its third chunk.
+  {
+    std::ofstream cut(ck, std::ios::trunc);
+    cut << lines[0] << '\n' << lines[1] << '\n' << lines[2] << '\n' << lines[3].substr(0, lines[3].size() / 2);
+  }
+  r = run_reentry(grid + " --checkpoint " + ck);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("exists"), std::string::npos) << r.err;
+  const std::string resumed = temp_path("tables_resumed.json");
+  r = run_reentry(grid + " --checkpoint " + ck + " --resume --json " + resumed);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const std::vector<std::string> after = lines_of(read_text(ck));
+  ASSERT_EQ(after.size(), 5u);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(after[i], lines[i]) << i;  // kept as they were
+  const auto a = nlohmann::json::parse(read_text(full)), b = nlohmann::json::parse(read_text(resumed));
+  EXPECT_EQ(b["n"], 4);
+  EXPECT_TRUE(b["complete"].get<bool>());
+  EXPECT_EQ(cell_outcomes(a), cell_outcomes(b));
+
+  // Other options than the checkpoint's: refused, naming them.
+  r = run_reentry("tables --n 4 --chunk 2 --tols 1e-7 --orders 7-8 --progress off --checkpoint " + ck + " --resume");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("other options"), std::string::npos) << r.err;
+  r = run_reentry("tables --n 4 --resume --progress off");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--checkpoint"), std::string::npos) << r.err;
 }
 
 TEST(WorkPrecision, ErrorsShrinkWithTheTolerance) {

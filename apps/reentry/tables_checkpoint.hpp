@@ -1,0 +1,45 @@
+// reentry tables --checkpoint: the chunks flown so far, one JSON line each,
+// after a header line with the options they were flown with. A run with
+// --resume reads them back (a torn last line, from a kill mid-write, is
+// dropped) and flies only the chunks that are missing.
+#pragma once
+
+#include <cstdint>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace taylorc::reentry {
+
+// One cell's sums over the trajectories of a chunk.
+struct CellSums {
+  double cpu_s = 0;
+  std::int64_t terminal = 0, taem = 0;
+};
+
+// One chunk of one wind case: every cell's sums over trajectories [first, first + count).
+struct ChunkSums {
+  bool wind = false;
+  std::int64_t first = 0, count = 0;
+  std::vector<CellSums> cells;  // in the cell plan's order
+};
+
+class TablesCheckpoint {
+ public:
+  // resume = false: creates `path` (it must not exist: say --resume or
+  // remove it); true: reads it, and throws std::invalid_argument if it was
+  // written with other options than `identity`.
+  TablesCheckpoint(std::string path, const nlohmann::ordered_json& identity, bool resume);
+  const std::vector<ChunkSums>& chunks() const { return chunks_; }
+  // Appends one chunk and flushes it to the file.
+  void append(const ChunkSums& c);
+
+ private:
+  std::string path_;
+  std::vector<ChunkSums> chunks_;
+  std::ofstream out_;
+};
+
+}  // namespace taylorc::reentry
