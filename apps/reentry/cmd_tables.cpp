@@ -20,7 +20,7 @@ struct TablesArgs {
   CampaignOptions draw;
   std::string controls = "dispersed", backend = "jit";
   std::string tols = "1e-5,1e-6,1e-7,1e-8,1e-10,1e-12,1e-14", orders = "5-25", winds = "none,random";
-  bool no_extras = false, resume = false;
+  bool no_extras = false, resume = false, no_flights = false;
   int threads = 0;
   std::int64_t chunk = 50;
   std::string json, markdown, checkpoint, progress = "auto";
@@ -37,6 +37,7 @@ TablesOptions tables_options(const TablesArgs& a) {
   require_at_least("--threads", a.threads, 0);
   require_at_least("--chunk", static_cast<double>(a.chunk), 1);
   if (a.resume && a.checkpoint.empty()) throw std::invalid_argument("--resume needs --checkpoint FILE");
+  if (a.no_flights && !a.resume) throw std::invalid_argument("--no-flights needs --checkpoint FILE --resume");
   o.tols = parse_positive_list("--tols", a.tols);
   const auto dash = a.orders.find('-');
   double lo = 0, hi = 0;
@@ -82,6 +83,8 @@ void add_tables_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--checkpoint", a->checkpoint, "keep every chunk flown in FILE (JSON lines)");
   cmd->add_flag("--resume", a->resume, "go on with --checkpoint FILE: fly only the chunks it lacks");
+  cmd->add_flag("--no-flights", a->no_flights,
+                "with --checkpoint FILE --resume: the tables of the chunks FILE holds, flying nothing");
   cmd->add_option("--json", a->json, "write the tables as JSON");
   cmd->add_option("--markdown", a->markdown, "write the tables in Markdown with the paper's numbers");
   cmd->add_option("--progress", a->progress, "auto, on or off")->capture_default_str();
@@ -89,14 +92,19 @@ void add_tables_command(CLI::App& app) {
     const TablesOptions o = tables_options(*a);
     const ProgressMode mode = parse_progress_mode(a->progress);
     std::optional<TablesCheckpoint> checkpoint;
-    if (!a->checkpoint.empty()) checkpoint.emplace(a->checkpoint, tables_identity(o), a->resume);
+    if (!a->checkpoint.empty())
+      checkpoint.emplace(a->checkpoint, tables_identity(o),
+                         a->no_flights ? TablesCheckpoint::Mode::read
+                         : a->resume   ? TablesCheckpoint::Mode::resume
+                                       : TablesCheckpoint::Mode::create);
     ProgressBar bar(mode, 0, "tables (chunks)");
     TablesResult r;
     {
       const InterruptGuard guard;
       TablesRun run;
       run.checkpoint = checkpoint ? &*checkpoint : nullptr;
-      run.stop = &InterruptGuard::flag();
+      const std::atomic<bool> stop_at_once{true};
+      run.stop = a->no_flights ? &stop_at_once : &InterruptGuard::flag();
       run.progress = [&](int done, int total) {
         bar.set_total(total);
         bar.update(done);
@@ -111,7 +119,7 @@ void add_tables_command(CLI::App& app) {
     if (!a->json.empty()) write_text(a->json, tables_json(o, r).dump(2) + "\n");
     if (!a->markdown.empty()) write_text(a->markdown, md);
     if (a->json.empty() && a->markdown.empty()) std::cout << md;
-    if (!r.complete) throw ExitStatus{130};
+    if (!r.complete && !a->no_flights) throw ExitStatus{130};
   });
 }
 

@@ -31,11 +31,13 @@ ChunkSums parse_chunk(const nlohmann::ordered_json& j) {
 
 }  // namespace
 
-TablesCheckpoint::TablesCheckpoint(std::string path, const nlohmann::ordered_json& identity, bool resume)
+TablesCheckpoint::TablesCheckpoint(std::string path, const nlohmann::ordered_json& identity, Mode mode)
     : path_(std::move(path)) {
   const nlohmann::ordered_json header = {{"format", kFormat}, {"options", identity}};
   std::string kept;  // the header and every complete chunk line, rewritten below
-  if (resume && std::filesystem::exists(path_)) {
+  if (mode == Mode::read && !std::filesystem::exists(path_))
+    throw std::invalid_argument("--checkpoint: '" + path_ + "' does not exist");
+  if (mode != Mode::create && std::filesystem::exists(path_)) {
     std::ifstream in(path_);
     std::string line;
     int number = 0;
@@ -59,6 +61,7 @@ TablesCheckpoint::TablesCheckpoint(std::string path, const nlohmann::ordered_jso
       kept += line + '\n';
     }
     if (number == 0) throw std::invalid_argument("--resume: '" + path_ + "' is empty");
+    if (mode == Mode::read) return;
     // Drop a torn last line so that the next append starts a line of its own.
     std::filesystem::resize_file(path_, kept.size());
   } else {
@@ -73,6 +76,7 @@ TablesCheckpoint::TablesCheckpoint(std::string path, const nlohmann::ordered_jso
 }
 
 void TablesCheckpoint::append(const ChunkSums& c) {
+  if (!out_.is_open()) throw std::logic_error("TablesCheckpoint::append on a file opened to read");
   out_ << chunk_json(c).dump() << '\n';
   out_.flush();
   if (!out_) throw std::runtime_error("cannot write '" + path_ + "'");

@@ -28,12 +28,14 @@ struct ChunkSums {
 
 class TablesCheckpoint {
  public:
-  // resume = false: creates `path` (it must not exist: say --resume or
-  // remove it); true: reads it, and throws std::invalid_argument if it was
-  // written with other options than `identity`.
-  TablesCheckpoint(std::string path, const nlohmann::ordered_json& identity, bool resume);
+  // create: a new file (it must not exist: say --resume or remove it);
+  // resume: reads it and goes on appending; read: reads it only (safe while
+  // another run appends to it). resume and read throw std::invalid_argument
+  // if it was written with other options than `identity`.
+  enum class Mode { create, resume, read };
+  TablesCheckpoint(std::string path, const nlohmann::ordered_json& identity, Mode mode);
   const std::vector<ChunkSums>& chunks() const { return chunks_; }
-  // Appends one chunk and flushes it to the file.
+  // Appends one chunk and flushes it to the file (not in Mode::read).
   void append(const ChunkSums& c);
 
  private:

@@ -292,6 +292,15 @@ TEST(Tables, ACheckpointCutMidLineResumesToTheSameTables) {
   r = run_reentry(grid + " --checkpoint " + ck);
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("exists"), std::string::npos) << r.err;
+  // The tables of what it holds, read only: the torn line stays for the run that appends.
+  const std::string partial = temp_path("tables_partial.json"), cut_text = read_text(ck);
+  r = run_reentry(grid + " --checkpoint " + ck + " --resume --no-flights --json " + partial);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_EQ(read_text(ck), cut_text);
+  const auto p = nlohmann::json::parse(read_text(partial));
+  EXPECT_EQ(p["n"], 2);
+  EXPECT_FALSE(p["complete"].get<bool>());
+  EXPECT_EQ(p["n_requested"], 4);
   const std::string resumed = temp_path("tables_resumed.json");
   r = run_reentry(grid + " --checkpoint " + ck + " --resume --json " + resumed);
   ASSERT_EQ(r.rc, 0) << r.err;
