@@ -5,6 +5,7 @@
 
 #include "runtime/tables/table_builders.hpp"
 #include "tests/gstop/gstop_support.hpp"
+#include "tests/support/reference_real.hpp"
 
 namespace taylorc {
 namespace {
@@ -66,9 +67,13 @@ void extended_ball(T tol, double max_ulps) {
 }
 
 TEST(BouncingBall, LongDoubleImpactTimes) { extended_ball<long double>(1e-19L, 50); }
+TEST(BouncingBall, Float128ImpactTimes) {
 #ifdef TAYLORC_HAS_FLOAT128
-TEST(BouncingBall, Float128ImpactTimes) { extended_ball<__float128>(__float128(1e-33), 50); }
+  extended_ball<__float128>(__float128(1e-33), 50);
+#else
+  TAYLORC_SKIP_WITHOUT_FLOAT128();
 #endif
+}
 
 TEST(BouncingBall, ZenoEndsWithAClearStatusAtTheAccumulationTime) {
   const auto k = kernel_from(kFreeBall);

@@ -39,7 +39,7 @@ struct KeplerErrors {
 // Errors of a Kepler state (x, y, vx, vy) at time t, e the eccentricity (mu = 1, a = 1, periapsis at 0).
 template <class V>
 KeplerErrors kepler_errors(const V& x, double e, double t) {
-  using R = __float128;
+  using R = testing::ReferenceReal;
   const auto ref = testing::kepler_state<R>(R(e), R(t));
   const auto x0 = testing::kepler_initial_state<R>(R(e));
   const R e0 = testing::kepler_energy<R>(x0[0], x0[1], x0[2], x0[3]);

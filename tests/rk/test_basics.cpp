@@ -148,16 +148,18 @@ TEST(RkfBasics, DirectionChangeAndSetters) {
   EXPECT_EQ(rkf.outcome(rkf.propagate_until(6.0)), "t_end");
 }
 
-#ifdef TAYLORC_HAS_FLOAT128
 TEST(RkfBasics, Float128Instantiation) {
+#ifdef TAYLORC_HAS_FLOAT128
   testing::KeplerKernel<__float128> k;
   RkfIntegrator<__float128> rkf(k, rk_test::tolerance<__float128>(__float128(1e-20)));
   const auto r = rkf.propagate_until(__float128(1));
   ASSERT_EQ(r.status, IntegratorStatus::Success);
   // Circular orbit of radius 1: x = cos t.
   EXPECT_LT(static_cast<double>(math::fabs(rkf.state()[0] - math::cos(__float128(1)))), 1e-16);  // 1e-20 per step
-}
+#else
+  TAYLORC_SKIP_WITHOUT_FLOAT128();
 #endif
+}
 
 }  // namespace
 }  // namespace taylorc::rk

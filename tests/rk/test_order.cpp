@@ -18,6 +18,7 @@ namespace {
 
 using testing::kepler_initial_state;
 using testing::kepler_state;
+using testing::ReferenceReal;
 
 template <class T>
 RkOptions<T> fixed(T h) {
@@ -38,7 +39,7 @@ double kepler_fixed_error(int n_steps) {
   EXPECT_EQ(r.n_steps, n_steps);
   // 8 per step (stage 1 is the previous step's f(x_{n+1})), plus the first f.
   EXPECT_EQ(r.n_rhs, 8LL * n_steps + 1);
-  const auto ref = kepler_state<__float128>(__float128(e), __float128(t_end));
+  const auto ref = kepler_state<ReferenceReal>(ReferenceReal(e), ReferenceReal(t_end));
   double err = 0;
   for (int i = 0; i < 4; ++i) err = std::max(err, std::abs(rkf.state()[i] - static_cast<double>(ref[i])));
   return err;
@@ -87,7 +88,7 @@ TEST(RkfOrder, EmbeddedEstimateIsSixthOrderAndTracksTheLocalError) {
     rkf.set_state(rk_test::to_vector(kepler_initial_state<long double>(e)));
     const auto s = rkf.step(h);
     ASSERT_EQ(s.status, IntegratorStatus::Success);
-    const auto ref = kepler_state<__float128>(__float128(e), __float128(h));
+    const auto ref = kepler_state<ReferenceReal>(ReferenceReal(e), ReferenceReal(h));
     double est = 0, tru = 0, diff = 0;
     for (int i = 0; i < 4; ++i) {
       const long double local = rkf.state()[i] - static_cast<long double>(ref[i]);  // x5 - exact

@@ -19,6 +19,7 @@ using testing::KeplerKernel;
 using testing::options_with;
 using testing::pi;
 using testing::position_error;
+using testing::ReferenceReal;
 using testing::velocity_error;
 
 std::vector<double> linspace(double a, double b, int n) {
@@ -55,8 +56,8 @@ TEST_P(DenseByController, GridMatchesAnalyticSolution) {
   double worst = 0;
   for (std::size_t j = 0; j < grid.size(); ++j) {
     const Vector<double> x = r.states.row(static_cast<Eigen::Index>(j)).transpose();
-    worst = std::max(worst, position_error<__float128>(x, e, grid[j]));
-    worst = std::max(worst, velocity_error<__float128>(x, e, grid[j]));
+    worst = std::max(worst, position_error<ReferenceReal>(x, e, grid[j]));
+    worst = std::max(worst, velocity_error<ReferenceReal>(x, e, grid[j]));
   }
   EXPECT_LT(worst, 1e-13);
   // The first point is the initial state itself, the last the final state.
@@ -74,7 +75,7 @@ TEST_P(DenseByController, BackwardGrid) {
   ASSERT_EQ(r.states.rows(), 101);
   for (std::size_t j = 0; j < grid.size(); ++j) {
     const Vector<double> x = r.states.row(static_cast<Eigen::Index>(j)).transpose();
-    EXPECT_LT(position_error<__float128>(x, e, grid[j]), 1e-13) << grid[j];
+    EXPECT_LT(position_error<ReferenceReal>(x, e, grid[j]), 1e-13) << grid[j];
   }
 }
 
@@ -122,7 +123,7 @@ TEST(Dense, GridStoppedByMaxStepsKeepsThePointsReached) {
   EXPECT_LE(grid[r.states.rows() - 1], ti.time());
   EXPECT_GT(grid[r.states.rows()], ti.time());
   const Eigen::Index last = r.states.rows() - 1;
-  EXPECT_LT(position_error<__float128>(Vector<double>(r.states.row(last).transpose()), e, grid[last]), 1e-14);
+  EXPECT_LT(position_error<ReferenceReal>(Vector<double>(r.states.row(last).transpose()), e, grid[last]), 1e-14);
 }
 
 TEST(Dense, LastStepPolynomial) {
@@ -142,7 +143,7 @@ TEST(Dense, LastStepPolynomial) {
   EXPECT_EQ(p.coeff(1, 1), x0[3]);  // y' = vy
   EXPECT_EQ(ti.evaluate_dense(0.0), x0);
   EXPECT_LT((ti.evaluate_dense(p.h) - ti.state()).cwiseAbs().maxCoeff(), 1e-15);
-  EXPECT_LT(position_error<__float128>(ti.evaluate_dense(p.h / 3), e, p.h / 3), 1e-15);
+  EXPECT_LT(position_error<ReferenceReal>(ti.evaluate_dense(p.h / 3), e, p.h / 3), 1e-15);
   // set_state invalidates it.
   ti.set_state(x0);
   EXPECT_FALSE(ti.dense().valid());
@@ -161,7 +162,7 @@ TEST(Dense, HistoryCoversEveryStep) {
   Vector<double> x(4);
   for (double t : linspace(0.0, 4 * pi<double>(), 301)) {
     ASSERT_TRUE(hist.evaluate(t, x.data())) << t;
-    EXPECT_LT(position_error<__float128>(x, e, t), 1e-13) << t;
+    EXPECT_LT(position_error<ReferenceReal>(x, e, t), 1e-13) << t;
   }
   EXPECT_FALSE(hist.evaluate(-0.1, x.data()));
   EXPECT_FALSE(hist.evaluate(4 * pi<double>() + 0.1, x.data()));
@@ -170,7 +171,7 @@ TEST(Dense, HistoryCoversEveryStep) {
   ASSERT_FALSE(hist.empty());
   EXPECT_LT(hist.step(0).h, 0.0);
   ASSERT_TRUE(hist.evaluate(3 * pi<double>(), x.data()));
-  EXPECT_LT(position_error<__float128>(x, e, 3 * pi<double>()), 1e-13);
+  EXPECT_LT(position_error<ReferenceReal>(x, e, 3 * pi<double>()), 1e-13);
   ti.set_state(ti.state());
   EXPECT_TRUE(hist.empty());
 }

@@ -1,7 +1,9 @@
-// long double and __float128: the same integrator at tighter tolerances,
-// and the pieces that make extended precision work (Eigen traits, time sum).
+// long double and __float128 (where the build has it:
+// tests/support/reference_real.hpp): the same integrator at tighter
+// tolerances, and the pieces that make extended precision work (Eigen traits, time sum).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -18,9 +20,12 @@ using testing::KeplerKernel;
 using testing::options_with;
 using testing::pi;
 using testing::position_error;
+using testing::ReferenceReal;
 using testing::relative_energy_error;
 
+#ifdef TAYLORC_HAS_FLOAT128
 using f128 = __float128;
+#endif
 
 template <class T>
 struct Accuracy {
@@ -41,7 +46,7 @@ void kepler_accuracy(StepControl control, const Accuracy<T>& a) {
   ASSERT_EQ(r.status, IntegratorStatus::Success);
   EXPECT_TRUE(ti.time() == t_end);
   const double de = relative_energy_error(ti.state(), x0);
-  const double dr = position_error<f128>(ti.state(), e, t_end);
+  const double dr = position_error<ReferenceReal>(ti.state(), e, t_end);
   EXPECT_LT(de, a.energy);
   EXPECT_LT(dr, a.position);
   std::printf("[ info ] %s K=%d: %lld steps, energy %.2e, position %.2e\n", to_string(control), ti.order(),
@@ -59,18 +64,29 @@ TEST_P(ExtendedByController, LongDoubleKepler) {
 }
 
 // 10 orbits at 1e-28 (order 34; software arithmetic, so fewer orbits).
-TEST_P(ExtendedByController, Float128Kepler) { kepler_accuracy<f128>(GetParam(), {f128(1e-28), 10, 1e-28, 1e-27}); }
+TEST_P(ExtendedByController, Float128Kepler) {
+#ifdef TAYLORC_HAS_FLOAT128
+  kepler_accuracy<f128>(GetParam(), {f128(1e-28), 10, 1e-28, 1e-27});
+#else
+  TAYLORC_SKIP_WITHOUT_FLOAT128();
+#endif
+}
 
 TEST(Float128, DecayToFullPrecision) {
+#ifdef TAYLORC_HAS_FLOAT128
   testing::DecayKernel<f128> k;
   TaylorIntegrator<f128> ti(k);  // tolerance = epsilon of __float128: order 40
   EXPECT_EQ(ti.order(), 40);
   ASSERT_EQ(ti.propagate_until(f128(5)).status, IntegratorStatus::Success);
   const f128 exact = math::exp(f128(-5));
   EXPECT_LT(static_cast<double>(math::fabs(ti.state()[0] - exact) / exact), 1e-32);
+#else
+  TAYLORC_SKIP_WITHOUT_FLOAT128();
+#endif
 }
 
 TEST(Float128, EigenTraits) {
+#ifdef TAYLORC_HAS_FLOAT128
   using Traits = Eigen::NumTraits<f128>;
   EXPECT_TRUE(Traits::epsilon() == math::epsilon<f128>());
   EXPECT_GT(static_cast<double>(Traits::highest()), 1e300);
@@ -81,6 +97,9 @@ TEST(Float128, EigenTraits) {
   EXPECT_TRUE(v.norm() == f128(13));
   EXPECT_TRUE(v.cwiseAbs().maxCoeff() == f128(12));
   EXPECT_TRUE((v * f128(2)).sum() == f128(22));
+#else
+  TAYLORC_SKIP_WITHOUT_FLOAT128();
+#endif
 }
 
 TEST(ExtendedTime, SumIsExactToDoublePrecisionSquared) {
@@ -93,9 +112,12 @@ TEST(ExtendedTime, SumIsExactToDoublePrecisionSquared) {
     t.add(h);
     plain += h;
   }
-  const f128 exact = f128(h) * 1000000;
-  const double err = static_cast<double>(math::fabs(f128(t.hi()) + f128(t.lo()) - exact));
-  const double plain_err = static_cast<double>(math::fabs(f128(plain) - exact));
+  // The exact sum h * 10^6 (53 + 20 bits) as p + q: p rounded, q = h * 10^6 - p
+  // exactly (fma). The differences to it are exact where their terms are
+  // within a factor 2 (Sterbenz); the last one rounds at ~1e-28.
+  const double n = 1000000, p = h * n, q = std::fma(h, n, -p);
+  const double err = std::abs((t.hi() - p) + (t.lo() - q));
+  const double plain_err = std::abs((plain - p) - q);
   EXPECT_LT(err, 1e-20);
   EXPECT_GT(plain_err, 1e-12);
   EXPECT_EQ(t.distance_to(t.hi()), -t.lo());

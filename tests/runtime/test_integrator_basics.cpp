@@ -18,6 +18,7 @@ using testing::ConstantRateKernel;
 using testing::CosineKernel;
 using testing::DecayKernel;
 using testing::KeplerKernel;
+using testing::ReferenceReal;
 using testing::RiccatiKernel;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -196,7 +197,7 @@ TEST(Integrator, MaxStepCapsEveryStep) {
   ASSERT_EQ(r.status, IntegratorStatus::Success);
   EXPECT_LE(r.max_h, 0.01);
   EXPECT_GE(r.n_steps, 100);
-  EXPECT_LT(testing::position_error<__float128>(ti.state(), 0.5, 1.0), 1e-14);
+  EXPECT_LT(testing::position_error<ReferenceReal>(ti.state(), 0.5, 1.0), 1e-14);
 }
 
 TEST(Integrator, InvalidInputsAreStatuses) {

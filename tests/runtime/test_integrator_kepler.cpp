@@ -1,5 +1,5 @@
 // The integrator on the Kepler problem against its analytic solution
-// (tests/support/kepler_analytic.hpp, evaluated in __float128).
+// (tests/support/kepler_analytic.hpp, evaluated in ReferenceReal).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,6 +18,7 @@ using testing::KeplerKernel;
 using testing::options_with;
 using testing::pi;
 using testing::position_error;
+using testing::ReferenceReal;
 using testing::relative_energy_error;
 using testing::velocity_error;
 
@@ -37,8 +38,8 @@ TEST_P(KeplerAcceptance, HundredOrbitsAtTolerance1e15) {
   ASSERT_EQ(r.status, IntegratorStatus::Success);
   EXPECT_EQ(ti.time(), t_end);
   const double de = relative_energy_error(ti.state(), x0);
-  const double dr = position_error<__float128>(ti.state(), e, t_end);
-  const double dv = velocity_error<__float128>(ti.state(), e, t_end);
+  const double dr = position_error<ReferenceReal>(ti.state(), e, t_end);
+  const double dv = velocity_error<ReferenceReal>(ti.state(), e, t_end);
   EXPECT_LT(de, 1e-13);
   EXPECT_LT(dr, 1e-11);
   EXPECT_LT(dv, 1e-11);
@@ -69,7 +70,7 @@ std::int64_t steps_for(const TaylorOptions<double>& o, double e, double t_end, d
   TaylorIntegrator<double> ti = kepler_integrator(k, o, e);
   const PropagateResult<double> r = ti.propagate_until(t_end);
   EXPECT_EQ(r.status, IntegratorStatus::Success);
-  if (pos_err) *pos_err = position_error<__float128>(ti.state(), e, t_end);
+  if (pos_err) *pos_err = position_error<ReferenceReal>(ti.state(), e, t_end);
   return r.n_steps;
 }
 
@@ -122,7 +123,7 @@ TEST_P(KeplerByController, BackwardIntegration) {
   // Before periapsis: negative times, against the analytic solution.
   ASSERT_EQ(ti.propagate_until(-5.0).status, IntegratorStatus::Success);
   EXPECT_EQ(ti.time(), -5.0);
-  EXPECT_LT(position_error<__float128>(ti.state(), e, -5.0), 1e-13);
+  EXPECT_LT(position_error<ReferenceReal>(ti.state(), e, -5.0), 1e-13);
   // There and back again.
   ASSERT_EQ(ti.propagate_until(6 * pi<double>()).status, IntegratorStatus::Success);
   ASSERT_EQ(ti.propagate_until(0.0).status, IntegratorStatus::Success);
@@ -151,7 +152,7 @@ TEST_P(KeplerByController, HighEccentricity) {
   const Vector<double> x0 = ti.state();
   ASSERT_EQ(ti.propagate_until(t_end).status, IntegratorStatus::Success);
   EXPECT_LT(relative_energy_error(ti.state(), x0), 1e-13);
-  EXPECT_LT(position_error<__float128>(ti.state(), e, t_end), 1e-11);
+  EXPECT_LT(position_error<ReferenceReal>(ti.state(), e, t_end), 1e-11);
 }
 
 }  // namespace

@@ -7,13 +7,14 @@
 // full precision of R); then
 //     x = cos E - e,          y = sqrt(1 - e^2) sin E,
 //     vx = -sin E / (1 - e cos E),   vy = sqrt(1 - e^2) cos E / (1 - e cos E).
-// Evaluate in a wider R than the integrator's T (e.g. __float128 for
-// double) so the reference error is negligible.
+// Evaluate in a wider R than the integrator's T (ReferenceReal for double:
+// tests/support/reference_real.hpp) so the reference error is negligible.
 #pragma once
 
 #include <array>
 
 #include "runtime/kernel/scalar_math.hpp"
+#include "tests/support/reference_real.hpp"
 
 namespace taylorc::testing {
 
