@@ -54,21 +54,27 @@ inline void check_event_actions(const KernelInfo& info, const char* who) {
 // Applies e's actions in order: STATE = v into x (and zeroes its low part
 // x_lo of a compensated state, if given), MODE = v into modes, with v from
 // `values` (Kernel::action_values' output); record and stop change nothing.
-// Returns whether e stops the integration.
+// Returns whether e stops the integration; *moved (if given) becomes true
+// when an assignment changed a state's or a mode's value.
 template <class T>
-bool apply_event_actions(const EventInfo& e, const T* values, T* x, T* x_lo, T* modes) {
-  bool stops = false;
+bool apply_event_actions(const EventInfo& e, const T* values, T* x, T* x_lo, T* modes, bool* moved = nullptr) {
+  bool stops = false, changed = false;
   for (const ActionInfo& a : e.actions) {
     switch (a.kind) {
       case ActionInfo::Kind::Stop: stops = true; break;
       case ActionInfo::Kind::Record: break;
       case ActionInfo::Kind::AssignState:
+        changed = changed || !(x[a.target] == values[a.value]);
         x[a.target] = values[a.value];
         if (x_lo) x_lo[a.target] = T(0);
         break;
-      case ActionInfo::Kind::AssignMode: modes[a.target] = values[a.value]; break;
+      case ActionInfo::Kind::AssignMode:
+        changed = changed || !(modes[a.target] == values[a.value]);
+        modes[a.target] = values[a.value];
+        break;
     }
   }
+  if (moved && changed) *moved = true;
   return stops;
 }
 

@@ -192,7 +192,8 @@ Fired Layer<T>::fire(State<T>& s, std::span<const Firing> firings, const FireAt<
   for (const Firing& f : firings) {
     if (f.fn < n_sw) continue;
     const int j = f.fn - n_sw;
-    if (apply_event_actions(info_->events[static_cast<std::size_t>(j)], s.values.data(), at.x, at.x_lo, at.modes) &&
+    if (apply_event_actions(info_->events[static_cast<std::size_t>(j)], s.values.data(), at.x, at.x_lo, at.modes,
+                            &out.moved) &&
         out.stop_event < 0)
       out.stop_event = j;
     out.assigned = out.assigned || events_[static_cast<std::size_t>(j)].assigns;

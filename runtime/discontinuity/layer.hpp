@@ -107,6 +107,9 @@ struct Fired {
   int n = 0;            // switches and events fired
   int stop_event = -1;  // first event with `stop`, -1 if none
   bool assigned = false;
+  // An assignment changed a state's or a mode's value: an event function
+  // may have jumped (else it is the same function of the same state).
+  bool moved = false;
 };
 
 // The Zeno guard's rule: `steps` consecutive event steps each at most

@@ -129,7 +129,7 @@ void EventEngine<T>::reset() {
   state_.zeno_run = 0;
   for (Event& e : events_) {
     e.cool_left = e.cool_old = T(0);
-    e.just_fired = false;
+    e.just_fired = e.moved = false;
   }
 }
 
@@ -273,8 +273,13 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
     Event& e = events_[i];
     const T* row = row_of(e.var);
     if (e.just_fired) {
-      // First jet after the event: how far the recomputed g misses zero.
-      e.cool_left = std::max(e.cool_old, window_from_start(row, order));
+      // First jet after the event: how far the recomputed g misses zero --
+      // unless an action moved g away (an assignment changed a value, and
+      // |g_0| is beyond sqrt(eps) of the size of g's terms at the event):
+      // then |g_0| is no rounding, and a window from it would hide the next
+      // crossing (`x - 1.25 up -> x = x - 1`: |g_0| = 1, window 10).
+      const bool jumped = e.moved && !(math::fabs(row[0]) <= math::sqrt(math::epsilon<T>()) * e.scale);
+      e.cool_left = jumped ? e.cool_old : std::max(e.cool_old, window_from_start(row, order));
       e.just_fired = false;
     }
     if (e.cool_left >= H || excluded(row[0], abs_tail(row, powers, order), order)) continue;
@@ -395,9 +400,12 @@ typename EventEngine<T>::Fired EventEngine<T>::fire(const T* tape, int order, co
     const int source = firing_[static_cast<std::size_t>(c)].fn;
     if (source < n_sw) continue;
     Event& e = events_[static_cast<std::size_t>(source - n_sw)];
-    e.cool_old = cooldown_at(tape + static_cast<std::ptrdiff_t>(e.var) * stride, order, cut_);
+    const T* row = tape + static_cast<std::ptrdiff_t>(e.var) * stride;
+    e.cool_old = cooldown_at(row, order, cut_);
     e.cool_left = e.cool_old;
     e.just_fired = true;
+    e.moved = f.moved;
+    e.scale = events::poly_eval_abs(std::span<const T>(row, static_cast<std::size_t>(order) + 1), cut_);
   }
   return f;
 }

@@ -50,6 +50,11 @@
 // (a cancellation the first estimate cannot see). So the event's own root
 // is not found again, whether the action removes it or not (`h down -> v =
 // v`); a real root within the window is within rounding of the event.
+// The second estimate is dropped when an action moved g away: an
+// assignment changed a state's or mode's value and |g_0| exceeds sqrt(eps)
+// sum_k |g_k| |s*|^k (the jump rule of the switches' arguments); |g_0| is
+// then the jump, and a window from it would hide the next crossing
+// (`x - 1.25 up -> x = x - 1` with x' = 1 fires at 1.25, 2.25, ...).
 //
 // Also decided:
 //   - A crossing exactly at the start of an integration (g(t0) = 0 with a
@@ -190,7 +195,9 @@ class EventEngine {
     bool assigns = false;
     T cool_left = T(0);  // cooldown still to run, in |s|
     T cool_old = T(0);   // the event step's estimate, until the next jet's
+    T scale = T(0);      // sum_k |g_k| |s*|^k at the last firing
     bool just_fired = false;
+    bool moved = false;  // an assignment at the last firing changed a value
   };
   struct Live {
     int source = 0;  // as Candidate

@@ -10,21 +10,29 @@
 
 namespace taylorc::events {
 
-namespace detail {
-// Root nearest x2 of the parabola through (x0,f0), (x1,f1), (x2,f2); NaN if
-// the parabola degenerates.
+// Muller's step (paper Eq. 62-65): the root nearest x2 of the parabola
+// through (x0,f0), (x1,f1), (x2,f2). For a complex pair (near an extremum of
+// g the parabola has no real root) `real` is false and x is the pair's real
+// part; x is NaN/inf when the parabola degenerates. One step for both Muller
+// finders: this one takes the real part, RKF5(6)'s (runtime/rk/rkf_gstop.cpp)
+// bisects instead.
 template <class T>
-T muller_step(T x0, T f0, T x1, T f1, T x2, T f2) {
+struct MullerStep {
+  T x;
+  bool real;
+};
+
+template <class T>
+MullerStep<T> muller_step(T x0, T f0, T x1, T f1, T x2, T f2) {
   const T h1 = x1 - x0, h2 = x2 - x1;
   const T d1 = (f1 - f0) / h1, d2 = (f2 - f1) / h2;
   const T a = (d2 - d1) / (h2 + h1);
   const T b = a * h2 + d2;
   const T disc = b * b - T(4) * a * f2;
-  const T rad = math::sqrt(disc > T(0) ? disc : T(0));  // complex pair: its real part
+  const T rad = math::sqrt(disc > T(0) ? disc : T(0));
   const T den = math::fabs(b + rad) >= math::fabs(b - rad) ? b + rad : b - rad;
-  return x2 - T(2) * f2 / den;
+  return {x2 - T(2) * f2 / den, disc >= T(0)};
 }
-}  // namespace detail
 
 template <class T>
 RootResult<T> muller_root(std::span<const T> g, T h, Direction direction, const RootOptions<T>& options = {}) {
@@ -51,7 +59,7 @@ RootResult<T> muller_root(std::span<const T> g, T h, Direction direction, const 
     if (sign_of(f2) == e.sign_lo) lo = x2;
     else hi = x2;
     if (hi - lo <= tolerance(x2)) return r;
-    T x3 = detail::muller_step(x0, f0, x1, f1, x2, f2);
+    T x3 = muller_step(x0, f0, x1, f1, x2, f2).x;  // a complex pair: its real part
     // A correction below the resolution: converged, even if rounding put x2
     // on the bracket's edge and x3 just outside it.
     if (math::fabs(x3 - x2) <= tolerance(x2)) return r;

@@ -4,6 +4,7 @@
 // discontinuity layer's (runtime/discontinuity/layer.hpp).
 #include "runtime/rk/rkf_integrator.hpp"
 
+#include "runtime/events/muller_finder.hpp"
 #include "runtime/rk/rk_scalar.hpp"
 
 namespace taylorc::rk {
@@ -13,21 +14,12 @@ namespace {
 using detail::abs_value;
 using detail::max_of;
 
-// Root nearest x2 of the parabola through the three samples (Muller's
-// step, paper Eq. 62-65); NaN/inf when the parabola degenerates or has no
-// real root (near an extremum of g its vertex is no root: the caller falls
-// back to bisection).
+// Muller's step on the samples; NaN for a complex pair (near an extremum
+// of g the parabola's vertex is no root: the caller bisects).
 template <class T>
 T muller_step(T x0, T f0, T x1, T f1, T x2, T f2) {
-  const T h1 = x1 - x0, h2 = x2 - x1;
-  const T d1 = (f1 - f0) / h1, d2 = (f2 - f1) / h2;
-  const T a = (d2 - d1) / (h1 + h2);
-  const T b = a * h2 + d2;
-  const T disc = b * b - T(4) * a * f2;
-  if (disc < T(0)) return math::quiet_nan<T>();
-  const T rad = math::sqrt(disc);
-  const T den = abs_value(b + rad) >= abs_value(b - rad) ? b + rad : b - rad;
-  return x2 - T(2) * f2 / den;
+  const events::MullerStep<T> m = events::muller_step(x0, f0, x1, f1, x2, f2);
+  return m.real ? m.x : math::quiet_nan<T>();
 }
 
 // Strictly between a and b (either order).

@@ -12,6 +12,7 @@ add_executable(rk_tests
   test_horus.cpp
   test_odeint_events.cpp
   test_layer.cpp
+  test_event_jumps.cpp
 )
 target_link_libraries(rk_tests PRIVATE compiler runtime models Boost::boost GTest::gtest_main)
 target_compile_definitions(rk_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
