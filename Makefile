@@ -13,11 +13,11 @@ SANITIZE ?= address,undefined
 SANITIZE_CXX ?= $(shell command -v clang++-19 >/dev/null 2>&1 && echo clang++-19 || echo c++)
 # The suites of `make check-sanitize` (ctest labels = folders of tests/) and
 # the targets they need; all suites: SANITIZE_LABELS=. SANITIZE_TARGETS=all
-# runtime, gstop and rk are not in the default yet: their tests use
-# __float128 through libquadmath's overloads, which the clang build lacks
-# (runtime/kernel/scalar_math.hpp); docs/hardening.md.
-SANITIZE_LABELS ?= frontend|compiler|llvm|events|tables
-SANITIZE_TARGETS ?= frontend_tests compiler_tests llvm_tests test_events test_tables taylorc
+# (the app suites reentry and horus are left to that, for CI time;
+# docs/hardening.md).
+SANITIZE_LABELS ?= frontend|compiler|llvm|events|tables|runtime|gstop|rk
+SANITIZE_TARGETS ?= frontend_tests compiler_tests llvm_tests test_events test_tables runtime_tests gstop_tests \
+  rk_tests taylorc
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
 

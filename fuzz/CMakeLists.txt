@@ -15,7 +15,13 @@ endfunction()
 
 # tests/llvm/jit_test_support.hpp (tapes, inputs, comparisons) includes gtest.h.
 taylorc_fuzz_target(fuzz_frontend compiler GTest::gtest)
-taylorc_fuzz_target(fuzz_csv reentry_lib)
+# fuzz_csv reads with the reentry app's CSV and wind code only: its two
+# sources, not reentry_lib (whose generated HORUS kernels and campaigns would
+# triple the fuzz leg's build under the sanitizers).
+taylorc_fuzz_target(fuzz_csv runtime)
+target_sources(fuzz_csv PRIVATE ${PROJECT_SOURCE_DIR}/apps/reentry/csv.cpp ${PROJECT_SOURCE_DIR}/apps/reentry/wind.cpp)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/apps/reentry/wind.cpp TARGET_DIRECTORY fuzz_csv
+                            PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 taylorc_fuzz_target(fuzz_disk_cache compiler_llvm)
 taylorc_fuzz_target(fuzz_expressions compiler compiler_llvm GTest::gtest)
 add_custom_target(fuzz_targets DEPENDS ${TAYLORC_FUZZ_TARGETS})
