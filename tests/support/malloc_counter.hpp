@@ -8,7 +8,18 @@
 #include <atomic>
 #include <cstddef>
 
-#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)
+// Not under a sanitizer that replaces malloc itself: GCC says so with
+// __SANITIZE_ADDRESS__, clang only through __has_feature (interposing there
+// aborts in ASan's start-up: "CHECK failed: asan_posix.cpp ... tsd_key_inited").
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define TAYLORC_SANITIZER_MALLOC 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define TAYLORC_SANITIZER_MALLOC 1
+#endif
+#endif
+
+#if defined(__GLIBC__) && !defined(TAYLORC_SANITIZER_MALLOC)
 #define TAYLORC_COUNT_MALLOC 1
 namespace {
 std::atomic<long> g_allocations{0};
