@@ -18,6 +18,10 @@ SANITIZE_CXX ?= $(shell command -v clang++-19 >/dev/null 2>&1 && echo clang++-19
 SANITIZE_LABELS ?= frontend|compiler|llvm|events|tables|runtime|gstop|rk
 SANITIZE_TARGETS ?= frontend_tests compiler_tests llvm_tests test_events test_tables runtime_tests gstop_tests \
   rk_tests taylorc
+# The largest JIT cases once under the sanitizers: the three HORUS models
+# against the interpreter at order 12 only (5 and 25 too in `make test`).
+# SANITIZE_EXCLUDE= runs them all.
+SANITIZE_EXCLUDE ?= JitVsInterpreter\.CoefficientsAgree/horus[a-z_]*_(5|25)( |$$)
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
 
@@ -55,7 +59,8 @@ check-sanitize: $(SANITIZE_BUILD)/CMakeCache.txt
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$(CURDIR)/cmake/ubsan.supp \
 	LSAN_OPTIONS=suppressions=$(CURDIR)/cmake/lsan.supp \
-	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) -L '$(SANITIZE_LABELS)'
+	  ctest --test-dir $(SANITIZE_BUILD) --output-on-failure -j $(JOBS) -L '$(SANITIZE_LABELS)' \
+	  $(if $(SANITIZE_EXCLUDE),-E '$(SANITIZE_EXCLUDE)')
 
 fuzz: $(SANITIZE_BUILD)/CMakeCache.txt
 	@grep -q 'TAYLORC_FUZZ:BOOL=ON' $(SANITIZE_BUILD)/CMakeCache.txt || \
