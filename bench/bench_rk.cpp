@@ -89,10 +89,10 @@ void kepler_orbits(benchmark::State& state, Method m) {
     benchmark::DoNotOptimize(last.x.data());
   }
   using R = __float128;
-  const auto ref = testing::kepler_state<R>(R(kE), R(kTEnd));
-  const auto x0 = testing::kepler_initial_state<R>(R(kE));
-  const R e0 = testing::kepler_energy<R>(x0[0], x0[1], x0[2], x0[3]);
-  const R e1 = testing::kepler_energy<R>(R(last.x[0]), R(last.x[1]), R(last.x[2]), R(last.x[3]));
+  const auto ref = taylorc::testing::kepler_state<R>(R(kE), R(kTEnd));
+  const auto x0 = taylorc::testing::kepler_initial_state<R>(R(kE));
+  const R e0 = taylorc::testing::kepler_energy<R>(x0[0], x0[1], x0[2], x0[3]);
+  const R e1 = taylorc::testing::kepler_energy<R>(R(last.x[0]), R(last.x[1]), R(last.x[2]), R(last.x[3]));
   const R dx = R(last.x[0]) - ref[0], dy = R(last.x[1]) - ref[1];
   state.counters["rhs"] = static_cast<double>(last.rhs);
   state.counters["steps"] = static_cast<double>(last.steps);
