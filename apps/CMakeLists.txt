@@ -7,6 +7,7 @@ add_executable(taylorc
   taylorc/cmd_jet.cpp
   taylorc/cmd_run.cpp
   taylorc/table_options.cpp
+  taylorc/wrt_option.cpp
 )
 target_link_libraries(taylorc PRIVATE compiler compiler_llvm runtime CLI11::CLI11 nlohmann_json::nlohmann_json)
 taylorc_warnings(taylorc)

@@ -22,6 +22,9 @@ add_library(compiler
   decompose/decompose.cpp
   decompose/verify.cpp
   decompose/branch_guards.cpp
+  # sensitivity/: the augmented model of first-order sensitivities
+  sensitivity/differentiate.cpp
+  sensitivity/augment.cpp
   # backend/: executors of one decomposition
   backend/kernel_info.cpp
   backend/interp/interpreter.cpp

@@ -5,6 +5,7 @@ add_library(runtime
   events/root_finders.cpp
   events/event_engine.cpp
   discontinuity/layer.cpp
+  discontinuity/saltation.cpp
   tables/table.cpp
   tables/table_builders.cpp
   tables/table_csv.cpp

@@ -3,9 +3,9 @@
 #include <chrono>
 #include <iostream>
 
+#include "apps/taylorc/wrt_option.hpp"
 #include "compiler/backend/interp/interpreter.hpp"
 #include "compiler/backend/llvm/jit_api.hpp"
-#include "compiler/check/load.hpp"
 
 namespace taylorc::cli {
 
@@ -20,9 +20,10 @@ void add_backend_options(CLI::App& cmd, BackendChoice& choice) {
   cmd.add_flag("--verbose", choice.verbose, "print compile time and cache use on stderr");
 }
 
-std::shared_ptr<const Kernel<double>> load_kernel(const std::string& file, const BackendChoice& choice, int order) {
+std::shared_ptr<const Kernel<double>> load_kernel(const std::string& file, const BackendChoice& choice, int order,
+                                                  const std::string& wrt) {
   const auto start = std::chrono::steady_clock::now();
-  const model::Model m = load_model_file(file);
+  const model::Model m = load_model_with_wrt(file, wrt);
   if (choice.name == "interp") {
     auto k = make_interpreter<double>(m);
     if (choice.verbose)

@@ -21,6 +21,8 @@ void add_backend_options(CLI::App& cmd, BackendChoice& choice);
 
 // Loads and checks the model, decomposes it and builds the chosen kernel for
 // calls at Taylor order `order` (the JIT specialises on it when unrolled).
-std::shared_ptr<const Kernel<double>> load_kernel(const std::string& file, const BackendChoice& choice, int order);
+// `wrt`: the sensitivities to add (apps/taylorc/wrt_option.hpp), none if empty.
+std::shared_ptr<const Kernel<double>> load_kernel(const std::string& file, const BackendChoice& choice, int order,
+                                                  const std::string& wrt = "");
 
 }  // namespace taylorc::cli

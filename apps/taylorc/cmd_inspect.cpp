@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "apps/taylorc/commands.hpp"
+#include "apps/taylorc/wrt_option.hpp"
 #include "compiler/backend/cpp/emit_cpp.hpp"
 #include "compiler/backend/llvm/jit_api.hpp"
 #include "compiler/check/load.hpp"
@@ -27,10 +28,12 @@ void add_decompose_command(CLI::App& app) {
   auto* cmd = app.add_subcommand("decompose", "print the Taylor decomposition (auxiliary variables)");
   auto file = std::make_shared<std::string>();
   auto initial = std::make_shared<bool>(false);
+  auto wrt = std::make_shared<std::string>();
   cmd->add_option("FILE", *file, "model file (.ode)")->required();
   cmd->add_flag("--initial", *initial, "also print the initial-value program");
-  cmd->callback([file, initial] {
-    const LoweredModel lowered = decompose(load_model_file(*file));
+  add_wrt_option(*cmd, *wrt);
+  cmd->callback([file, initial, wrt] {
+    const LoweredModel lowered = decompose(load_model_with_wrt(*file, *wrt));
     std::cout << to_string(lowered.dynamics);
     if (*initial) std::cout << to_string(lowered.initial);
   });
@@ -42,14 +45,16 @@ void add_emit_cpp_command(CLI::App& app) {
   auto dir = std::make_shared<std::string>(".");
   auto stem = std::make_shared<std::string>();
   auto orders = std::make_shared<std::vector<int>>();
+  auto wrt = std::make_shared<std::string>();
   cmd->add_option("FILE", *file, "model file (.ode)")->required();
+  add_wrt_option(*cmd, *wrt);
   cmd->add_option("--unroll-orders", *orders, "orders to unroll completely in the double kernel (e.g. 11,19)")
       ->delimiter(',')
       ->check(CLI::Range(1, 100));
   cmd->add_option("-o,--output-dir", *dir, "directory for <stem>.hpp and <stem>.cpp");
   cmd->add_option("--stem", *stem, "file stem (default: the model name)");
-  cmd->callback([file, dir, stem, orders] {
-    const model::Model m = load_model_file(*file);
+  cmd->callback([file, dir, stem, orders, wrt] {
+    const model::Model m = load_model_with_wrt(*file, *wrt);
     const LoweredModel lowered = decompose(m);
     const std::string name = stem->empty() ? cpp_identifier(m.name) : *stem;
     const CppSource src =

@@ -12,7 +12,9 @@
 #include "apps/taylorc/commands.hpp"
 #include "apps/taylorc/overrides.hpp"
 #include "apps/taylorc/table_options.hpp"
+#include "apps/taylorc/wrt_option.hpp"
 #include "runtime/integrator/taylor_integrator.hpp"
+#include "runtime/sensitivity/sensitivities.hpp"
 
 namespace taylorc::cli {
 
@@ -34,6 +36,7 @@ struct RunOptions {
   std::int64_t max_events = 0;
   TableSources tables;
   BackendChoice backend;
+  std::string wrt;
 };
 
 // Outputs at the integrator's current time, state, modes, branches and
@@ -46,6 +49,8 @@ std::vector<double> outputs_at(const Kernel<double>& k, const Vector<double>& x,
   k.jet(tape.data(), 0, in);
   std::vector<double> out;
   for (int v : info.output_var) out.push_back(tape[static_cast<std::size_t>(v)]);
+  // The sensitivities' jump inputs are outputs too, not the model's own.
+  if (info.sensitivity.active()) out.resize(static_cast<std::size_t>(info.sensitivity.first_output));
   return out;
 }
 
@@ -55,7 +60,9 @@ void write_csv(const std::string& path, const KernelInfo& info, const std::vecto
   if (!out) throw std::runtime_error("cannot write '" + path + "'");
   out << "t";
   for (const auto& n : info.state_names) out << ',' << n;
-  for (const auto& n : info.output_names) out << ',' << n;
+  const std::size_t n_outputs =
+      info.sensitivity.active() ? static_cast<std::size_t>(info.sensitivity.first_output) : info.output_names.size();
+  for (std::size_t i = 0; i < n_outputs; ++i) out << ',' << info.output_names[i];
   out << '\n' << std::setprecision(17);
   for (Eigen::Index r = 0; r < states.rows(); ++r) {
     out << times[static_cast<std::size_t>(r)];
@@ -76,7 +83,7 @@ const char* crossing_name(int crossing) { return crossing > 0 ? "up" : crossing 
 
 int run(const RunOptions& o) {
   const int order = o.order > 0 ? o.order : automatic_order(o.tol);
-  const auto kernel = load_kernel(o.file, o.backend, order);
+  const auto kernel = load_kernel(o.file, o.backend, order, o.wrt);
   const KernelInfo& info = kernel->info();
   const RunInputs inputs = resolve_inputs(*kernel, parse_overrides(o.sets, info));
   std::vector<tables::Table> tabs = load_tables(o.tables, info);
@@ -155,7 +162,23 @@ int run(const RunOptions& o) {
     j["outcome"] = outcome;
     j["t"] = ti.time();
     j["state"] = nlohmann::ordered_json::object();
-    for (int i = 0; i < info.n_states; ++i) j["state"][info.state_names[static_cast<std::size_t>(i)]] = ti.state()[i];
+    const SensitivityInfo& sens = info.sensitivity;
+    const int n_model_states = sens.active() ? sens.n_base : info.n_states;
+    for (int i = 0; i < n_model_states; ++i) j["state"][info.state_names[static_cast<std::size_t>(i)]] = ti.state()[i];
+    if (sens.active()) {
+      // {state: {wrt: dx/dw}}; after a stop, the total derivatives (the
+      // final time depends on w) and "t": {wrt: dt/dw}.
+      const SensitivityMatrix<double> S = sensitivity_matrix<double>(info, ti.state());
+      nlohmann::ordered_json sj = nlohmann::ordered_json::object();
+      for (int i = 0; i < sens.n_base; ++i)
+        for (int w = 0; w < sens.n_wrt(); ++w)
+          sj[info.state_names[static_cast<std::size_t>(i)]][sens.wrt[static_cast<std::size_t>(w)]] = S(i, w);
+      const auto& jump = ti.events().last_jump();
+      if (status == IntegratorStatus::Stopped && jump.have_dtau)
+        for (int w = 0; w < sens.n_wrt(); ++w)
+          sj["t"][sens.wrt[static_cast<std::size_t>(w)]] = jump.dtau[static_cast<std::size_t>(w)];
+      j["sensitivities"] = std::move(sj);
+    }
     j["modes"] = nlohmann::ordered_json::object();
     for (std::size_t i = 0; i < info.mode_names.size(); ++i)
       j["modes"][info.mode_names[i]] = ti.modes()[static_cast<Eigen::Index>(i)];
@@ -239,6 +262,7 @@ void add_run_command(CLI::App& app) {
       ->check(cli_checks::non_negative())
       ->capture_default_str();
   add_backend_options(*cmd, o->backend);
+  add_wrt_option(*cmd, o->wrt);
   cmd->callback([o] {
     if (!o->csv.empty() && o->grid <= 0.0) throw std::invalid_argument("--csv needs --grid DT");
     if (o->grid > 0.0) cli_checks::grid_points(o->t_end, o->grid, "--grid");  // before the kernel is built

@@ -70,6 +70,7 @@ KernelInfo make_kernel_info(const model::Model& m, const Decomposition& d) {
     info.events.push_back(std::move(ev));
   }
   info.n_action_values = value;
+  info.sensitivity = m.sensitivity;
   return info;
 }
 

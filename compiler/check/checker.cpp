@@ -104,8 +104,8 @@ class Checker {
       defs_.push_back({kind, def, std::nullopt});
     };
     switch (def.decl->kind) {
-      case ast::DefKind::Const: return named(SymbolKind::Const);
-      case ast::DefKind::Let: return named(SymbolKind::Let);
+      case ast::DefKind::Const: model_.folded_names.push_back({name, "a const"}); return named(SymbolKind::Const);
+      case ast::DefKind::Let: model_.folded_names.push_back({name, "a let"}); return named(SymbolKind::Let);
       case ast::DefKind::Output: return named(SymbolKind::Output);
       case ast::DefKind::State:
         scope_.declare(name, SymbolKind::State, static_cast<int>(states_.size()), loc);

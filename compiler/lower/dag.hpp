@@ -67,7 +67,7 @@ class Lowering {
   Value binary(AuxOp op, int a, int b);
   Value with_scalar(AuxOp op, int a, const Scalar& s);
   Value integer_power(int base, long n);
-  Value table(int table, const Value& arg, const SourceLoc& loc);
+  Value table(int table, const Value& arg, const SourceLoc& loc, bool derivative = false);
 
   const model::Model& model_;
   Dag& dag_;

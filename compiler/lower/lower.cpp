@@ -116,7 +116,7 @@ Value Lowering::integer_power(int base, long n) {
   return n % 2 == 0 ? sq : binary(AuxOp::Mul, sq.node, base);
 }
 
-Value Lowering::table(int table, const Value& arg, const SourceLoc& loc) {
+Value Lowering::table(int table, const Value& arg, const SourceLoc& loc, bool derivative) {
   // The runtime tracks one active segment per table, so every use of a
   // table must have the same argument (after CSE).
   const int x = as_node(arg);
@@ -133,6 +133,14 @@ Value Lowering::table(int table, const Value& arg, const SourceLoc& loc) {
   // c0 + c1 d + c2 d^2 + c3 d^3 in d = x - x_i, by Horner.
   int d = with_scalar(AuxOp::SubScalar, x, seg(0)).node;
   int acc = with_scalar(AuxOp::MulScalar, d, seg(4)).node;
+  if (derivative) {
+    // The derivative (sensitivities): c1 + 2 (c2 + 1.5 c3 d) d.
+    acc = with_scalar(AuxOp::MulScalar, acc, constant(1.5)).node;
+    acc = with_scalar(AuxOp::AddScalar, acc, seg(3)).node;
+    acc = binary(AuxOp::Mul, acc, d).node;
+    acc = with_scalar(AuxOp::MulScalar, acc, constant(2.0)).node;
+    return with_scalar(AuxOp::AddScalar, acc, seg(2));
+  }
   acc = with_scalar(AuxOp::AddScalar, acc, seg(3)).node;
   acc = binary(AuxOp::Mul, acc, d).node;
   acc = with_scalar(AuxOp::AddScalar, acc, seg(2)).node;
@@ -151,13 +159,14 @@ Value Lowering::lower_uncached(const Expr& e) {
       n.op = AuxOp::Time;
       return Value{false, {}, dag_.intern(std::move(n))};
     }
-    case Expr::Kind::Table: return table(e.index, lower(e.args.at(0)), e.loc);
+    case Expr::Kind::Table: return table(e.index, lower(e.args.at(0)), e.loc, e.value == 1.0);
     case Expr::Kind::Piecewise: {
       const auto& pw = model_.piecewise.at(static_cast<std::size_t>(e.index));
       Node n;
       n.op = AuxOp::Select;
       n.index = e.index;
-      for (const auto& b : pw.branches) n.args.push_back(as_node(lower(b)));
+      // Own branches (a derivative's) switch with the definition's regions.
+      for (const auto& b : e.args.empty() ? pw.branches : e.args) n.args.push_back(as_node(lower(b)));
       return Value{false, {}, dag_.intern(std::move(n))};
     }
     case Expr::Kind::Call: {

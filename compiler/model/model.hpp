@@ -7,9 +7,11 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "compiler/source/diagnostic.hpp"
+#include "runtime/kernel/sensitivity_info.hpp"
 
 namespace taylorc::model {
 
@@ -48,8 +50,8 @@ struct Expr {
     Param,      // index into the flattened parameter vector (Model::n_params())
     Mode,       // index into Model::modes
     Call,       // func(args...); Pow: args[0] ^ value
-    Piecewise,  // index into Model::piecewise
-    Table,      // index into Model::tables, args[0] is the table's argument
+    Piecewise,  // index into Model::piecewise; non-empty args: its own branches (same regions)
+    Table,      // index into Model::tables, args[0] is the table's argument; value 1: its derivative
   };
   Kind kind = Kind::Const;
   double value = 0.0;
@@ -135,6 +137,10 @@ struct Model {
   std::vector<Piecewise> piecewise;
   std::vector<Output> outputs;
   std::vector<Event> events;
+  // Set by compiler/sensitivity (the augmented model): the layout of S = dx/dw.
+  SensitivityInfo sensitivity;
+  // Names that were folded or inlined ("a const", "a let"), for messages.
+  std::vector<std::pair<std::string, std::string>> folded_names;
 
   int n_params() const { return params.empty() ? 0 : params.back().offset + params.back().size; }
   std::vector<double> default_params() const {

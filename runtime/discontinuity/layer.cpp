@@ -63,6 +63,7 @@ void Layer<T>::init(State<T>& s, bool keep_log) const {
   s.counts = {};
   s.fired = 0;
   s.zeno_run = 0;
+  jump_init(info, s.jump);
 }
 
 template <class T>
@@ -167,6 +168,21 @@ template <class T>
 Fired Layer<T>::fire(State<T>& s, std::span<const Firing> firings, const FireAt<T>& at) const {
   Fired out;
   const int n_sw = n_switches();
+  // Sensitivities: the jump's inputs before anything changes.
+  const bool jump = info_->sensitivity.active() && s.jump.enabled && !firings.empty() && at.kernel;
+  if (jump) {
+    std::array<int, 8> resets{};
+    std::size_t n_resets = 0;
+    for (const Firing& f : firings)
+      if (f.fn >= n_sw && events_[static_cast<std::size_t>(f.fn - n_sw)].assigns && n_resets < resets.size())
+        resets[n_resets++] = f.fn - n_sw;
+    StepInputs<T> in;
+    in.t = at.t_eval;
+    in.params = at.params;
+    in.modes = at.modes;
+    fill(s, in);
+    jump_before(*at.kernel, s.jump, at.x, in, firings.front().fn, std::span<const int>(resets.data(), n_resets));
+  }
   // 1. Switches, in function order.
   bool assigns = false;
   for (const Firing& f : firings) {
@@ -200,6 +216,14 @@ Fired Layer<T>::fire(State<T>& s, std::span<const Firing> firings, const FireAt<
     ++s.fired;
     ++s.counts[static_cast<std::size_t>(EventKind::user)];
     if (s.keep_log) s.log.push_back(EventRecord<T>{at.t_log, EventKind::user, j, f.crossing, -1, -1});
+  }
+  if (jump) {
+    StepInputs<T> in;
+    in.t = at.t_eval;
+    in.params = at.params;
+    in.modes = at.modes;
+    fill(s, in);
+    jump_after(*at.kernel, s.jump, at.x, in, out.stop_event >= 0);
   }
   return out;
 }

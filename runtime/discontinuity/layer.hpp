@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "runtime/discontinuity/saltation.hpp"
 #include "runtime/events/event_options.hpp"
 #include "runtime/integrator/taylor_options.hpp"
 #include "runtime/kernel/kernel.hpp"
@@ -79,6 +80,7 @@ struct State {
   std::array<std::int64_t, 3> counts{};  // firings by EventKind (user events, piecewise and table G-stops)
   std::int64_t fired = 0;                // all firings
   int zeno_run = 0;                      // consecutive tiny event steps
+  JumpScratch<T> jump;                   // sensitivities' jumps (augmented kernels only)
 };
 
 // One thing that fires at a cut: function fn (a switch for fn <

@@ -97,6 +97,7 @@ void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptio
               std::to_string(info.tables.size()) + " (KernelInfo::tables)");
   layer_ = discontinuity::Layer<T>(info, who);
   layer_.init(state_, options.log);
+  state_.jump.enabled = options.sensitivity_jumps;
   const std::size_t n_sw = static_cast<std::size_t>(layer_.n_switches());
   ref_.assign(n_sw, T(0));
   ref_tol_.assign(n_sw, T(0));

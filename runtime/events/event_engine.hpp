@@ -177,6 +177,8 @@ class EventEngine {
   // tables, model events), and all.
   std::int64_t gstop_count(EventKind kind) const { return state_.counts[static_cast<std::size_t>(kind)]; }
   std::int64_t fired_count() const { return state_.fired; }
+  // The sensitivities' last jump (its dtau/dw: of the final time after a stop).
+  const discontinuity::JumpScratch<T>& last_jump() const { return state_.jump; }
 
  private:
   // A piecewise definition or a table (discontinuity::Switch): points

@@ -39,6 +39,10 @@ struct EventOptions {
   // converge more slowly than the states (HORUS: Mach through the elliptic
   // US76 layer); without this its polynomial gives false or missed roots.
   bool control_functions = true;
+  // Kernels with sensitivities (compiler/sensitivity): apply their jump at
+  // every switch and event (runtime/discontinuity/saltation.hpp). false
+  // only to show what a variational system without it gets wrong.
+  bool sensitivity_jumps = true;
   // Iteration bound of the paper's finders (ratio, Muller, Newton).
   int max_iterations = 100;
 

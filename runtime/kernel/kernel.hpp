@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "runtime/events/root_types.hpp"
+#include "runtime/kernel/sensitivity_info.hpp"
 
 namespace taylorc {
 
@@ -102,7 +103,8 @@ struct KernelInfo {
   std::vector<PiecewiseInfo> piecewise;
   std::vector<TableInfo> tables;
   std::vector<EventInfo> events;
-  int n_action_values = 0;  // outputs of action_values()
+  int n_action_values = 0;      // outputs of action_values()
+  SensitivityInfo sensitivity;  // empty unless the model was augmented (compiler/sensitivity)
 };
 
 template <class T>

@@ -327,8 +327,17 @@ CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std
         << "});\n";
     c << "      i.events.push_back(std::move(e));\n    }\n";
   }
-  c << "    i.n_action_values = " << info.n_action_values << ";\n"
-    << "    return i;\n  }();\n  return info;\n}\n\n"
+  c << "    i.n_action_values = " << info.n_action_values << ";\n";
+  if (const SensitivityInfo& s = info.sensitivity; s.active()) {
+    c << "    i.sensitivity.n_base = " << s.n_base << ";\n"
+      << "    i.sensitivity.wrt = " << list(s.wrt, string_text) << ";\n"
+      << "    i.sensitivity.first_output = " << s.first_output << ";\n"
+      << "    i.sensitivity.resets.resize(" << s.resets.size() << ");\n";
+    for (std::size_t e = 0; e < s.resets.size(); ++e)
+      for (const auto& r : s.resets[e])
+        c << "    i.sensitivity.resets[" << e << "].push_back({" << r.state << ", " << r.hdot_output << "});\n";
+  }
+  c << "    return i;\n  }();\n  return info;\n}\n\n"
     << "template <class T>\nstd::unique_ptr<Kernel<T>> make_kernel() {\n"
     << "  return std::make_unique<StaticKernel<Model, T>>();\n}\n\n"
     << "template std::unique_ptr<Kernel<double>> make_kernel<double>();\n"
