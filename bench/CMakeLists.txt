@@ -44,3 +44,10 @@ target_link_libraries(bench_nbody PRIVATE compiler_llvm benchmark::benchmark)
 target_compile_options(bench_nbody PRIVATE ${TAYLORC_BENCH_FLAGS})
 target_include_directories(bench_nbody PRIVATE ${PROJECT_SOURCE_DIR})
 taylorc_warnings(bench_nbody)
+
+# Sensitivities: a HORUS flight with 12 of them against the plain flight.
+add_executable(bench_sensitivity bench_sensitivity.cpp)
+target_link_libraries(bench_sensitivity PRIVATE compiler_llvm benchmark::benchmark)
+target_compile_options(bench_sensitivity PRIVATE ${TAYLORC_BENCH_FLAGS})
+target_compile_definitions(bench_sensitivity PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+taylorc_warnings(bench_sensitivity)

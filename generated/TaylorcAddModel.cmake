@@ -1,4 +1,4 @@
-# taylorc_add_model(<target> <model.ode> [DEPENDS <imported.ode>...] [UNROLL_ORDERS <K>...] [NATIVE])
+# taylorc_add_model(<target> <model.ode> [DEPENDS <imported.ode>...] [UNROLL_ORDERS <K>...] [WRT <list>] [NATIVE])
 #
 # Generates the model's C++ kernel at build time with `taylorc emit-cpp` into
 # ${CMAKE_BINARY_DIR}/generated/<target>/<stem>.{hpp,cpp} (<stem> is the file
@@ -15,17 +15,23 @@
 # -fno-tree-slp-vectorize. No -ffast-math. NATIVE
 # (or the cache option TAYLORC_NATIVE_KERNELS for every model) adds
 # -march=native: only for programs that run on the machine that builds them.
+# WRT "x,y,mu": the kernel of the model augmented with these first-order
+# sensitivities (taylorc emit-cpp --wrt; docs/sensitivities.md).
 # The same file serves this tree and installed packages (taylorcConfig.cmake
 # includes it): taylorc::taylorc and taylorc::runtime are aliases here and
 # imported targets there.
 option(TAYLORC_NATIVE_KERNELS "Build the generated model kernels with -march=native" OFF)
 
 function(taylorc_add_model target model)
-  cmake_parse_arguments(ARG "NATIVE" "" "DEPENDS;UNROLL_ORDERS" ${ARGN})
+  cmake_parse_arguments(ARG "NATIVE" "WRT" "DEPENDS;UNROLL_ORDERS" ${ARGN})
   set(unroll "")
   if(ARG_UNROLL_ORDERS)
     list(JOIN ARG_UNROLL_ORDERS "," unroll_list)
     set(unroll --unroll-orders "${unroll_list}")
+  endif()
+  set(wrt "")
+  if(ARG_WRT)
+    set(wrt --wrt "${ARG_WRT}")
   endif()
   get_filename_component(model_abs "${model}" ABSOLUTE)
   get_filename_component(stem "${model}" NAME_WE)
@@ -37,7 +43,7 @@ function(taylorc_add_model target model)
   endforeach()
   add_custom_command(
     OUTPUT "${out_dir}/${stem}.hpp" "${out_dir}/${stem}.cpp"
-    COMMAND taylorc::taylorc emit-cpp "${model_abs}" -o "${out_dir}" --stem "${stem}" ${unroll}
+    COMMAND taylorc::taylorc emit-cpp "${model_abs}" -o "${out_dir}" --stem "${stem}" ${unroll} ${wrt}
     DEPENDS taylorc::taylorc ${deps}
     COMMENT "taylorc: generating C++ kernel of ${model}"
     VERBATIM)

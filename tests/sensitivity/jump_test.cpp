@@ -5,6 +5,7 @@
 // jump gets wrong.
 #include <cmath>
 
+#include "runtime/rk/rkf_integrator.hpp"
 #include "tests/sensitivity/sensitivity_support.hpp"
 
 namespace taylorc {
@@ -89,6 +90,20 @@ TEST(BallSensitivities, ApexTimeAndHeightAfterTheImpactMatchTheClosedForm) {
     EXPECT_LT(std::abs(S(1, j)), 1e-13) << "v = 0 at every apex";
     EXPECT_LT(rel(jump.dtau[static_cast<std::size_t>(j)], c.dT()[static_cast<std::size_t>(j)]), 1e-13) << j;
   }
+}
+
+// RKF5(6) with G-stop fires through the same discontinuity layer: the
+// same jumps, to its own accuracy.
+TEST(BallSensitivities, RkfWithGstopGetsTheSameJumps) {
+  const auto k = interpreter<double>(kBall, {"h", "v", "g", "e"});
+  rk::RkOptions<double> o;
+  o.tol_abs = o.tol_rel = 1e-13;
+  rk::RkfIntegrator<double> rkf(*k, o);
+  ASSERT_EQ(rkf.propagate_until(10.0).status, IntegratorStatus::Stopped);
+  const SensitivityMatrix<double> S = sensitivity_matrix<double>(k->info(), rkf.state());
+  const BallClosedForm c;
+  for (int j = 0; j < 4; ++j)
+    EXPECT_LT(rel(S(0, j), c.dH()[static_cast<std::size_t>(j)]), 1e-9) << "dH/dw" << j << " " << S(0, j);
 }
 
 TEST(BallSensitivities, WithoutTheJumpTheGradientIsWrong) {

@@ -1,0 +1,44 @@
+# taylorc run --wrt: the JSON "sensitivities" against the bouncing ball's
+# closed form, and one-line errors with exit 2 (run by ctest: cmake -P).
+#   -DTAYLORC=<taylorc binary> -DMODEL=<tests/sensitivity/data/ball_apex.ode>
+function(fail what)
+  message(FATAL_ERROR "sensitivity cli test: ${what}")
+endfunction()
+
+execute_process(COMMAND ${TAYLORC} run ${MODEL} --t-end 10 --wrt h,e --json --backend interp
+                OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+if(NOT (rc EQUAL 0))
+  fail("run failed (${rc}): ${err}")
+endif()
+# Apex height H = e^2 (v0^2 + 2 g h0) / (2 g): dH/dh0 = e^2 = 0.64,
+# dH/de = e (v0^2 + 2 g h0) / g = 16.0815...; the apex time's dT/de = vi / g.
+string(JSON dh GET "${out}" sensitivities h h)
+string(JSON de GET "${out}" sensitivities h e)
+string(JSON dte GET "${out}" sensitivities t e)
+foreach(pair "dh;0.6400000000000" "de;16.081549439347604" "dte;1.431477242123707")
+  list(GET pair 0 name)
+  list(GET pair 1 expected)
+  string(SUBSTRING "${${name}}" 0 10 got)
+  string(SUBSTRING "${expected}" 0 10 want)
+  if(NOT (got STREQUAL want))
+    fail("${name} = ${${name}}, expected ${expected}")
+  endif()
+endforeach()
+string(JSON n_state LENGTH "${out}" state)
+if(NOT (n_state EQUAL 2))
+  fail("\"state\" should list the model's 2 states, not the sensitivities (${n_state})")
+endif()
+
+foreach(case "nope;unknown name 'nope'" "g,g;'g' is requested twice" "h[0];'h[0]': state 'h' is not an array")
+  list(GET case 0 wrt)
+  list(GET case 1 message)
+  execute_process(COMMAND ${TAYLORC} run ${MODEL} --t-end 1 --wrt ${wrt}
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+  if(NOT (rc EQUAL 2))
+    fail("--wrt ${wrt}: exit ${rc}, expected 2")
+  endif()
+  string(FIND "${err}" "taylorc: error: --wrt: ${message}" at)
+  if(at LESS 0)
+    fail("--wrt ${wrt}: '${err}'")
+  endif()
+endforeach()
