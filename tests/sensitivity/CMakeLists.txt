@@ -8,6 +8,7 @@ add_executable(sensitivity_tests
   kepler_test.cpp
   jump_test.cpp
   discontinuous_test.cpp
+  horus_test.cpp
   backends_test.cpp
 )
 target_link_libraries(sensitivity_tests PRIVATE compiler compiler_llvm sens_model_ball runtime Eigen3::Eigen

@@ -61,12 +61,12 @@ TEST(DiscontinuousSensitivities, IssueBallMatchesCentralDifferences) {
       const double err = std::abs(S(i, j) - fd) / std::max(1.0, std::abs(fd));
       worst = std::max(worst, err);
       worst_naive = std::max(worst_naive, std::abs(naive(i, j) - fd) / std::max(1.0, std::abs(fd)));
-      EXPECT_LT(err, 1e-7) << "d" << i << "/d" << j << ": " << S(i, j) << " vs " << fd;
+      EXPECT_LT(err, 1e-9) << "d" << i << "/d" << j << ": " << S(i, j) << " vs " << fd;
     }
   }
   EXPECT_GT(worst_naive, 1e-2);
-  RecordProperty("worst_relative_error", std::to_string(worst));
-  RecordProperty("worst_relative_error_without_jumps", std::to_string(worst_naive));
+  RecordProperty("worst_relative_error", sensitivity_test::sci(worst));
+  RecordProperty("worst_relative_error_without_jumps", sensitivity_test::sci(worst_naive));
 }
 
 }  // namespace

@@ -117,7 +117,7 @@ TEST(BallSensitivities, WithoutTheJumpTheGradientIsWrong) {
   EXPECT_GT(rel(S(0, 0), c.dH()[0]), 0.1) << S(0, 0) << " vs " << c.dH()[0];
   EXPECT_GT(rel(S(0, 2), c.dH()[2]), 0.1) << S(0, 2) << " vs " << c.dH()[2];
   EXPECT_LT(rel(S(0, 3), c.dH()[3]), 1e-13);
-  RecordProperty("dH_dh0_without_jump", std::to_string(S(0, 0)));
+  RecordProperty("dH_dh0_without_jump", sensitivity_test::sci(S(0, 0)));
 }
 
 // x' = a x below 1, b above: x0 e^{a t} reaches 1 at t1 = ln(1/x0)/a, then

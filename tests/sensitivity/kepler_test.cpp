@@ -62,10 +62,10 @@ TEST(KeplerSensitivities, MatchCentralDifferencesOfHighPrecisionFlights) {
       const double fd = static_cast<double>((fp[i] - fm[i]) / (2 * h));
       const double err = std::abs(S(i, j) - fd) / std::max(1.0, std::abs(fd));
       worst = std::max(worst, err);
-      EXPECT_LT(err, 1e-10) << "d" << i << "/d" << j << ": " << S(i, j) << " vs " << fd;
+      EXPECT_LT(err, 1e-12) << "d" << i << "/d" << j << ": " << S(i, j) << " vs " << fd;
     }
   }
-  RecordProperty("worst_relative_error", std::to_string(worst));
+  RecordProperty("worst_relative_error", sensitivity_test::sci(worst));
 }
 
 TEST(KeplerSensitivities, TheTransitionMatrixIsSymplectic) {

@@ -2,6 +2,7 @@
 // flights through the interpreter in any precision, S as a matrix.
 #pragma once
 
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -53,6 +54,13 @@ Vector<T> fly(const Kernel<T>& k, T t_end, T tol, const std::vector<T>& params =
   EXPECT_TRUE(r.status == IntegratorStatus::Success || r.status == IntegratorStatus::Stopped) << to_string(r.status);
   if (t_final) *t_final = ti.time();
   return ti.state();
+}
+
+// A number for RecordProperty (std::to_string prints 1e-12 as 0.000000).
+inline std::string sci(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
 }
 
 inline double rel(double x, double ref) { return std::abs(x - ref) / std::max(1e-300, std::abs(ref)); }

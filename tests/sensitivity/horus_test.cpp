@@ -1,0 +1,96 @@
+// HORUS (models/horus.ode, default profile, no wind) to its terminal
+// event: the final conditions' and the final time's sensitivities to the
+// entry state and the mass against central differences of long double
+// flights. The flight crosses the pchip control tables' knots, the US76
+// layers (piecewise), the bank reversals (mode events) and stops on an
+// event whose time depends on every w.
+#include "runtime/tables/table_builders.hpp"
+#include "tests/sensitivity/sensitivity_support.hpp"
+
+namespace taylorc {
+namespace {
+
+using sensitivity_test::sci;
+
+const std::vector<std::string> kWrt = {"H0", "V0", "gamma0", "chi0", "mass"};
+
+int offset_of(const KernelInfo& info, const std::string& name) {
+  for (const auto& p : info.params)
+    if (p.name == name) return p.offset;
+  ADD_FAILURE() << "no param " << name;
+  return 0;
+}
+
+// The application's control tables (apps/reentry/flight.cpp): pchip in E
+// through the default nodes.
+void set_controls(const KernelInfo& info, const std::vector<double>& p, auto& ti) {
+  Eigen::VectorXd E(6), a(6), s(6);
+  const int pe = offset_of(info, "E_nodes"), pa = offset_of(info, "alpha_nodes"), ps = offset_of(info, "sigma_nodes");
+  for (int i = 0; i < 6; ++i) {
+    E[i] = p[static_cast<std::size_t>(pe + 5 - i)];
+    a[i] = p[static_cast<std::size_t>(pa + 5 - i)];
+    s[i] = p[static_cast<std::size_t>(ps + 5 - i)];
+  }
+  ti.set_table("alpha_profile", tables::pchip_table(E, a));
+  ti.set_table("sigma_profile", tables::pchip_table(E, s));
+}
+
+template <class T>
+Vector<T> horus_flight(const Kernel<T>& k, T tol, const std::vector<T>& p, T* t_end, int* events = nullptr) {
+  TaylorIntegrator<T> ti(k, sensitivity_test::tolerance<T>(tol));
+  std::vector<double> pd;
+  for (T v : p) pd.push_back(static_cast<double>(v));
+  set_controls(k.info(), pd, ti);
+  ti.set_params(std::vector<T>(p));
+  Vector<T> x(k.info().n_states);
+  k.initial_state(p.data(), x.data());
+  ti.set_state(x);
+  const auto r = ti.propagate_until(T(5000));
+  EXPECT_EQ(r.status, IntegratorStatus::Stopped);
+  *t_end = ti.time();
+  if (events) *events = static_cast<int>(ti.event_log().size());
+  return ti.state();
+}
+
+TEST(HorusSensitivities, FinalConditionsMatchCentralDifferencesOfLongDoubleFlights) {
+  const std::string path = std::string(TAYLORC_MODELS_DIR) + "/horus.ode";
+  const model::Model m = load_model_file(path);
+  const auto k = make_interpreter<double>(sensitivity::augment(m, kWrt));
+  const auto plain = make_interpreter<long double>(m);
+  const KernelInfo& info = k->info();
+  double t_end = 0;
+  int events = 0;
+  const Vector<double> xT = horus_flight<double>(*k, 1e-13, info.default_params, &t_end, &events);
+  EXPECT_GT(events, 20) << "knots, layers, reversals and the stop";
+  const SensitivityMatrix<double> S = sensitivity_matrix<double>(info, xT);
+
+  std::vector<long double> p0;
+  for (double v : info.default_params) p0.push_back(v);
+  double worst = 0;
+  for (std::size_t j = 0; j < kWrt.size(); ++j) {
+    const int o = offset_of(info, kWrt[j]);
+    // The differences' truncation error scales as h^2 (V0: 3.5e-3, 3.5e-5,
+    // 3.5e-7 at h = 1e-5, 1e-6, 1e-7 relative); at 1e-8 the rest is ~1e-7.
+    const long double h = 1e-8L * std::abs(p0[static_cast<std::size_t>(o)]);
+    std::vector<long double> pp = p0, pm = p0;
+    pp[static_cast<std::size_t>(o)] += h;
+    pm[static_cast<std::size_t>(o)] -= h;
+    long double tp = 0, tm = 0;
+    const Vector<long double> fp = horus_flight<long double>(*plain, 1e-18L, pp, &tp);
+    const Vector<long double> fm = horus_flight<long double>(*plain, 1e-18L, pm, &tm);
+    for (int i = 0; i < 7; ++i) {
+      const double fd = static_cast<double>((fp[i] - fm[i]) / (2 * h));
+      // Relative to the column's scale in this state's units: |x_i| / |w_j|.
+      const double scale = std::max(std::abs(fd), 1e-6 * std::abs(static_cast<double>(fp[i])) /
+                                                      std::abs(static_cast<double>(p0[static_cast<std::size_t>(o)])));
+      const double err = std::abs(S(i, static_cast<Eigen::Index>(j)) - fd) / scale;
+      worst = std::max(worst, err);
+      EXPECT_LT(err, 1e-6) << info.state_names[static_cast<std::size_t>(i)] << " wrt " << kWrt[j] << ": "
+                           << S(i, static_cast<Eigen::Index>(j)) << " vs " << fd;
+    }
+  }
+  RecordProperty("worst_relative_error", sci(worst));
+}
+
+}  // namespace
+}  // namespace taylorc
