@@ -36,7 +36,8 @@ void set_controls(const KernelInfo& info, const std::vector<double>& p, auto& ti
 }
 
 template <class T>
-Vector<T> horus_flight(const Kernel<T>& k, T tol, const std::vector<T>& p, T* t_end, int* events = nullptr) {
+Vector<T> horus_flight(const Kernel<T>& k, T tol, const std::vector<T>& p, T* t_end, int* events = nullptr,
+                       std::vector<double>* dtau = nullptr) {
   TaylorIntegrator<T> ti(k, sensitivity_test::tolerance<T>(tol));
   std::vector<double> pd;
   for (T v : p) pd.push_back(static_cast<double>(v));
@@ -49,6 +50,8 @@ Vector<T> horus_flight(const Kernel<T>& k, T tol, const std::vector<T>& p, T* t_
   EXPECT_EQ(r.status, IntegratorStatus::Stopped);
   *t_end = ti.time();
   if (events) *events = static_cast<int>(ti.event_log().size());
+  if (dtau)
+    for (const auto& d : ti.events().last_jump().dtau) dtau->push_back(static_cast<double>(d));
   return ti.state();
 }
 
@@ -60,7 +63,9 @@ TEST(HorusSensitivities, FinalConditionsMatchCentralDifferencesOfLongDoubleFligh
   const KernelInfo& info = k->info();
   double t_end = 0;
   int events = 0;
-  const Vector<double> xT = horus_flight<double>(*k, 1e-13, info.default_params, &t_end, &events);
+  std::vector<double> dtau;
+  const Vector<double> xT = horus_flight<double>(*k, 1e-13, info.default_params, &t_end, &events, &dtau);
+  ASSERT_EQ(dtau.size(), kWrt.size());
   EXPECT_GT(events, 20) << "knots, layers, reversals and the stop";
   const SensitivityMatrix<double> S = sensitivity_matrix<double>(info, xT);
 
@@ -78,6 +83,12 @@ TEST(HorusSensitivities, FinalConditionsMatchCentralDifferencesOfLongDoubleFligh
     long double tp = 0, tm = 0;
     const Vector<long double> fp = horus_flight<long double>(*plain, 1e-18L, pp, &tp);
     const Vector<long double> fm = horus_flight<long double>(*plain, 1e-18L, pm, &tm);
+    const double fd_t = static_cast<double>((tp - tm) / (2 * h));
+    const double err_t =
+        std::abs(dtau[j] - fd_t) /
+        std::max(std::abs(fd_t), 1e-6 * t_end / std::abs(static_cast<double>(p0[static_cast<std::size_t>(o)])));
+    worst = std::max(worst, err_t);
+    EXPECT_LT(err_t, 1e-6) << "t_end wrt " << kWrt[j] << ": " << dtau[j] << " vs " << fd_t;
     for (int i = 0; i < 7; ++i) {
       const double fd = static_cast<double>((fp[i] - fm[i]) / (2 * h));
       // Relative to the column's scale in this state's units: |x_i| / |w_j|.
