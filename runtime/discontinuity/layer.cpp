@@ -164,6 +164,22 @@ void Layer<T>::record_switch(State<T>& s, int i, int from, int crossing, T t) co
     s.log.push_back(EventRecord<T>{t, sw.kind, sw.index, crossing, log_value(sw, from), log_value(sw, sw.region)});
 }
 
+namespace {
+
+// The kernel's inputs at a firing: its time, parameters and modes, and the
+// state's branches and segments as they are now.
+template <class T>
+StepInputs<T> inputs_at(const State<T>& s, const FireAt<T>& at) {
+  StepInputs<T> in;
+  in.t = at.t_eval;
+  in.params = at.params;
+  in.modes = at.modes;
+  Layer<T>::fill(s, in);
+  return in;
+}
+
+}  // namespace
+
 template <class T>
 Fired Layer<T>::fire(State<T>& s, std::span<const Firing> firings, const FireAt<T>& at) const {
   Fired out;
@@ -171,17 +187,11 @@ Fired Layer<T>::fire(State<T>& s, std::span<const Firing> firings, const FireAt<
   // Sensitivities: the jump's inputs before anything changes.
   const bool jump = info_->sensitivity.active() && s.jump.enabled && !firings.empty() && at.kernel;
   if (jump) {
-    std::array<int, 8> resets{};
-    std::size_t n_resets = 0;
+    std::vector<int>& resets = s.jump.reset_events;  // reserved by jump_init: no allocation
+    resets.clear();
     for (const Firing& f : firings)
-      if (f.fn >= n_sw && events_[static_cast<std::size_t>(f.fn - n_sw)].assigns && n_resets < resets.size())
-        resets[n_resets++] = f.fn - n_sw;
-    StepInputs<T> in;
-    in.t = at.t_eval;
-    in.params = at.params;
-    in.modes = at.modes;
-    fill(s, in);
-    jump_before(*at.kernel, s.jump, at.x, in, firings.front().fn, std::span<const int>(resets.data(), n_resets));
+      if (f.fn >= n_sw && events_[static_cast<std::size_t>(f.fn - n_sw)].assigns) resets.push_back(f.fn - n_sw);
+    jump_before(*at.kernel, s.jump, at.x, inputs_at(s, at), firings.front().fn, resets);
   }
   // 1. Switches, in function order.
   bool assigns = false;
@@ -198,12 +208,7 @@ Fired Layer<T>::fire(State<T>& s, std::span<const Firing> firings, const FireAt<
   // 2. Model events: every assignment value first (after the switches),
   // then the actions in order.
   if (assigns) {
-    StepInputs<T> in;
-    in.t = at.t_eval;
-    in.params = at.params;
-    in.modes = at.modes;
-    fill(s, in);
-    at.kernel->action_values(at.x, in, s.values.data());
+    at.kernel->action_values(at.x, inputs_at(s, at), s.values.data());
   }
   for (const Firing& f : firings) {
     if (f.fn < n_sw) continue;
@@ -218,12 +223,7 @@ Fired Layer<T>::fire(State<T>& s, std::span<const Firing> firings, const FireAt<
     if (s.keep_log) s.log.push_back(EventRecord<T>{at.t_log, EventKind::user, j, f.crossing, -1, -1});
   }
   if (jump) {
-    StepInputs<T> in;
-    in.t = at.t_eval;
-    in.params = at.params;
-    in.modes = at.modes;
-    fill(s, in);
-    jump_after(*at.kernel, s.jump, at.x, in, out.stop_event >= 0);
+    jump_after(*at.kernel, s.jump, at.x, inputs_at(s, at), out.stop_event >= 0);
   }
   return out;
 }

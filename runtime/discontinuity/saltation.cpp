@@ -24,6 +24,8 @@ void jump_init(const KernelInfo& info, JumpScratch<T>& s) {
   s.v.assign(static_cast<std::size_t>(si.n_base), T(0));
   s.dtau.assign(static_cast<std::size_t>(si.n_wrt()), T(0));
   s.have_dtau = false;
+  s.reset_events.clear();
+  s.reset_events.reserve(info.events.size());
 }
 
 template <class T>

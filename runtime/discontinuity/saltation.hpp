@@ -25,7 +25,8 @@ struct JumpScratch {
   std::vector<T> v;     // per model state: f- (or hdot for a reset state)
   std::vector<T> dtau;  // per w_j, of the last jump
   bool have_dtau = false;
-  bool enabled = true;  // EventOptions::sensitivity_jumps
+  bool enabled = true;            // EventOptions::sensitivity_jumps
+  std::vector<int> reset_events;  // of one firing (capacity: every event)
 };
 
 // Sizes the scratch (no allocation in the jumps).
