@@ -63,6 +63,7 @@ void Layer<T>::init(State<T>& s, bool keep_log) const {
   s.counts = {};
   s.fired = 0;
   s.zeno_run = 0;
+  jump_init(info, s.jump);
 }
 
 template <class T>
@@ -163,10 +164,35 @@ void Layer<T>::record_switch(State<T>& s, int i, int from, int crossing, T t) co
     s.log.push_back(EventRecord<T>{t, sw.kind, sw.index, crossing, log_value(sw, from), log_value(sw, sw.region)});
 }
 
+namespace {
+
+// The kernel's inputs at a firing: its time, parameters and modes, and the
+// state's branches and segments as they are now.
+template <class T>
+StepInputs<T> inputs_at(const State<T>& s, const FireAt<T>& at) {
+  StepInputs<T> in;
+  in.t = at.t_eval;
+  in.params = at.params;
+  in.modes = at.modes;
+  Layer<T>::fill(s, in);
+  return in;
+}
+
+}  // namespace
+
 template <class T>
 Fired Layer<T>::fire(State<T>& s, std::span<const Firing> firings, const FireAt<T>& at) const {
   Fired out;
   const int n_sw = n_switches();
+  // Sensitivities: the jump's inputs before anything changes.
+  const bool jump = info_->sensitivity.active() && s.jump.enabled && !firings.empty() && at.kernel;
+  if (jump) {
+    std::vector<int>& resets = s.jump.reset_events;  // reserved by jump_init: no allocation
+    resets.clear();
+    for (const Firing& f : firings)
+      if (f.fn >= n_sw && events_[static_cast<std::size_t>(f.fn - n_sw)].assigns) resets.push_back(f.fn - n_sw);
+    jump_before(*at.kernel, s.jump, at.x, inputs_at(s, at), firings.front().fn, resets);
+  }
   // 1. Switches, in function order.
   bool assigns = false;
   for (const Firing& f : firings) {
@@ -182,12 +208,7 @@ Fired Layer<T>::fire(State<T>& s, std::span<const Firing> firings, const FireAt<
   // 2. Model events: every assignment value first (after the switches),
   // then the actions in order.
   if (assigns) {
-    StepInputs<T> in;
-    in.t = at.t_eval;
-    in.params = at.params;
-    in.modes = at.modes;
-    fill(s, in);
-    at.kernel->action_values(at.x, in, s.values.data());
+    at.kernel->action_values(at.x, inputs_at(s, at), s.values.data());
   }
   for (const Firing& f : firings) {
     if (f.fn < n_sw) continue;
@@ -201,6 +222,9 @@ Fired Layer<T>::fire(State<T>& s, std::span<const Firing> firings, const FireAt<
     ++s.fired;
     ++s.counts[static_cast<std::size_t>(EventKind::user)];
     if (s.keep_log) s.log.push_back(EventRecord<T>{at.t_log, EventKind::user, j, f.crossing, -1, -1});
+  }
+  if (jump) {
+    jump_after(*at.kernel, s.jump, at.x, inputs_at(s, at), out.stop_event >= 0);
   }
   return out;
 }
