@@ -25,6 +25,7 @@ add_library(compiler
   # backend/: executors of one decomposition
   backend/kernel_info.cpp
   backend/interp/interpreter.cpp
+  backend/interp/batch_interpreter.cpp
   backend/cpp/emit_cpp.cpp
   backend/cpp/straight_line.cpp
 )

@@ -1,0 +1,68 @@
+// The kernel ABI with lanes: one call computes the Taylor coefficients of W
+// independent trajectories of one model (W = 1, 2, 4, 8: the doubles of a
+// SIMD register). Lane j of every array is trajectory j.
+//
+// The batch tape is the scalar tape (kernel.hpp) with every coefficient
+// widened to W lanes, lane-minor:
+//
+//     tape[(v * (order + 1) + k) * W + j] = (u_v)_k of lane j
+//
+// and the per-step inputs likewise, input-major, lane-minor:
+//
+//     t[j], params[p * W + j], modes[m * W + j], branches[b * W + j],
+//     table_segments[(table * kTableSegmentStride + c) * W + j]
+//
+// Contract of every backend: lane j of the tape equals, bit for bit, the
+// scalar kernel's tape for lane j's state and inputs (rows a lane's
+// branches do not need, see AuxVar::guard, are unspecified in both).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "runtime/kernel/kernel.hpp"
+
+namespace taylorc {
+
+template <class T>
+struct BatchInputs {
+  const T* t = nullptr;  // [W]
+  const T* params = nullptr;
+  const T* modes = nullptr;
+  const T* table_segments = nullptr;
+  const std::int32_t* branches = nullptr;
+  // As StepInputs::skip_outputs, for every lane.
+  std::int32_t skip_outputs = 0;
+};
+
+template <class T>
+class BatchKernel {
+ public:
+  virtual ~BatchKernel() = default;
+  virtual const KernelInfo& info() const = 0;
+  // W, the lanes per coefficient.
+  virtual int width() const = 0;
+  // Fills every lane of the tape up to `order` (the caller writes each lane's
+  // order-0 state coefficients). Thread-safe as Kernel::jet.
+  virtual void jet(T* tape, int order, const BatchInputs<T>& in) const = 0;
+  // The same model, one trajectory (initial states, event actions, and the
+  // reference every lane must equal).
+  virtual const Kernel<T>& scalar() const = 0;
+};
+
+// Index of coefficient k of row v, lane j.
+inline std::size_t batch_index(int v, int k, int order, int width, int lane) {
+  return (static_cast<std::size_t>(v) * static_cast<std::size_t>(order + 1) + static_cast<std::size_t>(k)) *
+             static_cast<std::size_t>(width) +
+         static_cast<std::size_t>(lane);
+}
+
+// Copies rows [0, n_rows) of one lane of a batch tape into a scalar tape.
+template <class T>
+void gather_lane(const T* batch, int n_rows, int order, int width, int lane, T* scalar) {
+  const std::size_t n = static_cast<std::size_t>(n_rows) * static_cast<std::size_t>(order + 1);
+  const T* src = batch + lane;
+  for (std::size_t i = 0; i < n; ++i) scalar[i] = src[i * static_cast<std::size_t>(width)];
+}
+
+}  // namespace taylorc
