@@ -5,8 +5,8 @@
 // batch jet is the scalar jet at lane j's inputs, bit for bit.
 //
 // Layout: exactly W consecutive T (a batch tape is an array of Lanes, see
-// batch_kernel.hpp). Include this before recurrences.hpp so that the
-// overloads below are seen where the recurrences call math::sqrt etc.
+// batch_kernel.hpp). recurrences.hpp includes it, so that the overloads
+// below are seen where the recurrences call math::sqrt etc.
 #pragma once
 
 #include <type_traits>

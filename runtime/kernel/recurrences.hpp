@@ -8,6 +8,9 @@
 // independent jet type.
 #pragma once
 
+// lanes.hpp: the math:: overloads for Lanes<T, W> (batch interpreter) must be
+// declared before these templates.
+#include "runtime/kernel/lanes.hpp"
 #include "runtime/kernel/scalar_math.hpp"
 
 namespace taylorc::rec {

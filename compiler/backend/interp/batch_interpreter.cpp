@@ -3,7 +3,6 @@
 #include <stdexcept>
 #include <string>
 
-// lanes.hpp before the recurrences (see its comment).
 #include "compiler/backend/interp/coefficient.hpp"
 #include "runtime/kernel/lanes.hpp"
 
