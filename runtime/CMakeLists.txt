@@ -2,6 +2,7 @@
 add_library(runtime
   kernel/kernel.cpp
   integrator/taylor_integrator.cpp
+  batch/batch_integrator.cpp
   events/root_finders.cpp
   events/event_engine.cpp
   discontinuity/layer.cpp

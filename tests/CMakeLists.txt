@@ -10,8 +10,9 @@ add_subdirectory(horus)
 add_subdirectory(gstop)
 add_subdirectory(rk)
 add_subdirectory(reentry)
+add_subdirectory(batch)
 # Each folder's tests carry its name as a ctest label (ctest -L llvm):
 # `make check-sanitize` runs a subset of the suites by label.
-foreach(suite frontend runtime compiler llvm events tables horus gstop rk reentry)
+foreach(suite frontend runtime compiler llvm events tables horus gstop rk reentry batch)
   set_property(DIRECTORY ${suite} PROPERTY LABELS ${suite})
 endforeach()

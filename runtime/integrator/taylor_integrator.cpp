@@ -331,43 +331,65 @@ StepResult<T> TaylorIntegrator<T>::step(T max_h) {
 }
 
 template <class T>
-template <class AfterStep>
-PropagateResult<T> TaylorIntegrator<T>::propagate(T t_end, AfterStep&& after_step) {
+Propagation<T> TaylorIntegrator<T>::begin_propagation(T t_end) {
   engine_.require_tables();
-  PropagateResult<T> r;
-  r.t = time();
+  Propagation<T> p;
+  p.t_end = t_end;
+  p.result.t = time();
   if (!math::isfinite(t_end)) {
-    r.status = IntegratorStatus::InvalidInput;
-    return r;
+    p.result.status = IntegratorStatus::InvalidInput;
+    p.done = true;
+    return p;
   }
-  const T start_distance = time_.distance_to(t_end);
-  const int direction = start_distance < T(0) ? -1 : 1;
-  r.min_h = math::infinity<T>();
-  for (;;) {
-    const T remaining = abs_value(time_.distance_to(t_end));
-    if (remaining == T(0)) {
-      time_ = ExtendedTime<T>(t_end);
-      break;
-    }
-    if (options_.max_steps != 0 && r.n_steps >= options_.max_steps) {
-      r.status = IntegratorStatus::MaxSteps;
-      break;
-    }
+  p.direction = time_.distance_to(t_end) < T(0) ? -1 : 1;
+  p.result.min_h = math::infinity<T>();
+  return p;
+}
+
+template <class T>
+template <class AfterStep>
+bool TaylorIntegrator<T>::continue_propagation(Propagation<T>& p, AfterStep&& after_step) {
+  if (p.done) return false;
+  PropagateResult<T>& r = p.result;
+  const T remaining = abs_value(time_.distance_to(p.t_end));
+  bool more = true;
+  if (remaining == T(0)) {
+    time_ = ExtendedTime<T>(p.t_end);
+    more = false;
+  } else if (options_.max_steps != 0 && r.n_steps >= options_.max_steps) {
+    r.status = IntegratorStatus::MaxSteps;
+    more = false;
+  } else {
     bool lands = false;
-    const StepResult<T> s = do_step(direction, remaining, lands);
+    const StepResult<T> s = do_step(p.direction, remaining, lands);
     // Failed steps take none; Stopped and Zeno end a step that was taken.
     const bool taken = s.h != T(0) || s.n_events > 0;
     if (taken) {
-      if (lands) time_ = ExtendedTime<T>(t_end);
+      if (lands) time_ = ExtendedTime<T>(p.t_end);
       discontinuity::count_step(r, s);  // an event at the start of a step is no step
       after_step();
     }
-    if (!discontinuity::continues(r, s, options_.events.max_events)) break;
-    if (lands) break;
+    more = discontinuity::continues(r, s, options_.events.max_events) && !lands;
   }
-  if (r.n_steps == 0) r.min_h = T(0);
-  r.t = time();
-  return r;
+  if (!more) {
+    if (r.n_steps == 0) r.min_h = T(0);
+    r.t = time();
+    p.done = true;
+  }
+  return more;
+}
+
+template <class T>
+bool TaylorIntegrator<T>::continue_propagation(Propagation<T>& p) {
+  return continue_propagation(p, [] {});
+}
+
+template <class T>
+template <class AfterStep>
+PropagateResult<T> TaylorIntegrator<T>::propagate(T t_end, AfterStep&& after_step) {
+  Propagation<T> p = begin_propagation(t_end);
+  while (continue_propagation(p, after_step)) {}
+  return p.result;
 }
 
 template <class T>

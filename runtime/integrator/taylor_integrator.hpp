@@ -53,6 +53,16 @@
 
 namespace taylorc {
 
+// A propagate_until in progress, one step at a time (the batch integrator
+// interleaves the steps of its lanes' trajectories).
+template <class T>
+struct Propagation {
+  T t_end = T(0);
+  int direction = 1;
+  PropagateResult<T> result;
+  bool done = false;  // result is final
+};
+
 template <class T>
 class TaylorIntegrator {
  public:
@@ -93,6 +103,12 @@ class TaylorIntegrator {
   // Steps until t_end (either direction); the last step is clipped so that
   // time() == t_end exactly on Success.
   PropagateResult<T> propagate_until(T t_end);
+
+  // propagate_until(t_end) as begin_propagation(t_end) followed by
+  // continue_propagation until it returns false (then p.result is what
+  // propagate_until returns; the same steps, bit for bit).
+  Propagation<T> begin_propagation(T t_end);
+  bool continue_propagation(Propagation<T>& p);
 
   // The state at each grid time, from the steps' polynomials; the grid must
   // be finite, monotone in the direction of integration and start at or
@@ -158,6 +174,8 @@ class TaylorIntegrator {
   // propagate_until and propagate_grid share this loop.
   template <class AfterStep>
   PropagateResult<T> propagate(T t_end, AfterStep&& after_step);
+  template <class AfterStep>
+  bool continue_propagation(Propagation<T>& p, AfterStep&& after_step);
 
   void invalidate_steps();
 

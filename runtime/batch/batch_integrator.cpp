@@ -1,0 +1,109 @@
+#include "runtime/batch/batch_integrator.hpp"
+
+#include <stdexcept>
+#include <utility>
+
+namespace taylorc {
+
+template <class T>
+BatchTaylorIntegrator<T>::BatchTaylorIntegrator(const BatchKernel<T>& kernel, TaylorOptions<T> options)
+    : kernel_(&kernel), options_(std::move(options)), width_(kernel.width()) {
+  if (width_ < 1) throw std::invalid_argument("BatchTaylorIntegrator: batch width must be >= 1");
+  const KernelInfo& info = kernel.info();
+  n_states_ = info.n_states;
+  // One order for the batch: the scalar integrator's choice for these
+  // options (every lane makes the same; the options stay as given, an
+  // automatic order also shapes the step controller).
+  order_ = TaylorIntegrator<T>(kernel.scalar(), options_).order();
+  lanes_.resize(static_cast<std::size_t>(width_));
+  for (int j = 0; j < width_; ++j)
+    lanes_[static_cast<std::size_t>(j)].kernel = std::make_unique<LaneKernel<T>>(kernel, j);
+  const std::size_t w = static_cast<std::size_t>(width_);
+  tape_.assign(static_cast<std::size_t>(info.n_vars) * static_cast<std::size_t>(order_ + 1) * w, T(0));
+  t_.assign(w, T(0));
+  params_.assign(static_cast<std::size_t>(info.n_params) * w, T(0));
+  modes_.assign(info.mode_names.size() * w, T(0));
+  segments_.assign(info.tables.size() * kTableSegmentStride * w, T(0));
+  branches_.assign(static_cast<std::size_t>(info.n_piecewise) * w, 0);
+}
+
+template <class T>
+void BatchTaylorIntegrator<T>::start(Lane& lane, int index, const Setup& setup) {
+  // A fresh integrator per trajectory: exactly the scalar integrator's start.
+  lane.integrator = std::make_unique<TaylorIntegrator<T>>(*lane.kernel, options_);
+  lane.index = index;
+  const T t_end = setup(index, *lane.integrator);
+  lane.propagation = lane.integrator->begin_propagation(t_end);
+  ++stats_.trajectories;
+}
+
+template <class T>
+void BatchTaylorIntegrator<T>::load(int j, const Lane& lane) {
+  const TaylorIntegrator<T>& ti = *lane.integrator;
+  const StepInputs<T> in = ti.step_inputs();
+  lane.kernel->expect(ti.state().data(), in);
+  const std::size_t w = static_cast<std::size_t>(width_), jj = static_cast<std::size_t>(j);
+  for (int i = 0; i < n_states_; ++i) tape_[batch_index(i, 0, order_, width_, j)] = ti.state()[i];
+  t_[jj] = in.t;
+  for (std::size_t i = 0; i * w < params_.size(); ++i) params_[i * w + jj] = in.params[i];
+  for (std::size_t i = 0; i * w < modes_.size(); ++i) modes_[i * w + jj] = in.modes[i];
+  for (std::size_t i = 0; i * w < segments_.size(); ++i) segments_[i * w + jj] = in.table_segments[i];
+  for (std::size_t i = 0; i * w < branches_.size(); ++i) branches_[i * w + jj] = in.branches[i];
+}
+
+template <class T>
+void BatchTaylorIntegrator<T>::compute_jets() {
+  // Idle lanes compute a copy of an active lane (finite numbers, no traps).
+  int active = -1;
+  for (int j = 0; j < width_; ++j)
+    if (lanes_[static_cast<std::size_t>(j)].index >= 0) {
+      active = j;
+      load(j, lanes_[static_cast<std::size_t>(j)]);
+    }
+  for (int j = 0; j < width_; ++j)
+    if (lanes_[static_cast<std::size_t>(j)].index < 0) {
+      load(j, lanes_[static_cast<std::size_t>(active)]);
+    }
+  BatchInputs<T> in;
+  in.t = t_.data();
+  in.params = params_.empty() ? nullptr : params_.data();
+  in.modes = modes_.empty() ? nullptr : modes_.data();
+  in.table_segments = segments_.empty() ? nullptr : segments_.data();
+  in.branches = branches_.empty() ? nullptr : branches_.data();
+  in.skip_outputs = 1;
+  kernel_->jet(tape_.data(), order_, in);
+  ++stats_.rounds;
+  for (Lane& lane : lanes_) lane.kernel->ready(tape_.data(), order_);
+}
+
+template <class T>
+void BatchTaylorIntegrator<T>::run(int n, const Setup& setup, const Finish& finish) {
+  if (n < 0) throw std::invalid_argument("BatchTaylorIntegrator::run: negative trajectory count");
+  int next = 0;
+  for (Lane& lane : lanes_) {
+    lane.index = -1;
+    if (next < n) start(lane, next++, setup);
+  }
+  for (;;) {
+    bool any = false;
+    for (const Lane& lane : lanes_) any = any || lane.index >= 0;
+    if (!any) break;
+    compute_jets();
+    for (Lane& lane : lanes_) {
+      if (lane.index < 0) continue;
+      const std::int64_t served = lane.kernel->served(), fallbacks = lane.kernel->fallbacks();
+      const bool more = lane.integrator->continue_propagation(lane.propagation);
+      lane.kernel->cancel();  // a step that needed no jet (t_end reached) leaves it unused
+      stats_.lane_steps += lane.kernel->served() - served;
+      stats_.scalar_jets += lane.kernel->fallbacks() - fallbacks;
+      if (more) continue;
+      finish(lane.index, *lane.integrator, lane.propagation.result);
+      lane.index = -1;
+      if (next < n) start(lane, next++, setup);
+    }
+  }
+}
+
+template class BatchTaylorIntegrator<double>;
+
+}  // namespace taylorc

@@ -1,0 +1,101 @@
+// BatchTaylorIntegrator: many trajectories of one model, W at a time in the
+// lanes of one batch kernel call (runtime/kernel/batch_kernel.hpp; issue 12).
+//
+//     auto kernel = jit_compile_batch(model);           // or make_batch_interpreter
+//     BatchTaylorIntegrator<double> bi(*kernel, opts);  // one order for the batch
+//     bi.run(n,
+//            [&](int i, TaylorIntegrator<double>& lane) {  // trajectory i
+//              lane.set_params(p[i]);
+//              lane.set_table("wind", winds[i]);
+//              return t_end;                               // propagate_until(t_end)
+//            },
+//            [&](int i, const TaylorIntegrator<double>& lane, const PropagateResult<double>& r) {
+//              out[i] = {lane.outcome(r), lane.state(), lane.event_log()};
+//            });
+//
+// Each lane is a TaylorIntegrator of its own (state, time, parameters,
+// modes, tables, step control, event engine with its cooldowns, and the
+// discontinuity layer's State: branches, segments, event log, Zeno run).
+// Per round, one batch jet for every lane in flight, then each lane takes
+// one step of its propagate_until (Propagation) with its slice of the jet
+// (LaneKernel): its own step size, G-stops, events and terminal outcome.
+// A jet a lane needs again within a step (a branch switched at the step
+// start, after an event) is the scalar kernel's. A lane whose trajectory ends
+// reports it and takes the next one at once (refill), so no lane idles while
+// trajectories remain.
+//
+// Same answers: a lane takes exactly the scalar integrator's steps with the
+// scalar kernel's jets (the batch kernel's contract: lane j bit for bit the
+// scalar jet), so outcomes, event logs, G-stop sequences and final states
+// are those of TaylorIntegrator<T> with the batch kernel's scalar(), bit for
+// bit (tests/runtime/test_batch_integrator.cpp).
+//
+// One BatchTaylorIntegrator per thread; the kernel may be shared.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "runtime/batch/lane_kernel.hpp"
+#include "runtime/integrator/taylor_integrator.hpp"
+
+namespace taylorc {
+
+struct BatchStats {
+  std::int64_t rounds = 0;       // batch jet calls
+  std::int64_t lane_steps = 0;   // lane steps served by a batch jet
+  std::int64_t scalar_jets = 0;  // jets recomputed by the scalar kernel
+  std::int64_t trajectories = 0;
+};
+
+template <class T>
+class BatchTaylorIntegrator {
+ public:
+  // Configures trajectory i on a fresh lane integrator (time 0, the
+  // kernel's default parameters, modes and initial state) and returns its
+  // t_end.
+  using Setup = std::function<T(int index, TaylorIntegrator<T>& lane)>;
+  // Trajectory i ended (propagate_until's result r).
+  using Finish = std::function<void(int index, const TaylorIntegrator<T>& lane, const PropagateResult<T>& r)>;
+
+  explicit BatchTaylorIntegrator(const BatchKernel<T>& kernel, TaylorOptions<T> options = {});
+
+  int width() const { return width_; }
+  int order() const { return order_; }
+
+  // Trajectories 0 .. n-1, each set up, propagated and finished once, in
+  // the lanes in turn (finish is called in the order they end).
+  void run(int n, const Setup& setup, const Finish& finish);
+
+  const BatchStats& stats() const { return stats_; }
+
+ private:
+  struct Lane {
+    std::unique_ptr<LaneKernel<T>> kernel;
+    std::unique_ptr<TaylorIntegrator<T>> integrator;
+    Propagation<T> propagation;
+    int index = -1;  // trajectory in flight, -1: idle
+  };
+
+  void start(Lane& lane, int index, const Setup& setup);
+  // Writes lane j's state and inputs into the batch tape and input arrays.
+  void load(int j, const Lane& lane);
+  void compute_jets();
+
+  const BatchKernel<T>* kernel_;
+  TaylorOptions<T> options_;
+  int width_ = 1;
+  int order_ = 0;
+  int n_states_ = 0;
+  std::vector<Lane> lanes_;
+  std::vector<T> tape_;  // the batch tape, lane-minor
+  std::vector<T> t_, params_, modes_, segments_;
+  std::vector<std::int32_t> branches_;
+  BatchStats stats_;
+};
+
+extern template class BatchTaylorIntegrator<double>;
+
+}  // namespace taylorc

@@ -1,0 +1,100 @@
+// A lane of a batch as a scalar Kernel<T>: each lane's TaylorIntegrator
+// calls it as it would any kernel, and it hands back the lane's slice of the
+// batch jet the BatchTaylorIntegrator computed for all lanes at once.
+//
+// It does so only when the call's inputs are exactly those the batch was
+// computed for (state, time, parameters, modes, branches, segments: compared
+// bit for bit); any other call -- a jet recomputed after a branch switch,
+// outputs -- goes to the scalar kernel. The batch kernel's contract (lane j
+// = the scalar jet, bit for bit) makes both the same numbers, so a lane
+// takes exactly the scalar integrator's steps.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+#include "runtime/kernel/batch_kernel.hpp"
+
+namespace taylorc {
+
+template <class T>
+class LaneKernel final : public Kernel<T> {
+ public:
+  LaneKernel(const BatchKernel<T>& batch, int lane) : batch_(&batch), lane_(lane) {
+    const KernelInfo& info = batch.info();
+    state_.resize(static_cast<std::size_t>(info.n_states));
+    params_.resize(static_cast<std::size_t>(info.n_params));
+    modes_.resize(info.mode_names.size());
+    branches_.resize(static_cast<std::size_t>(info.n_piecewise));
+    segments_.resize(info.tables.size() * kTableSegmentStride);
+  }
+
+  const KernelInfo& info() const override { return batch_->info(); }
+  void initial_state(const T* params, T* x) const override { batch_->scalar().initial_state(params, x); }
+  void action_values(const T* x, const StepInputs<T>& in, T* out) const override {
+    batch_->scalar().action_values(x, in, out);
+  }
+
+  // Records the inputs of this lane's next jet (the batch tape's lane is
+  // filled from them), from the integrator's state and step_inputs().
+  void expect(const T* x, const StepInputs<T>& in) {
+    std::memcpy(state_.data(), x, state_.size() * sizeof(T));
+    t_ = in.t;
+    copy(params_, in.params);
+    copy(modes_, in.modes);
+    copy(branches_, in.branches);
+    copy(segments_, in.table_segments);
+    pending_ = true;
+  }
+  // The batch jet is in `tape` (order `order`, skip_outputs set).
+  void ready(const T* tape, int order) {
+    tape_ = tape;
+    order_ = order;
+  }
+  void cancel() { pending_ = false; }
+  bool pending() const { return pending_; }
+
+  void jet(T* tape, int order, const StepInputs<T>& in) const override {
+    const int n_rows = batch_->info().n_step_vars;
+    if (pending_ && tape_ != nullptr && order == order_ && in.skip_outputs && matches(tape, order, in)) {
+      gather_lane(tape_, n_rows, order, batch_->width(), lane_, tape);
+      pending_ = false;
+      ++served_;
+      return;
+    }
+    ++fallbacks_;
+    batch_->scalar().jet(tape, order, in);
+  }
+
+  std::int64_t served() const { return served_; }        // jets from the batch
+  std::int64_t fallbacks() const { return fallbacks_; }  // scalar jets
+
+ private:
+  template <class V>
+  static void copy(std::vector<V>& dst, const V* src) {
+    if (!dst.empty()) std::memcpy(dst.data(), src, dst.size() * sizeof(V));
+  }
+  template <class V>
+  static bool same(const std::vector<V>& a, const V* b) {
+    return a.empty() || std::memcmp(a.data(), b, a.size() * sizeof(V)) == 0;
+  }
+  bool matches(const T* tape, int order, const StepInputs<T>& in) const {
+    for (std::size_t i = 0; i < state_.size(); ++i)
+      if (std::memcmp(&state_[i], &tape[i * static_cast<std::size_t>(order + 1)], sizeof(T)) != 0) return false;
+    return std::memcmp(&t_, &in.t, sizeof(T)) == 0 && same(params_, in.params) && same(modes_, in.modes) &&
+           same(branches_, in.branches) && same(segments_, in.table_segments);
+  }
+
+  const BatchKernel<T>* batch_;
+  int lane_;
+  std::vector<T> state_, params_, modes_, segments_;
+  std::vector<std::int32_t> branches_;
+  T t_ = T(0);
+  const T* tape_ = nullptr;
+  int order_ = -1;
+  mutable bool pending_ = false;
+  mutable std::int64_t served_ = 0, fallbacks_ = 0;
+};
+
+}  // namespace taylorc
