@@ -14,6 +14,7 @@ add_library(compiler_llvm
   unrolled_emitter.cpp
   compact_plan.cpp
   compact_emitter.cpp
+  batch_emitter.cpp
   ir_emitter.cpp
   # IR -> machine code
   host_target.cpp
@@ -28,6 +29,7 @@ add_library(compiler_llvm
   disk_cache.cpp
   kernel_cache.cpp
   jit_api.cpp
+  batch_jit.cpp
 )
 target_include_directories(compiler_llvm SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
 separate_arguments(TAYLORC_LLVM_DEFINITIONS NATIVE_COMMAND "${LLVM_DEFINITIONS}")

@@ -35,8 +35,19 @@ llvm::Value* call_math(llvm::IRBuilder<>& ir, ScalarType s, MathFn fn, llvm::Arr
   llvm::Module& m = *ir.GetInsertBlock()->getModule();
   llvm::Type* real = scalar_llvm_type(m.getContext(), s);
   if (fn == MathFn::Sqrt) {
-    llvm::Function* f = llvm::Intrinsic::getDeclaration(&m, llvm::Intrinsic::sqrt, {real});
+    // Vectors (batch lanes) too: sqrt is correctly rounded in every lane.
+    llvm::Function* f = llvm::Intrinsic::getDeclaration(&m, llvm::Intrinsic::sqrt, {args[0]->getType()});
     return ir.CreateCall(f, args);
+  }
+  if (auto* vec = llvm::dyn_cast<llvm::FixedVectorType>(args[0]->getType())) {
+    // Batch lanes: the C library's function lane by lane, as the scalar code.
+    llvm::Value* out = llvm::PoisonValue::get(vec);
+    for (unsigned j = 0; j < vec->getNumElements(); ++j) {
+      llvm::SmallVector<llvm::Value*, 2> lane;
+      for (llvm::Value* a : args) lane.push_back(ir.CreateExtractElement(a, j));
+      out = ir.CreateInsertElement(out, call_math(ir, s, fn, lane), j);
+    }
+    return out;
   }
   const std::string name = std::string(c_name(fn)) + (s == ScalarType::LongDouble ? "l" : "");
   llvm::Function* f = m.getFunction(name);

@@ -1,0 +1,339 @@
+#include "compiler/backend/llvm/batch_emitter.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <llvm/IR/IRBuilder.h>
+
+#include "compiler/backend/llvm/compact_plan.hpp"
+#include "compiler/backend/llvm/recurrence_ir.hpp"
+#include "compiler/source/diagnostic.hpp"
+#include "runtime/kernel/batch_kernel.hpp"
+
+namespace taylorc::llvm_backend {
+
+namespace {
+
+// BatchInputs<double> as IR: five pointers, then skip_outputs.
+static_assert(offsetof(BatchInputs<double>, skip_outputs) == 5 * sizeof(void*));
+enum BatchField : unsigned { kBatchT = 0, kBatchParams, kBatchModes, kBatchSegments, kBatchBranches, kBatchSkip };
+
+// The tape and inputs are arrays of double: vectors load and store with
+// the alignment of a double.
+const llvm::Align kAlign(alignof(double));
+
+// Inside a routine: rows are pointers to coefficient 0 of a row (a vector of
+// W lanes per coefficient), orders i64 values (constant 0 in the order-0
+// variant); see recurrence_ir.hpp for the interface.
+class LanePolicy {
+ public:
+  using Row = llvm::Value*;
+  using Index = llvm::Value*;
+
+  LanePolicy(llvm::IRBuilder<>& ir, llvm::Type* vec, llvm::Value* k, bool zero)
+      : ir_(ir), vec_(vec), k_(k), zero_(zero) {}
+
+  llvm::IRBuilder<>& ir() { return ir_; }
+  ScalarType scalar() const { return ScalarType::Double; }
+  llvm::Type* real() const { return vec_; }
+  bool order_zero() const { return zero_; }
+  llvm::Value* k() const { return k_; }
+  llvm::Value* index(int i) { return ir_.getInt64(static_cast<std::uint64_t>(i)); }
+  llvm::Value* add(llvm::Value* a, int b) { return ir_.CreateAdd(a, ir_.getInt64(static_cast<std::uint64_t>(b))); }
+  llvm::Value* sub(llvm::Value* a, llvm::Value* b) { return ir_.CreateSub(a, b); }
+  llvm::Value* half(llvm::Value* a) { return ir_.CreateLShr(a, 1); }
+  llvm::Value* fp(llvm::Value* j) {
+    const auto w = llvm::cast<llvm::FixedVectorType>(vec_)->getNumElements();
+    return ir_.CreateVectorSplat(w, ir_.CreateSIToFP(j, ir_.getDoubleTy()));
+  }
+  llvm::Value* coef(llvm::Value* row, llvm::Value* j) {
+    return ir_.CreateAlignedLoad(vec_, ir_.CreateInBoundsGEP(vec_, row, j), kAlign);
+  }
+  void set(llvm::Value* row, llvm::Value* v) {
+    ir_.CreateAlignedStore(v, ir_.CreateInBoundsGEP(vec_, row, k_), kAlign);
+  }
+  // s = +0.0; for j = lo..hi: s = s + term(j)
+  template <class F>
+  llvm::Value* sum(llvm::Value* lo, llvm::Value* hi, F&& term) {
+    llvm::Value* zero = llvm::ConstantFP::get(vec_, 0.0);
+    auto* clo = llvm::dyn_cast<llvm::ConstantInt>(lo);
+    auto* chi = llvm::dyn_cast<llvm::ConstantInt>(hi);
+    if (clo && chi) {
+      llvm::Value* s = zero;
+      for (std::int64_t j = clo->getSExtValue(); j <= chi->getSExtValue(); ++j)
+        s = ir_.CreateFAdd(s, term(ir_.getInt64(static_cast<std::uint64_t>(j))));
+      return s;
+    }
+    llvm::Function* f = ir_.GetInsertBlock()->getParent();
+    llvm::BasicBlock* pre = ir_.GetInsertBlock();
+    llvm::BasicBlock* body = llvm::BasicBlock::Create(ir_.getContext(), "lsum", f);
+    llvm::BasicBlock* exit = llvm::BasicBlock::Create(ir_.getContext(), "lsum.end", f);
+    ir_.CreateCondBr(ir_.CreateICmpSLE(lo, hi), body, exit);
+    ir_.SetInsertPoint(body);
+    llvm::PHINode* j = ir_.CreatePHI(ir_.getInt64Ty(), 2, "j");
+    llvm::PHINode* acc = ir_.CreatePHI(vec_, 2, "acc");
+    j->addIncoming(lo, pre);
+    acc->addIncoming(zero, pre);
+    llvm::Value* next_acc = ir_.CreateFAdd(acc, term(j));
+    llvm::Value* next_j = ir_.CreateAdd(j, ir_.getInt64(1), "", true, true);
+    llvm::BasicBlock* latch = ir_.GetInsertBlock();
+    j->addIncoming(next_j, latch);
+    acc->addIncoming(next_acc, latch);
+    ir_.CreateCondBr(ir_.CreateICmpSLE(next_j, hi), body, exit);
+    ir_.SetInsertPoint(exit);
+    llvm::PHINode* result = ir_.CreatePHI(vec_, 2, "lsum.value");
+    result->addIncoming(zero, pre);
+    result->addIncoming(next_acc, latch);
+    return result;
+  }
+  template <class F>
+  llvm::Value* if_even_k(F&& then, llvm::Value* otherwise) {
+    if (auto* c = llvm::dyn_cast<llvm::ConstantInt>(k_)) return c->getZExtValue() % 2 == 0 ? then() : otherwise;
+    llvm::Value* even = ir_.CreateICmpEQ(ir_.CreateAnd(k_, ir_.getInt64(1)), ir_.getInt64(0));
+    llvm::Value* t = then();
+    return ir_.CreateSelect(even, t, otherwise);
+  }
+  llvm::Value* if_k_is_one(llvm::Value* a, llvm::Value* b) {
+    if (auto* c = llvm::dyn_cast<llvm::ConstantInt>(k_)) return c->getZExtValue() == 1 ? a : b;
+    return ir_.CreateSelect(ir_.CreateICmpEQ(k_, ir_.getInt64(1)), a, b);
+  }
+
+ private:
+  llvm::IRBuilder<>& ir_;
+  llvm::Type* vec_;
+  llvm::Value* k_;
+  bool zero_;
+};
+
+// internal void @taylorc.lanes.<op>.{k0,k}(ptr w, ptr a, ptr b, ptr c, <W x double> s, i64 k)
+llvm::Function* lane_routine(llvm::Module& m, llvm::Type* vec, AuxOp op, bool zero) {
+  const std::string name = "taylorc.lanes." + std::to_string(static_cast<int>(op)) + (zero ? ".k0" : ".k");
+  if (llvm::Function* f = m.getFunction(name)) return f;
+  llvm::LLVMContext& ctx = m.getContext();
+  llvm::Type* ptr = llvm::PointerType::getUnqual(ctx);
+  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx),
+                                       {ptr, ptr, ptr, ptr, vec, llvm::Type::getInt64Ty(ctx)}, false);
+  auto* f = llvm::Function::Create(type, llvm::Function::InternalLinkage, name, m);
+  f->setDoesNotThrow();
+  f->addFnAttr(llvm::Attribute::NoInline);  // shared by every row of the operation
+  llvm::IRBuilder<> ir(llvm::BasicBlock::Create(ctx, "entry", f));
+  llvm::Value* k = zero ? static_cast<llvm::Value*>(ir.getInt64(0)) : f->getArg(5);
+  LanePolicy p(ir, vec, k, zero);
+  RecurrenceEmitter<LanePolicy> rec(p);
+  rec.emit(op, {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3), f->getArg(4)});
+  ir.CreateRetVoid();
+  return f;
+}
+
+class BatchDriver {
+ public:
+  BatchDriver(llvm::Module& m, const Decomposition& d, int width, llvm::Function* f)
+      : m_(m),
+        d_(d),
+        width_(width),
+        plan_(plan_compact(d)),
+        guards_(row_guards(d)),
+        ir_(llvm::BasicBlock::Create(m.getContext(), "entry", f)),
+        vec_(llvm::FixedVectorType::get(ir_.getDoubleTy(), static_cast<unsigned>(width))),
+        tape_(f->getArg(0)),
+        order_(f->getArg(1)),
+        in_(f->getArg(2)) {}
+
+  void emit() {
+    load_inputs();
+    llvm::Value* order64 = ir_.CreateSExt(order_, ir_.getInt64Ty(), "order64");
+    stride_ = ir_.CreateAdd(order64, ir_.getInt64(1), "stride");
+    emit_pass(plan_.step_levels, ir_.getInt64(0), true);
+    for_orders_from_1(order64, "order", [&](llvm::Value* k) {
+      emit_state_update(k);
+      emit_pass(plan_.step_levels, k, false);
+    });
+    if (!plan_.output_levels.empty()) {
+      llvm::Function* f = ir_.GetInsertBlock()->getParent();
+      auto* outputs = llvm::BasicBlock::Create(m_.getContext(), "outputs", f);
+      auto* done = llvm::BasicBlock::Create(m_.getContext(), "outputs.end", f);
+      ir_.CreateCondBr(ir_.CreateICmpNE(field(kBatchSkip, ir_.getInt32Ty()), ir_.getInt32(0)), done, outputs);
+      ir_.SetInsertPoint(outputs);
+      emit_pass(plan_.output_levels, ir_.getInt64(0), true);
+      for_orders_from_1(order64, "output.order", [&](llvm::Value* k) { emit_pass(plan_.output_levels, k, false); });
+      ir_.CreateBr(done);
+      ir_.SetInsertPoint(done);
+    }
+    ir_.CreateRetVoid();
+  }
+
+ private:
+  llvm::StructType* inputs_type() {
+    llvm::Type* ptr = llvm::PointerType::getUnqual(m_.getContext());
+    return llvm::StructType::get(m_.getContext(), {ptr, ptr, ptr, ptr, ptr, ir_.getInt32Ty()});
+  }
+  llvm::Value* field(unsigned f, llvm::Type* type) {
+    return ir_.CreateLoad(type, ir_.CreateStructGEP(inputs_type(), in_, f));
+  }
+  // Lanes of input `index` of a lane-minor array: one vector.
+  llvm::Value* lanes(llvm::Value* base, int index, llvm::Type* type) {
+    llvm::Type* element = type->getScalarType();
+    llvm::Value* p = ir_.CreateConstInBoundsGEP1_64(element, base, static_cast<std::uint64_t>(index) * width_);
+    return ir_.CreateAlignedLoad(type, p, llvm::Align(element->getScalarSizeInBits() / 8));
+  }
+  llvm::Value* scalar_lanes(llvm::Value* base, const Scalar& s) {
+    if (s.kind == Scalar::Kind::Const) {
+      llvm::Constant* c = llvm::ConstantFP::get(vec_, s.value);
+      return s.reciprocal ? ir_.CreateFDiv(llvm::ConstantFP::get(vec_, 1.0), c) : c;
+    }
+    return lanes(base, s.index, vec_);
+  }
+
+  // Scalars and branches, loaded once in the entry block.
+  void load_inputs() {
+    llvm::Type* ptr = llvm::PointerType::getUnqual(m_.getContext());
+    llvm::Value* t = field(kBatchT, ptr);
+    llvm::Value* params = field(kBatchParams, ptr);
+    llvm::Value* modes = field(kBatchModes, ptr);
+    llvm::Value* segments = field(kBatchSegments, ptr);
+    for (const auto& s : plan_.slots) {
+      if (s.is_time) {
+        slots_.push_back(lanes(t, 0, vec_));
+        continue;
+      }
+      llvm::Value* base = s.scalar.kind == Scalar::Kind::Param  ? params
+                          : s.scalar.kind == Scalar::Kind::Mode ? modes
+                                                                : segments;
+      slots_.push_back(scalar_lanes(base, s.scalar));
+    }
+    llvm::Value* branches = field(kBatchBranches, ptr);
+    auto* ivec = llvm::FixedVectorType::get(ir_.getInt32Ty(), static_cast<unsigned>(width_));
+    auto load_branch = [&](int p, int n) {
+      if (branch_.count(p)) return;
+      // Out-of-range branches select the last one (as the scalar JIT).
+      llvm::Value* b = lanes(branches, p, ivec);
+      llvm::Value* last =
+          ir_.CreateVectorSplat(static_cast<unsigned>(width_), ir_.getInt32(static_cast<std::uint32_t>(n - 1)));
+      branch_[p] = ir_.CreateSelect(ir_.CreateICmpULT(b, last), b, last);
+    };
+    for (const auto* levels : {&plan_.step_levels, &plan_.output_levels})
+      for (const auto& level : *levels)
+        for (const auto& s : level.selections) load_branch(s.piecewise, static_cast<int>(s.args.size()));
+    for (const RowGuard& g : guards_)
+      if (g.active()) load_branch(g.piecewise, g.n_branches);
+  }
+
+  llvm::Value* row_ptr(llvm::Value* row) { return ir_.CreateInBoundsGEP(vec_, tape_, ir_.CreateMul(row, stride_)); }
+  llvm::Value* row_ptr(int row) { return row_ptr(ir_.getInt64(static_cast<std::uint64_t>(row))); }
+  llvm::Value* load(int row, llvm::Value* k) {
+    return ir_.CreateAlignedLoad(vec_, ir_.CreateInBoundsGEP(vec_, row_ptr(row), k), kAlign);
+  }
+  void store(int row, llvm::Value* k, llvm::Value* v) {
+    ir_.CreateAlignedStore(v, ir_.CreateInBoundsGEP(vec_, row_ptr(row), k), kAlign);
+  }
+  llvm::Value* lane_mask(int piecewise, int branch) {
+    llvm::Value* b =
+        ir_.CreateVectorSplat(static_cast<unsigned>(width_), ir_.getInt32(static_cast<std::uint32_t>(branch)));
+    return ir_.CreateICmpEQ(branch_.at(piecewise), b);
+  }
+
+  // Eq. 21: (x_i)_k = (f_i)_{k-1} / k.
+  void emit_state_update(llvm::Value* k) {
+    llvm::Value* fk = ir_.CreateVectorSplat(static_cast<unsigned>(width_), ir_.CreateSIToFP(k, ir_.getDoubleTy()));
+    llvm::Value* km1 = ir_.CreateSub(k, ir_.getInt64(1));
+    for (int i = 0; i < d_.n_states; ++i)
+      store(i, k, ir_.CreateFDiv(load(d_.der_var[static_cast<std::size_t>(i)], km1), fk));
+  }
+
+  template <class F>
+  void for_orders_from_1(llvm::Value* order64, const char* name, F&& body) {
+    llvm::Function* f = ir_.GetInsertBlock()->getParent();
+    llvm::BasicBlock* pre = ir_.GetInsertBlock();
+    auto* loop = llvm::BasicBlock::Create(m_.getContext(), name, f);
+    auto* done = llvm::BasicBlock::Create(m_.getContext(), std::string(name) + ".end", f);
+    ir_.CreateCondBr(ir_.CreateICmpSGE(order64, ir_.getInt64(1)), loop, done);
+    ir_.SetInsertPoint(loop);
+    llvm::PHINode* k = ir_.CreatePHI(ir_.getInt64Ty(), 2, "k");
+    k->addIncoming(ir_.getInt64(1), pre);
+    body(k);
+    llvm::Value* next = ir_.CreateAdd(k, ir_.getInt64(1), "k.next", true, true);
+    k->addIncoming(next, ir_.GetInsertBlock());
+    ir_.CreateCondBr(ir_.CreateICmpSLE(next, order64), loop, done);
+    ir_.SetInsertPoint(done);
+  }
+
+  void emit_pass(const std::vector<CompactPlan::Level>& levels, llvm::Value* k, bool zero) {
+    for (const auto& level : levels) {
+      for (const auto& g : level.groups) {
+        set_guard(guards_[static_cast<std::size_t>(g.entries.front().w)]);
+        llvm::Function* fn = lane_routine(m_, vec_, g.op, zero);
+        for (const auto& e : g.entries)
+          ir_.CreateCall(fn, {row_ptr(e.w), row_ptr(e.a), row_ptr(e.b), row_ptr(e.c),
+                              slots_[static_cast<std::size_t>(e.slot)], k});
+      }
+      for (const auto& s : level.selections) {
+        set_guard(guards_[static_cast<std::size_t>(s.row)]);
+        emit_selection(s, k);
+      }
+    }
+    set_guard({});
+  }
+
+  // From here on, code runs only while some lane is in g's branch.
+  void set_guard(const RowGuard& g) {
+    if (g == guard_) return;
+    if (guard_.active()) {
+      ir_.CreateBr(guard_end_);
+      ir_.SetInsertPoint(guard_end_);
+    }
+    guard_ = g;
+    if (!g.active()) return;
+    llvm::Function* f = ir_.GetInsertBlock()->getParent();
+    const std::string name = "branch" + std::to_string(g.piecewise) + "." + std::to_string(g.branch);
+    auto* then = llvm::BasicBlock::Create(m_.getContext(), name, f);
+    guard_end_ = llvm::BasicBlock::Create(m_.getContext(), name + ".end", f);
+    ir_.CreateCondBr(ir_.CreateOrReduce(lane_mask(g.piecewise, g.branch)), then, guard_end_);
+    ir_.SetInsertPoint(then);
+  }
+
+  // Blend: every branch's coefficient, each lane takes its own.
+  void emit_selection(const CompactPlan::Selection& s, llvm::Value* k) {
+    const int n = static_cast<int>(s.args.size());
+    llvm::Value* v = load(s.args.back(), k);
+    for (int i = n - 2; i >= 0; --i)
+      v = ir_.CreateSelect(lane_mask(s.piecewise, i), load(s.args[static_cast<std::size_t>(i)], k), v);
+    store(s.row, k, v);
+  }
+
+  llvm::Module& m_;
+  const Decomposition& d_;
+  int width_;
+  CompactPlan plan_;
+  std::vector<RowGuard> guards_;
+  RowGuard guard_;
+  llvm::BasicBlock* guard_end_ = nullptr;
+  llvm::IRBuilder<> ir_;
+  llvm::Type* vec_;
+  llvm::Value* tape_;
+  llvm::Value* order_;
+  llvm::Value* in_;
+  llvm::Value* stride_ = nullptr;
+  std::vector<llvm::Value*> slots_;
+  std::map<int, llvm::Value*> branch_;  // piecewise -> lanes' branches
+};
+
+}  // namespace
+
+llvm::Function* emit_batch_jet(llvm::Module& m, const Decomposition& d, int width, const InputCounts& counts) {
+  if (width < 1 || width > 16) throw CompileError("taylorc: LLVM backend: batch width must be 1 to 16");
+  check_inputs(d, counts);
+  llvm::LLVMContext& ctx = m.getContext();
+  llvm::Type* ptr = llvm::PointerType::getUnqual(ctx);
+  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx), {ptr, llvm::Type::getInt32Ty(ctx), ptr}, false);
+  auto* f = llvm::Function::Create(type, llvm::Function::ExternalLinkage, kBatchJetSymbol, m);
+  f->setDoesNotThrow();
+  f->addParamAttr(0, llvm::Attribute::NoAlias);
+  f->addParamAttr(2, llvm::Attribute::NoAlias);
+  BatchDriver(m, d, width, f).emit();
+  return f;
+}
+
+}  // namespace taylorc::llvm_backend
