@@ -28,13 +28,21 @@ BatchTaylorIntegrator<T>::BatchTaylorIntegrator(const BatchKernel<T>& kernel, Ta
 }
 
 template <class T>
-void BatchTaylorIntegrator<T>::start(Lane& lane, int index, const Setup& setup) {
-  // A fresh integrator per trajectory: exactly the scalar integrator's start.
-  lane.integrator = std::make_unique<TaylorIntegrator<T>>(*lane.kernel, options_);
-  lane.index = index;
-  const T t_end = setup(index, *lane.integrator);
-  lane.propagation = lane.integrator->begin_propagation(t_end);
-  ++stats_.trajectories;
+bool BatchTaylorIntegrator<T>::refill(int j, int n, int& next, const Begin& begin, const End& end) {
+  Lane& lane = lanes_[static_cast<std::size_t>(j)];
+  lane.index = -1;
+  while (next < n) {
+    const int index = next++;
+    // A fresh integrator per trajectory: exactly the scalar integrator's start.
+    lane.integrator = std::make_unique<TaylorIntegrator<T>>(*lane.kernel, options_);
+    ++stats_.trajectories;
+    if (begin(index, j, *lane.integrator)) {
+      lane.index = index;
+      return true;
+    }
+    end(index, j, *lane.integrator);
+  }
+  return false;
 }
 
 template <class T>
@@ -77,31 +85,45 @@ void BatchTaylorIntegrator<T>::compute_jets() {
 }
 
 template <class T>
-void BatchTaylorIntegrator<T>::run(int n, const Setup& setup, const Finish& finish) {
+void BatchTaylorIntegrator<T>::run_steps(int n, const Begin& begin, const Advance& advance, const End& end) {
   if (n < 0) throw std::invalid_argument("BatchTaylorIntegrator::run: negative trajectory count");
   int next = 0;
-  for (Lane& lane : lanes_) {
-    lane.index = -1;
-    if (next < n) start(lane, next++, setup);
-  }
+  for (int j = 0; j < width_; ++j) refill(j, n, next, begin, end);
   for (;;) {
     bool any = false;
     for (const Lane& lane : lanes_) any = any || lane.index >= 0;
     if (!any) break;
     compute_jets();
-    for (Lane& lane : lanes_) {
+    for (int j = 0; j < width_; ++j) {
+      Lane& lane = lanes_[static_cast<std::size_t>(j)];
       if (lane.index < 0) continue;
       const std::int64_t served = lane.kernel->served(), fallbacks = lane.kernel->fallbacks();
-      const bool more = lane.integrator->continue_propagation(lane.propagation);
+      const bool more = advance(lane.index, j, *lane.integrator);
       lane.kernel->cancel();  // a step that needed no jet (t_end reached) leaves it unused
       stats_.lane_steps += lane.kernel->served() - served;
       stats_.scalar_jets += lane.kernel->fallbacks() - fallbacks;
       if (more) continue;
-      finish(lane.index, *lane.integrator, lane.propagation.result);
-      lane.index = -1;
-      if (next < n) start(lane, next++, setup);
+      end(lane.index, j, *lane.integrator);
+      refill(j, n, next, begin, end);
     }
   }
+}
+
+template <class T>
+void BatchTaylorIntegrator<T>::run(int n, const Setup& setup, const Finish& finish) {
+  std::vector<Propagation<T>> propagations(static_cast<std::size_t>(width_));
+  run_steps(
+      n,
+      [&](int index, int lane, TaylorIntegrator<T>& ti) {
+        propagations[static_cast<std::size_t>(lane)] = ti.begin_propagation(setup(index, ti));
+        return true;
+      },
+      [&](int, int lane, TaylorIntegrator<T>& ti) {
+        return ti.continue_propagation(propagations[static_cast<std::size_t>(lane)]);
+      },
+      [&](int index, int lane, TaylorIntegrator<T>& ti) {
+        finish(index, ti, propagations[static_cast<std::size_t>(lane)].result);
+      });
 }
 
 template class BatchTaylorIntegrator<double>;

@@ -69,17 +69,29 @@ class BatchTaylorIntegrator {
   // the lanes in turn (finish is called in the order they end).
   void run(int n, const Setup& setup, const Finish& finish);
 
+  // The general form, for trajectories that are not one propagate_until
+  // (a step loop with its own bookkeeping): begin sets trajectory i up on a
+  // fresh lane integrator (false: nothing to fly, end at once); advance
+  // takes one step of it (any calls of the integrator: the first jet is
+  // the batch's) and says whether it goes on; end reports it. `lane` (0 ..
+  // width-1) names the lane, for per-lane context of the caller.
+  using Begin = std::function<bool(int index, int lane, TaylorIntegrator<T>& ti)>;
+  using Advance = std::function<bool(int index, int lane, TaylorIntegrator<T>& ti)>;
+  using End = std::function<void(int index, int lane, TaylorIntegrator<T>& ti)>;
+  void run_steps(int n, const Begin& begin, const Advance& advance, const End& end);
+
   const BatchStats& stats() const { return stats_; }
 
  private:
   struct Lane {
     std::unique_ptr<LaneKernel<T>> kernel;
     std::unique_ptr<TaylorIntegrator<T>> integrator;
-    Propagation<T> propagation;
     int index = -1;  // trajectory in flight, -1: idle
   };
 
-  void start(Lane& lane, int index, const Setup& setup);
+  // The next trajectory that begin() accepts into lane j (ending the ones
+  // it refuses); false when none is left.
+  bool refill(int j, int n, int& next, const Begin& begin, const End& end);
   // Writes lane j's state and inputs into the batch tape and input arrays.
   void load(int j, const Lane& lane);
   void compute_jets();
