@@ -44,3 +44,10 @@ target_link_libraries(bench_nbody PRIVATE compiler_llvm benchmark::benchmark)
 target_compile_options(bench_nbody PRIVATE ${TAYLORC_BENCH_FLAGS})
 target_include_directories(bench_nbody PRIVATE ${PROJECT_SOURCE_DIR})
 taylorc_warnings(bench_nbody)
+
+# Batch mode (issue 12): Kepler jets per trajectory-step, scalar vs batch.
+add_executable(bench_batch bench_batch.cpp)
+target_link_libraries(bench_batch PRIVATE compiler_llvm benchmark::benchmark)
+target_compile_options(bench_batch PRIVATE ${TAYLORC_BENCH_FLAGS})
+target_compile_definitions(bench_batch PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+taylorc_warnings(bench_batch)

@@ -24,6 +24,7 @@ add_library(reentry_lib STATIC
   optimize.cpp
   option_checks.cpp
   campaign.cpp
+  campaign_batch.cpp
   campaign_csv.cpp
   campaign_runner.cpp
   campaign_writer.cpp

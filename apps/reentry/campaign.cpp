@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "apps/reentry/option_checks.hpp"
+#include "compiler/backend/llvm/batch_jit.hpp"
 #include "runtime/integrator/step_control.hpp"
 
 namespace taylorc::reentry {
@@ -42,6 +43,11 @@ void check_campaign_options(const CampaignOptions& o) {
   if (o.order != 0 && o.integrator != Integrator::tsi)
     throw std::invalid_argument("--order is the Taylor order (tsi only)");
   if (o.wind && o.cartesian) throw std::invalid_argument("--cartesian flies the model without wind");
+  if (o.batch != 0 && o.batch != 1 && o.batch != 2 && o.batch != 4 && o.batch != 8)
+    throw std::invalid_argument("--batch: " + std::to_string(o.batch) + " (auto, 1, 2, 4 or 8)");
+  if (o.batch > 1 && (o.integrator != Integrator::tsi || o.backend == Backend::cpp))
+    throw std::invalid_argument("--batch " + std::to_string(o.batch) +
+                                " needs --integrator tsi and --backend jit (or interp)");
   if (o.backend == Backend::interp && o.n > 1000)
     throw std::invalid_argument("--backend interp is the slow reference; use cpp or jit for campaigns");
 }
@@ -87,6 +93,9 @@ Campaign::Campaign(const CampaignOptions& o) : o_(o) {
   req.models_dir = o_.models_dir;
   req.jit_shape = o_.jit_shape;
   sim_ = std::make_unique<Simulator>(load_horus_kernel(req).kernel);
+  const bool batchable = o_.integrator == Integrator::tsi && o_.backend != Backend::cpp;
+  batch_width_ = o_.batch != 0 ? o_.batch : batchable ? host_batch_width() : 1;
+  if (batch_width_ > 1) batch_ = load_horus_batch_kernel(req, batch_width_);
   if (o_.wind) {
     const std::string dir = o_.models_dir.empty() ? default_models_dir() : o_.models_dir;
     wind_stats_ =
@@ -152,6 +161,14 @@ CampaignRow Campaign::fly(std::int64_t index) const {
     row.cpu_us = 1e6 * (thread_cpu_seconds() - c0);
   }
   return row;
+}
+
+std::vector<CampaignRow> Campaign::fly_rows(std::int64_t first, std::int64_t count) const {
+  if (batch_width_ > 1) return fly_batch(first, count);
+  std::vector<CampaignRow> rows;
+  rows.reserve(static_cast<std::size_t>(count));
+  for (std::int64_t i = first; i < first + count; ++i) rows.push_back(fly(i));
+  return rows;
 }
 
 }  // namespace taylorc::reentry

@@ -17,9 +17,11 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "apps/reentry/flight.hpp"
 #include "apps/reentry/kernels.hpp"
+#include "runtime/kernel/batch_kernel.hpp"
 
 namespace taylorc::reentry {
 
@@ -45,6 +47,10 @@ struct CampaignOptions {
   std::string jit_shape = "auto";  // auto | unrolled | compact (the code only: the results are the same)
   std::string models_dir;          // empty: default_models_dir()
   double t_max = 1e4;
+  // Trajectories per kernel call (docs/batch.md): 0 auto (the host's widest
+  // with tsi on jit, else 1), 1 (the scalar integrator), 2, 4, 8. The rows
+  // are the same for every value (cpu_us aside).
+  int batch = 0;
 };
 
 // Throws std::invalid_argument (one line, naming the option) for options
@@ -91,11 +97,20 @@ class Campaign {
   FlightSpec spec(std::int64_t index) const;
   // Flies trajectory i. Never throws for a failing flight: its row says so.
   CampaignRow fly(std::int64_t index) const;
+  // Flies trajectories first .. first+count-1: batch_width() at a time in
+  // the lanes of a batch kernel (campaign_batch.cpp), or one by one with
+  // fly(). Each row is the one fly() gives, but for cpu_us, which a batch
+  // splits evenly over its trajectories. Thread-safe.
+  std::vector<CampaignRow> fly_rows(std::int64_t first, std::int64_t count) const;
+  int batch_width() const { return batch_width_; }
 
  private:
   CampaignOptions o_;
   std::unique_ptr<Simulator> sim_;
   std::shared_ptr<const WindStatistics> wind_stats_;
+  int batch_width_ = 1;
+  std::shared_ptr<const BatchKernel<double>> batch_;  // batch_width_ > 1
+  std::vector<CampaignRow> fly_batch(std::int64_t first, std::int64_t count) const;
 };
 
 // The row of a flight already flown (cpu_us not set).

@@ -120,7 +120,7 @@ void worker_rank(const Campaign& campaign, int threads) {
       if (reply[1] == 0) return;
       last = {reply[0], reply[1]};
       rows.clear();
-      for (std::int64_t i = last.first; i < last.first + last.count; ++i) rows.push_back(campaign.fly(i));
+      rows = campaign.fly_rows(last.first, last.count);
     }
   };
   run_on_threads(threads, worker);

@@ -36,9 +36,7 @@ void fly_chunks(const Campaign& campaign, ChunkQueue& queue, int threads, const 
       if (stop && stop->load()) queue.stop();
       const std::optional<Chunk> c = queue.next();
       if (!c) return;
-      std::vector<CampaignRow> rows;
-      rows.reserve(static_cast<std::size_t>(c->count));
-      for (std::int64_t i = c->first; i < c->first + c->count; ++i) rows.push_back(campaign.fly(i));
+      std::vector<CampaignRow> rows = campaign.fly_rows(c->first, c->count);
       const std::lock_guard<std::mutex> lock(sink_mutex);
       try {
         sink(*c, std::move(rows));
@@ -67,10 +65,12 @@ std::vector<CampaignRow> fly_chunk(const Campaign& campaign, const Chunk& chunk,
   std::vector<CampaignRow> rows(static_cast<std::size_t>(chunk.count));
   tbb::task_arena arena(resolve_threads(threads));
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, chunk.count, 1),
+    // Ranges of at least a batch, flown by fly_rows.
+    const auto grain = static_cast<std::int64_t>(campaign.batch_width());
+    tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, chunk.count, grain),
                       [&](const tbb::blocked_range<std::int64_t>& r) {
-                        for (std::int64_t k = r.begin(); k < r.end(); ++k)
-                          rows[static_cast<std::size_t>(k)] = campaign.fly(chunk.first + k);
+                        std::vector<CampaignRow> part = campaign.fly_rows(chunk.first + r.begin(), r.size());
+                        std::move(part.begin(), part.end(), rows.begin() + r.begin());
                       });
   });
   return rows;

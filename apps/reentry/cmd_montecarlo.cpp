@@ -26,7 +26,7 @@ namespace {
 struct MonteCarloArgs {
   CampaignOptions campaign;
   bool wind = false, no_wind = false, resume = false;
-  std::string controls = "dispersed", integrator = "tsi", backend = "jit";
+  std::string controls = "dispersed", integrator = "tsi", backend = "jit", batch = "auto";
   int threads = 0;
   std::int64_t chunk = 0;
   std::string out, summary, progress = "auto";
@@ -39,6 +39,9 @@ CampaignOptions campaign_options(const MonteCarloArgs& a) {
   o.controls = parse_control_draw(a.controls);
   o.integrator = parse_integrator(a.integrator);
   o.backend = parse_backend(a.backend);
+  if (a.batch == "auto") o.batch = 0;
+  else if (a.batch == "1" || a.batch == "2" || a.batch == "4" || a.batch == "8") o.batch = std::stoi(a.batch);
+  else throw std::invalid_argument("--batch: '" + a.batch + "' (auto, 1, 2, 4 or 8)");
   check_campaign_options(o);
   return o;
 }
@@ -161,6 +164,10 @@ void add_montecarlo_command(CLI::App& app) {
   cmd->add_option("--backend", a->backend, "cpp (build-time C++) or jit (LLVM)")->capture_default_str();
   cmd->add_flag("--cartesian", a->campaign.cartesian, "fly horus_cartesian.ode (no wind)");
   cmd->add_option("--jit-shape", a->campaign.jit_shape, "JIT code shape: auto, unrolled or compact (same results)")
+      ->capture_default_str();
+  cmd->add_option("--batch", a->batch,
+                  "trajectories per kernel call, in SIMD lanes (docs/batch.md): auto (the host's widest for tsi on "
+                  "jit), 1, 2, 4 or 8; same rows")
       ->capture_default_str();
   cmd->add_option("--threads", a->threads, "threads (0: all cores)")->capture_default_str();
   cmd->add_option("--chunk", a->chunk, "trajectories per chunk handed to a thread (0: automatic)");

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <utility>
 
-#include "apps/reentry/flight_recorder.hpp"
+#include "apps/reentry/flight_taylor.hpp"
 #include "runtime/integrator/taylor_integrator.hpp"
 
 namespace taylorc::reentry::detail {
@@ -63,69 +63,90 @@ std::pair<double, double> polynomial_max(const double* c, int order, double h) {
 
 }  // namespace
 
-void fly_taylor(const Simulator& sim, const FlightSpec& spec, const FlightStart& st, FlightResult& out) {
-  const KernelInfo& info = sim.info();
+TaylorOptions<double> taylor_options(const FlightSpec& spec) {
   TaylorOptions<double> opts;
   opts.tol_abs = opts.tol_rel = spec.tol;
   opts.order = spec.order;
   opts.max_steps = 0;
-  TaylorIntegrator<double> ti(sim.kernel(), opts);
+  return opts;
+}
+
+namespace {
+
+void set_start(TaylorIntegrator<double>& ti, const FlightStart& st, FlightResult& out) {
   ti.set_params(st.params);
   ti.set_state(Eigen::Map<const Vector<double>>(st.x0.data(), 7));
   ti.set_modes(st.modes);
   for (std::size_t i = 0; i < st.tables.size(); ++i) ti.set_table(static_cast<int>(i), st.tables[i]);
   out.order = ti.order();
+}
 
-  FlightRecorder rec(sim, spec, st, out);
-  rec.begin();
+}  // namespace
+
+TaylorFlight::TaylorFlight(const Simulator& sim, const FlightSpec& spec, const FlightStart& st, FlightResult& out,
+                           TaylorIntegrator<double>& ti)
+    : spec_(&spec), ti_(&ti), rec_(sim, spec, st, out), x_(7) {
+  set_start(ti, st, out);
+  const KernelInfo& info = sim.info();
+  rec_.begin();
   // Rows of q_c, n_g, q_bar in the tape: step rows if an event reads them.
-  std::array<int, 3> rows{};
-  bool rows_ok = true;
   for (int c = 0; c < 3; ++c) {
-    rows[static_cast<std::size_t>(c)] = info.output_var[static_cast<std::size_t>(sim.limit_output(c))];
-    rows_ok = rows_ok && rows[static_cast<std::size_t>(c)] < info.n_step_vars;
+    rows_[static_cast<std::size_t>(c)] = info.output_var[static_cast<std::size_t>(sim.limit_output(c))];
+    rows_ok_ = rows_ok_ && rows_[static_cast<std::size_t>(c)] < info.n_step_vars;
   }
-  out.max_method = rows_ok ? MaxMethod::step_polynomials : MaxMethod::dense_points;
+  out.max_method = rows_ok_ ? MaxMethod::step_polynomials : MaxMethod::dense_points;
+}
 
-  std::vector<double> x(7);
-  if (!spec.track) {
-    const PropagateResult<double> pr = ti.propagate_until(spec.t_max);
-    rec.set_end(pr.status, pr.stop_event, pr.n_steps);
+bool TaylorFlight::step() {
+  TaylorIntegrator<double>& ti = *ti_;
+  if (!spec_->track) {  // the integrator alone: one propagate_until
+    const PropagateResult<double> pr = ti.propagate_until(spec_->t_max);
+    rec_.set_end(pr.status, pr.stop_event, pr.n_steps);
+    return false;
   }
-  while (spec.track && rec.before_step(ti)) {
-    const double t0 = ti.time();
-    const StepResult<double> r = ti.step(spec.t_max - t0);
-    if (FlightRecorder::moved(r)) {
-      const double t1 = ti.time();
-      // Maxima over the step's polynomials.
-      const int K = ti.order(), stride = K + 1;
-      if (rows_ok) {
-        for (int c = 0; c < 3; ++c) {
-          const auto [v, s] = polynomial_max(ti.tape() + rows[static_cast<std::size_t>(c)] * stride, K, r.h);
-          rec.update_maximum(c, v, t0 + s);
-        }
-      } else {  // not step rows: the step end and 8 points inside
-        const StepPolynomial<double> p = ti.dense();
-        for (int j = 1; j <= 8; ++j) {
-          const double tj = t0 + r.h * j / 8.0;
-          p.evaluate(tj, x.data());
-          rec.update_maxima(tj, x.data(), rec.modes_before());
-        }
+  if (!rec_.before_step(ti)) return false;
+  const double t0 = ti.time();
+  const StepResult<double> r = ti.step(spec_->t_max - t0);
+  if (FlightRecorder::moved(r)) {
+    const double t1 = ti.time();
+    // Maxima over the step's polynomials.
+    const int K = ti.order(), stride = K + 1;
+    if (rows_ok_) {
+      for (int c = 0; c < 3; ++c) {
+        const auto [v, s] = polynomial_max(ti.tape() + rows_[static_cast<std::size_t>(c)] * stride, K, r.h);
+        rec_.update_maximum(c, v, t0 + s);
       }
-      // Samples on the grid inside this step, with the modes of the step.
-      if (rec.sampling()) {
-        const StepPolynomial<double> p = ti.dense();
-        while (rec.next_sample() <= t1) {
-          const double ts = rec.next_sample();
-          p.evaluate(ts, x.data());
-          rec.sample(ts, x.data(), rec.modes_before());
-        }
+    } else {  // not step rows: the step end and 8 points inside
+      const StepPolynomial<double> p = ti.dense();
+      for (int j = 1; j <= 8; ++j) {
+        const double tj = t0 + r.h * j / 8.0;
+        p.evaluate(tj, x_.data());
+        rec_.update_maxima(tj, x_.data(), rec_.modes_before());
       }
     }
-    if (!rec.after_step(ti, r)) break;
+    // Samples on the grid inside this step, with the modes of the step.
+    if (rec_.sampling()) {
+      const StepPolynomial<double> p = ti.dense();
+      while (rec_.next_sample() <= t1) {
+        const double ts = rec_.next_sample();
+        p.evaluate(ts, x_.data());
+        rec_.sample(ts, x_.data(), rec_.modes_before());
+      }
+    }
   }
-  for (int i = 0; i < 7; ++i) x[static_cast<std::size_t>(i)] = ti.state()[i];
-  rec.end(ti, x.data());
+  return rec_.after_step(ti, r);
+}
+
+void TaylorFlight::finish() {
+  for (int i = 0; i < 7; ++i) x_[static_cast<std::size_t>(i)] = ti_->state()[i];
+  rec_.end(*ti_, x_.data());
+}
+
+void fly_taylor(const Simulator& sim, const FlightSpec& spec, const FlightStart& st, FlightResult& out) {
+  TaylorIntegrator<double> ti(sim.kernel(), taylor_options(spec));
+  TaylorFlight flight(sim, spec, st, out, ti);
+  while (flight.step()) {}
+  flight.finish();
 }
 
 }  // namespace taylorc::reentry::detail

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "compiler/backend/interp/batch_interpreter.hpp"
 #include "compiler/backend/interp/interpreter.hpp"
+#include "compiler/backend/llvm/batch_jit.hpp"
 #include "compiler/backend/llvm/jit_api.hpp"
 #include "compiler/check/load.hpp"
 #include "model_horus/horus.hpp"
@@ -52,6 +54,28 @@ std::string model_name(const KernelRequest& req) {
   return req.wind ? "horus_wind" : req.cartesian ? "horus_cartesian" : "horus";
 }
 
+namespace {
+
+JitOptions jit_options(const KernelRequest& req) {
+  JitOptions opts;
+  opts.order = req.order;
+  if (req.jit_shape == "unrolled") opts.shape = JitShape::Unrolled;
+  else if (req.jit_shape == "compact") opts.shape = JitShape::Compact;
+  else if (req.jit_shape != "auto") throw std::invalid_argument("unknown JIT shape '" + req.jit_shape + "'");
+  return opts;
+}
+
+}  // namespace
+
+std::shared_ptr<const BatchKernel<double>> load_horus_batch_kernel(const KernelRequest& req, int width) {
+  if (req.backend == Backend::cpp) throw std::invalid_argument("--batch: the cpp backend has no batch kernels (jit)");
+  const std::string dir = req.models_dir.empty() ? default_models_dir() : req.models_dir;
+  const model::Model m = load_model_file(dir + "/" + model_name(req) + ".ode");
+  if (req.backend == Backend::interp) return make_batch_interpreter<double>(m, width);
+  // The same options as load_horus_kernel: its scalar() is the same code.
+  return jit_compile_batch(m, width, jit_options(req));
+}
+
 LoadedKernel load_horus_kernel(const KernelRequest& req) {
   const auto start = std::chrono::steady_clock::now();
   const std::string name = model_name(req);
@@ -68,12 +92,7 @@ LoadedKernel load_horus_kernel(const KernelRequest& req) {
       out.kernel = make_interpreter<double>(m);
       out.detail = "interpreter";
     } else {
-      JitOptions opts;
-      opts.order = req.order;
-      if (req.jit_shape == "unrolled") opts.shape = JitShape::Unrolled;
-      else if (req.jit_shape == "compact") opts.shape = JitShape::Compact;
-      else if (req.jit_shape != "auto") throw std::invalid_argument("unknown JIT shape '" + req.jit_shape + "'");
-      out.kernel = jit_compile(m, opts);
+      out.kernel = jit_compile(m, jit_options(req));
       if (const JitStats* s = jit_stats(*out.kernel))
         out.detail = std::string("LLVM JIT, ") + to_string(s->shape) + ", cache " + to_string(s->cache);
     }

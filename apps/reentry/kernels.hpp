@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 
+#include "runtime/kernel/batch_kernel.hpp"
 #include "runtime/kernel/kernel.hpp"
 
 namespace taylorc::reentry {
@@ -43,5 +44,10 @@ std::string model_name(const KernelRequest& request);
 
 // Throws taylorc::CompileError (model files) or std::runtime_error.
 LoadedKernel load_horus_kernel(const KernelRequest& request);
+
+// The batch kernel of `width` lanes for the same request (jit or interp;
+// std::invalid_argument for cpp): its scalar() computes what
+// load_horus_kernel's kernel does, bit for bit.
+std::shared_ptr<const BatchKernel<double>> load_horus_batch_kernel(const KernelRequest& request, int width);
 
 }  // namespace taylorc::reentry

@@ -15,3 +15,11 @@ target_link_libraries(batch_jit_tests PRIVATE compiler_llvm runtime GTest::gtest
 target_compile_definitions(batch_jit_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 taylorc_warnings(batch_jit_tests)
 gtest_discover_tests(batch_jit_tests DISCOVERY_TIMEOUT 60)
+
+# reentry montecarlo --batch: the same rows as the scalar campaign.
+add_executable(batch_campaign_tests
+  test_campaign_batch.cpp
+)
+target_link_libraries(batch_campaign_tests PRIVATE reentry_lib GTest::gtest_main)
+taylorc_warnings(batch_campaign_tests)
+gtest_discover_tests(batch_campaign_tests DISCOVERY_TIMEOUT 60)

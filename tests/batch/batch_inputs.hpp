@@ -3,7 +3,11 @@
 // and BatchInputs built from them (runtime/kernel/batch_kernel.hpp).
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
+#include <bit>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -130,6 +134,35 @@ struct Batch {
     s.table_segments = l.segments.data();
     s.branches = l.branches.data();
     return s;
+  }
+};
+
+// Values compared bit for bit (a NaN matches any NaN: its sign and payload
+// depend on operand order, which IEEE leaves open).
+struct Comparison {
+  int compared = 0, nans = 0;
+  // got == want; false (with a gtest failure) if not.
+  bool same(double got, double want, int lane, int row, int k) {
+    if (std::isnan(want)) {
+      EXPECT_TRUE(std::isnan(got)) << "lane " << lane << " row " << row << " order " << k;
+      ++nans;
+      return std::isnan(got);
+    }
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(want))
+        << "lane " << lane << " row " << row << " order " << k << ": " << got << " vs " << want;
+    ++compared;
+    return std::bit_cast<std::uint64_t>(got) == std::bit_cast<std::uint64_t>(want);
+  }
+  // Every row lane j computes, orders 0..order: got's lane j against want(v, k).
+  template <class Want>
+  bool lane(const Decomposition& d, const std::vector<std::int32_t>& branches, const std::vector<double>& got,
+            int order, int width, int j, Want&& want) {
+    for (int v = 0; v < d.n_vars(); ++v) {
+      if (!computed(d, v, branches)) continue;
+      for (int k = 0; k <= order; ++k)
+        if (!same(got[batch_index(v, k, order, width, j)], want(v, k), j, v, k)) return false;
+    }
+    return true;
   }
 };
 

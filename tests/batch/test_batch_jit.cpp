@@ -48,23 +48,11 @@ void check_model(const std::string& file, int width) {
     batch_test::Batch b(scalar, w, order, 7 + static_cast<unsigned>(order), mode);
     jit->jet(a.tape.data(), order, a.in);
     interp->jet(b.tape.data(), order, b.in);
-    int compared = 0, nans = 0;
+    batch_test::Comparison c;
     for (int j = 0; j < w; ++j)
-      for (int v = 0; v < info.n_vars; ++v) {
-        if (!batch_test::computed(d, v, a.lanes[static_cast<std::size_t>(j)].branches)) continue;
-        for (int k = 0; k <= order; ++k) {
-          const double got = a.tape[batch_index(v, k, order, w, j)];
-          const double ref = b.tape[batch_index(v, k, order, w, j)];
-          if (std::isnan(ref)) {  // NaN sign and payload: not specified by IEEE
-            ASSERT_TRUE(std::isnan(got)) << "lane " << j << " row " << v << " order " << k;
-            ++nans;
-            continue;
-          }
-          ASSERT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(ref))
-              << "lane " << j << " row " << v << " order " << k << ": " << got << " vs " << ref;
-          ++compared;
-        }
-      }
+      ASSERT_TRUE(c.lane(d, a.lanes[static_cast<std::size_t>(j)].branches, a.tape, order, w, j,
+                         [&](int v, int k) { return b.tape[batch_index(v, k, order, w, j)]; }));
+    const int compared = c.compared, nans = c.nans;
     EXPECT_GE(2 * compared, w * info.n_vars * (order + 1));
     EXPECT_LT(nans, compared / 10 + 1) << "the inputs make the test vacuous";
   }

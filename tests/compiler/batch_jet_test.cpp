@@ -34,31 +34,18 @@ void check_model(const std::string& file, int width, Branches branches_mode = Br
   batch->jet(b.tape.data(), kOrder, b.in);
 
   const std::size_t stride = kOrder + 1;
-  int compared = 0, nans = 0;
+  batch_test::Comparison c;
   for (int j = 0; j < width; ++j) {
     const batch_test::LaneInputs& l = b.lanes[static_cast<std::size_t>(j)];
     std::vector<double> want(static_cast<std::size_t>(info.n_vars) * stride);
     for (int i = 0; i < info.n_states; ++i)
       want[static_cast<std::size_t>(i) * stride] = l.x[static_cast<std::size_t>(i)];
     scalar.jet(want.data(), kOrder, b.scalar_inputs(j));
-    for (int v = 0; v < info.n_vars; ++v) {
-      if (!batch_test::computed(d, v, l.branches)) continue;
-      for (int k = 0; k <= kOrder; ++k) {
-        const double got = b.tape[batch_index(v, k, kOrder, width, j)];
-        const double ref = want[static_cast<std::size_t>(v) * stride + static_cast<std::size_t>(k)];
-        // A NaN's sign and payload depend on operand order, which IEEE
-        // leaves open: NaN matches NaN, everything else bit for bit.
-        if (std::isnan(ref)) {
-          ASSERT_TRUE(std::isnan(got)) << "lane " << j << " row " << v << " order " << k;
-          ++nans;
-          continue;
-        }
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(ref))
-            << "lane " << j << " row " << v << " order " << k << ": " << got << " vs " << ref;
-        ++compared;
-      }
-    }
+    ASSERT_TRUE(c.lane(d, l.branches, b.tape, kOrder, width, j, [&](int v, int k) {
+      return want[static_cast<std::size_t>(v) * stride + static_cast<std::size_t>(k)];
+    }));
   }
+  const int compared = c.compared, nans = c.nans;
   EXPECT_GT(compared, width * info.n_vars);
   EXPECT_LT(nans, compared / 10) << "the inputs make the test vacuous";
 }

@@ -9,6 +9,7 @@
 #include <llvm/IR/IRBuilder.h>
 
 #include "compiler/backend/llvm/compact_plan.hpp"
+#include "compiler/backend/llvm/compact_policy.hpp"
 #include "compiler/backend/llvm/recurrence_ir.hpp"
 #include "compiler/source/diagnostic.hpp"
 #include "runtime/kernel/batch_kernel.hpp"
@@ -25,89 +26,6 @@ enum BatchField : unsigned { kBatchT = 0, kBatchParams, kBatchModes, kBatchSegme
 // the alignment of a double.
 const llvm::Align kAlign(alignof(double));
 
-// Inside a routine: rows are pointers to coefficient 0 of a row (a vector of
-// W lanes per coefficient), orders i64 values (constant 0 in the order-0
-// variant); see recurrence_ir.hpp for the interface.
-class LanePolicy {
- public:
-  using Row = llvm::Value*;
-  using Index = llvm::Value*;
-
-  LanePolicy(llvm::IRBuilder<>& ir, llvm::Type* vec, llvm::Value* k, bool zero)
-      : ir_(ir), vec_(vec), k_(k), zero_(zero) {}
-
-  llvm::IRBuilder<>& ir() { return ir_; }
-  ScalarType scalar() const { return ScalarType::Double; }
-  llvm::Type* real() const { return vec_; }
-  bool order_zero() const { return zero_; }
-  llvm::Value* k() const { return k_; }
-  llvm::Value* index(int i) { return ir_.getInt64(static_cast<std::uint64_t>(i)); }
-  llvm::Value* add(llvm::Value* a, int b) { return ir_.CreateAdd(a, ir_.getInt64(static_cast<std::uint64_t>(b))); }
-  llvm::Value* sub(llvm::Value* a, llvm::Value* b) { return ir_.CreateSub(a, b); }
-  llvm::Value* half(llvm::Value* a) { return ir_.CreateLShr(a, 1); }
-  llvm::Value* fp(llvm::Value* j) {
-    const auto w = llvm::cast<llvm::FixedVectorType>(vec_)->getNumElements();
-    return ir_.CreateVectorSplat(w, ir_.CreateSIToFP(j, ir_.getDoubleTy()));
-  }
-  llvm::Value* coef(llvm::Value* row, llvm::Value* j) {
-    return ir_.CreateAlignedLoad(vec_, ir_.CreateInBoundsGEP(vec_, row, j), kAlign);
-  }
-  void set(llvm::Value* row, llvm::Value* v) {
-    ir_.CreateAlignedStore(v, ir_.CreateInBoundsGEP(vec_, row, k_), kAlign);
-  }
-  // s = +0.0; for j = lo..hi: s = s + term(j)
-  template <class F>
-  llvm::Value* sum(llvm::Value* lo, llvm::Value* hi, F&& term) {
-    llvm::Value* zero = llvm::ConstantFP::get(vec_, 0.0);
-    auto* clo = llvm::dyn_cast<llvm::ConstantInt>(lo);
-    auto* chi = llvm::dyn_cast<llvm::ConstantInt>(hi);
-    if (clo && chi) {
-      llvm::Value* s = zero;
-      for (std::int64_t j = clo->getSExtValue(); j <= chi->getSExtValue(); ++j)
-        s = ir_.CreateFAdd(s, term(ir_.getInt64(static_cast<std::uint64_t>(j))));
-      return s;
-    }
-    llvm::Function* f = ir_.GetInsertBlock()->getParent();
-    llvm::BasicBlock* pre = ir_.GetInsertBlock();
-    llvm::BasicBlock* body = llvm::BasicBlock::Create(ir_.getContext(), "lsum", f);
-    llvm::BasicBlock* exit = llvm::BasicBlock::Create(ir_.getContext(), "lsum.end", f);
-    ir_.CreateCondBr(ir_.CreateICmpSLE(lo, hi), body, exit);
-    ir_.SetInsertPoint(body);
-    llvm::PHINode* j = ir_.CreatePHI(ir_.getInt64Ty(), 2, "j");
-    llvm::PHINode* acc = ir_.CreatePHI(vec_, 2, "acc");
-    j->addIncoming(lo, pre);
-    acc->addIncoming(zero, pre);
-    llvm::Value* next_acc = ir_.CreateFAdd(acc, term(j));
-    llvm::Value* next_j = ir_.CreateAdd(j, ir_.getInt64(1), "", true, true);
-    llvm::BasicBlock* latch = ir_.GetInsertBlock();
-    j->addIncoming(next_j, latch);
-    acc->addIncoming(next_acc, latch);
-    ir_.CreateCondBr(ir_.CreateICmpSLE(next_j, hi), body, exit);
-    ir_.SetInsertPoint(exit);
-    llvm::PHINode* result = ir_.CreatePHI(vec_, 2, "lsum.value");
-    result->addIncoming(zero, pre);
-    result->addIncoming(next_acc, latch);
-    return result;
-  }
-  template <class F>
-  llvm::Value* if_even_k(F&& then, llvm::Value* otherwise) {
-    if (auto* c = llvm::dyn_cast<llvm::ConstantInt>(k_)) return c->getZExtValue() % 2 == 0 ? then() : otherwise;
-    llvm::Value* even = ir_.CreateICmpEQ(ir_.CreateAnd(k_, ir_.getInt64(1)), ir_.getInt64(0));
-    llvm::Value* t = then();
-    return ir_.CreateSelect(even, t, otherwise);
-  }
-  llvm::Value* if_k_is_one(llvm::Value* a, llvm::Value* b) {
-    if (auto* c = llvm::dyn_cast<llvm::ConstantInt>(k_)) return c->getZExtValue() == 1 ? a : b;
-    return ir_.CreateSelect(ir_.CreateICmpEQ(k_, ir_.getInt64(1)), a, b);
-  }
-
- private:
-  llvm::IRBuilder<>& ir_;
-  llvm::Type* vec_;
-  llvm::Value* k_;
-  bool zero_;
-};
-
 // internal void @taylorc.lanes.<op>.{k0,k}(ptr w, ptr a, ptr b, ptr c, <W x double> s, i64 k)
 llvm::Function* lane_routine(llvm::Module& m, llvm::Type* vec, AuxOp op, bool zero) {
   const std::string name = "taylorc.lanes." + std::to_string(static_cast<int>(op)) + (zero ? ".k0" : ".k");
@@ -121,8 +39,8 @@ llvm::Function* lane_routine(llvm::Module& m, llvm::Type* vec, AuxOp op, bool ze
   f->addFnAttr(llvm::Attribute::NoInline);  // shared by every row of the operation
   llvm::IRBuilder<> ir(llvm::BasicBlock::Create(ctx, "entry", f));
   llvm::Value* k = zero ? static_cast<llvm::Value*>(ir.getInt64(0)) : f->getArg(5);
-  LanePolicy p(ir, vec, k, zero);
-  RecurrenceEmitter<LanePolicy> rec(p);
+  CompactPolicy p(ir, ScalarType::Double, k, zero, llvm::cast<llvm::FixedVectorType>(vec)->getNumElements());
+  RecurrenceEmitter<CompactPolicy> rec(p);
   rec.emit(op, {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3), f->getArg(4)});
   ir.CreateRetVoid();
   return f;

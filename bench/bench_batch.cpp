@@ -1,0 +1,84 @@
+// Batch mode (issue 12): the Kepler jet in ns per trajectory-step at orders
+// 11 and 19, scalar JIT kernels (compact and unrolled) against the JIT's
+// batch kernels of W lanes (compact shape on <W x double>): the time of one
+// batch call divided by W. docs/batch.md has the numbers.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "compiler/backend/llvm/batch_jit.hpp"
+#include "compiler/backend/llvm/jit_api.hpp"
+#include "compiler/check/load.hpp"
+
+namespace {
+
+using namespace taylorc;
+
+const model::Model& kepler() {
+  static const model::Model m = load_model_file(std::string(TAYLORC_MODELS_DIR) + "/kepler.ode");
+  return m;
+}
+
+void scalar_jet(benchmark::State& state, JitShape shape) {
+  const int order = static_cast<int>(state.range(0));
+  JitOptions opts;
+  opts.order = order;
+  opts.shape = shape;
+  const auto k = jit_compile(kepler(), opts);
+  std::vector<double> tape(static_cast<std::size_t>(k->info().n_vars * (order + 1)));
+  const double x0[4] = {0.5, 0.0, 0.0, 1.7320508075688772};
+  const std::vector<double> params(k->info().default_params.begin(), k->info().default_params.end());
+  StepInputs<double> in;
+  in.params = params.data();
+  in.skip_outputs = 1;
+  for (auto _ : state) {
+    for (int i = 0; i < 4; ++i) tape[static_cast<std::size_t>(i * (order + 1))] = x0[i];
+    k->jet(tape.data(), order, in);
+    benchmark::DoNotOptimize(tape.data());
+  }
+  state.counters["ns_per_trajectory_step"] = benchmark::Counter(
+      static_cast<double>(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void batch_jet(benchmark::State& state) {
+  const int order = static_cast<int>(state.range(0));
+  const int w = static_cast<int>(state.range(1));
+  JitOptions opts;
+  opts.order = order;
+  const auto k = jit_compile_batch(kepler(), w, opts);
+  const KernelInfo& info = k->info();
+  std::vector<double> tape(static_cast<std::size_t>(info.n_vars * (order + 1) * w));
+  std::vector<double> params(static_cast<std::size_t>(info.n_params * w)), t(static_cast<std::size_t>(w), 0.0);
+  for (int p = 0; p < info.n_params; ++p)
+    for (int j = 0; j < w; ++j)
+      params[static_cast<std::size_t>(p * w + j)] = info.default_params[static_cast<std::size_t>(p)];
+  BatchInputs<double> in;
+  in.t = t.data();
+  in.params = params.data();
+  in.skip_outputs = 1;
+  for (auto _ : state) {
+    for (int j = 0; j < w; ++j) {
+      const double e = 0.1 + 0.1 * j;  // a different orbit per lane
+      tape[batch_index(0, 0, order, w, j)] = 1 - e;
+      tape[batch_index(1, 0, order, w, j)] = 0;
+      tape[batch_index(2, 0, order, w, j)] = 0;
+      tape[batch_index(3, 0, order, w, j)] = std::sqrt((1 + e) / (1 - e));
+    }
+    k->jet(tape.data(), order, in);
+    benchmark::DoNotOptimize(tape.data());
+  }
+  state.counters["ns_per_trajectory_step"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * w, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_ScalarCompact(benchmark::State& s) { scalar_jet(s, JitShape::Compact); }
+void BM_ScalarUnrolled(benchmark::State& s) { scalar_jet(s, JitShape::Unrolled); }
+
+}  // namespace
+
+BENCHMARK(BM_ScalarCompact)->Arg(11)->Arg(19);
+BENCHMARK(BM_ScalarUnrolled)->Arg(11)->Arg(19);
+BENCHMARK(batch_jet)->ArgsProduct({{11, 19}, {1, 2, 4, 8}});
+BENCHMARK_MAIN();
