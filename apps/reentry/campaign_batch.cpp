@@ -33,9 +33,12 @@ std::vector<CampaignRow> Campaign::fly_batch(std::int64_t first, std::int64_t co
   const double c0 = thread_cpu_seconds();
   std::vector<CampaignRow> rows(static_cast<std::size_t>(count));
   std::vector<LaneFlight> lanes(static_cast<std::size_t>(batch_width_));
-  FlightSpec options_spec = spec(first);  // tol, order: the same for every trajectory
-  BatchTaylorIntegrator<double> bi(*batch_, detail::taylor_options(options_spec));
+  FlightSpec options;  // what the integrator options depend on: the same for every trajectory
+  options.tol = o_.tol;
+  options.order = o_.order;
+  BatchTaylorIntegrator<double> bi(*batch_, detail::taylor_options(options));
 
+  double spec_cpu = 0;  // drawing the trajectories and their winds
   const auto fail = [](LaneFlight& f, const std::exception& e) {
     f.flight.reset();
     f.error = e.what();
@@ -51,7 +54,9 @@ std::vector<CampaignRow> Campaign::fly_batch(std::int64_t first, std::int64_t co
         f.index = first + k;
         f.draw = draw_trajectory(o_, f.index);
         try {
+          const double s0 = thread_cpu_seconds();
           f.spec = spec(f.index);
+          spec_cpu += thread_cpu_seconds() - s0;  // not flight time, as in Campaign::fly
           f.start = sim_->start(f.spec);
           f.result.bank_sign0 = f.start.bank_sign0;
           f.result.integrator = to_string(f.spec.integrator);
@@ -92,7 +97,7 @@ std::vector<CampaignRow> Campaign::fly_batch(std::int64_t first, std::int64_t co
         row.status = f.error;
       });
   // A batch's CPU time is shared: each row gets its even part.
-  const double cpu_us = 1e6 * (thread_cpu_seconds() - c0) / static_cast<double>(count > 0 ? count : 1);
+  const double cpu_us = 1e6 * (thread_cpu_seconds() - c0 - spec_cpu) / static_cast<double>(count > 0 ? count : 1);
   for (CampaignRow& row : rows) row.cpu_us = cpu_us;
   return rows;
 }
