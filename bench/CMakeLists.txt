@@ -51,3 +51,10 @@ target_link_libraries(bench_sensitivity PRIVATE compiler_llvm benchmark::benchma
 target_compile_options(bench_sensitivity PRIVATE ${TAYLORC_BENCH_FLAGS})
 target_compile_definitions(bench_sensitivity PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 taylorc_warnings(bench_sensitivity)
+
+# Batch mode (issue 12): Kepler jets per trajectory-step, scalar vs batch.
+add_executable(bench_batch bench_batch.cpp)
+target_link_libraries(bench_batch PRIVATE compiler_llvm benchmark::benchmark)
+target_compile_options(bench_batch PRIVATE ${TAYLORC_BENCH_FLAGS})
+target_compile_definitions(bench_batch PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+taylorc_warnings(bench_batch)
