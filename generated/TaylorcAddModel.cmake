@@ -1,4 +1,5 @@
-# taylorc_add_model(<target> <model.ode> [DEPENDS <imported.ode>...] [UNROLL_ORDERS <K>...] [NATIVE])
+# taylorc_add_model(<target> <model.ode> [DEPENDS <imported.ode>...] [UNROLL_ORDERS <K>...]
+#                   [FIXED_ORDERS <K>...] [NATIVE])
 #
 # Generates the model's C++ kernel at build time with `taylorc emit-cpp` into
 # ${CMAKE_BINARY_DIR}/generated/<target>/<stem>.{hpp,cpp} (<stem> is the file
@@ -6,7 +7,10 @@
 # `#include "<target>/<stem>.hpp"` and call
 # taylorc::generated::<model name>::make_kernel<T>(). UNROLL_ORDERS: orders
 # for which the double kernel is printed as straight-line code (fast; the
-# code grows with rows x order^2, so for small models).
+# code grows with rows x order^2, so for small models). FIXED_ORDERS: orders
+# for which the double kernel's loop form is compiled with the order as a
+# compile-time constant (constant row offsets; one more instantiation of the
+# loop form each, so for the usual orders of big models).
 #
 # Flags of the kernel library: -O3 (also in RelWithDebInfo/MinSizeRel
 # builds), -fno-math-errno (sqrt and friends inline, no errno),
@@ -21,11 +25,15 @@
 option(TAYLORC_NATIVE_KERNELS "Build the generated model kernels with -march=native" OFF)
 
 function(taylorc_add_model target model)
-  cmake_parse_arguments(ARG "NATIVE" "" "DEPENDS;UNROLL_ORDERS" ${ARGN})
+  cmake_parse_arguments(ARG "NATIVE" "" "DEPENDS;UNROLL_ORDERS;FIXED_ORDERS" ${ARGN})
   set(unroll "")
   if(ARG_UNROLL_ORDERS)
     list(JOIN ARG_UNROLL_ORDERS "," unroll_list)
     set(unroll --unroll-orders "${unroll_list}")
+  endif()
+  if(ARG_FIXED_ORDERS)
+    list(JOIN ARG_FIXED_ORDERS "," fixed_list)
+    list(APPEND unroll --fixed-orders "${fixed_list}")
   endif()
   get_filename_component(model_abs "${model}" ABSOLUTE)
   get_filename_component(stem "${model}" NAME_WE)

@@ -46,14 +46,19 @@ void add_emit_cpp_command(CLI::App& app) {
   cmd->add_option("--unroll-orders", *orders, "orders to unroll completely in the double kernel (e.g. 11,19)")
       ->delimiter(',')
       ->check(CLI::Range(1, 100));
+  auto fixed = std::make_shared<std::vector<int>>();
+  cmd->add_option("--fixed-orders", *fixed,
+                  "orders at which the double kernel's loop form gets the order as a compile-time constant")
+      ->delimiter(',')
+      ->check(CLI::Range(1, 100));
   cmd->add_option("-o,--output-dir", *dir, "directory for <stem>.hpp and <stem>.cpp");
   cmd->add_option("--stem", *stem, "file stem (default: the model name)");
-  cmd->callback([file, dir, stem, orders] {
+  cmd->callback([file, dir, stem, orders, fixed] {
     const model::Model m = load_model_file(*file);
     const LoweredModel lowered = decompose(m);
     const std::string name = stem->empty() ? cpp_identifier(m.name) : *stem;
     const CppSource src =
-        emit_cpp(m, lowered, std::filesystem::path(*file).filename().string(), name + ".hpp", *orders);
+        emit_cpp(m, lowered, std::filesystem::path(*file).filename().string(), name + ".hpp", *orders, *fixed);
     std::filesystem::create_directories(*dir);
     for (auto [ext, text] : {std::pair{".hpp", &src.header}, std::pair{".cpp", &src.source}}) {
       const auto path = std::filesystem::path(*dir) / (name + ext);

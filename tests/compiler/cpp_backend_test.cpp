@@ -14,9 +14,14 @@
 #include "model_kepler/kepler.hpp"
 #include "model_lotka_volterra/lotka_volterra.hpp"
 #include "model_pendulum/pendulum.hpp"
+#include "tests/compiler/kernel_tapes.hpp"
 
 namespace taylorc {
 namespace {
+
+using kernel_tapes::Inputs;
+using kernel_tapes::mismatches;
+using kernel_tapes::tape_of;
 
 template <class T>
 using Factory = std::function<std::unique_ptr<Kernel<T>>()>;
@@ -31,44 +36,6 @@ std::vector<std::pair<std::string, Factory<T>>> generated() {
       {"functions", [] { return generated::functions::make_kernel<T>(); }},
       {"ball", [] { return generated::ball::make_kernel<T>(); }},
   };
-}
-
-// Inputs with every branch and table segment set to something non-trivial.
-template <class T>
-struct Inputs {
-  explicit Inputs(const KernelInfo& info, int branch)
-      : params(info.default_params.begin(), info.default_params.end()),
-        modes(info.default_modes.begin(), info.default_modes.end()),
-        segments(info.tables.size() * kTableSegmentStride),
-        branches(static_cast<std::size_t>(info.n_piecewise), branch) {
-    for (std::size_t i = 0; i < segments.size(); ++i) segments[i] = T(0.125) * T(static_cast<int>(i) + 1);
-    for (auto& m : modes) m += T(2);
-  }
-  StepInputs<T> at(T t) const {
-    StepInputs<T> in;
-    in.t = t;
-    in.params = params.data();
-    in.modes = modes.data();
-    in.table_segments = segments.data();
-    in.branches = branches.data();
-    return in;
-  }
-  std::vector<T> params, modes, segments;
-  std::vector<std::int32_t> branches;
-};
-
-template <class T>
-std::vector<T> tape_of(const Kernel<T>& k, int order, T t, int branch) {
-  const KernelInfo& info = k.info();
-  const Inputs<T> inputs(info, branch);
-  const std::vector<T>& params = inputs.params;
-  std::vector<T> x(static_cast<std::size_t>(info.n_states));
-  k.initial_state(params.data(), x.data());
-  std::vector<T> tape(static_cast<std::size_t>(info.n_vars * (order + 1)), T(-1));
-  for (int i = 0; i < info.n_states; ++i)
-    tape[static_cast<std::size_t>(i * (order + 1))] = x[static_cast<std::size_t>(i)];
-  k.jet(tape.data(), order, inputs.at(t));
-  return tape;
 }
 
 template <class T>
@@ -113,10 +80,7 @@ void agree_bitwise() {
         const auto ta = tape_of<T>(*compiled, order, T(0.375), branch);
         const auto tb = tape_of<T>(*interpreted, order, T(0.375), branch);
         ASSERT_EQ(ta.size(), tb.size());
-        // Value equality (long double's padding bytes are not part of the value).
-        std::size_t mismatches = 0;
-        for (std::size_t i = 0; i < ta.size(); ++i) mismatches += ta[i] == tb[i] ? 0u : 1u;
-        EXPECT_EQ(mismatches, 0u) << "order " << order;
+        EXPECT_EQ(mismatches(ta, tb), 0u) << "order " << order;
       }
   }
 }

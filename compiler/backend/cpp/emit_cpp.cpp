@@ -1,5 +1,6 @@
 #include "compiler/backend/cpp/emit_cpp.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <sstream>
@@ -117,15 +118,31 @@ class BodyPrinter {
     }
   }
 
-  // The body of jet_fixed_<order> (double): straight-line code.
+  // Model::jet_fixed_<order> (double): straight-line code, in one function
+  // for small models, else split by order (see print_straight_line_functions).
   void print_fixed_jet(std::ostringstream& o, int order) const {
     GenericRowText text;
     text.statement = [this](int v) { return statement(v); };
     text.row_name = [this](int v) { return row_name(v); };
     text.scalar = [this](const Scalar& s) { return scalar(s); };
     text.literal = literal;
-    print_straight_line_jet(o, d_, order, text, "  ");
+    const std::string name = "jet_fixed_" + std::to_string(order);
+    const std::string signature = "(double* __restrict tape, const StepInputs<double>& in)";
+    o << "// The jet at order " << order << ", straight-line (every coefficient a local, sums expanded).\n";
+    if (d_.n_vars() < kSplitRows) {
+      o << "void Model::" << name << signature << " {\n  using T = double;\n";
+      print_straight_line_jet(o, d_, order, text, "  ");
+      o << "}\n\n";
+      return;
+    }
+    o << "namespace {\n";
+    print_straight_line_functions(o, d_, order, text, name + "_split");
+    o << "}  // namespace\n\nvoid Model::" << name << signature << " { " << name << "_split(tape, in); }\n\n";
   }
+
+  // From this many rows on the straight-line jet is split by order: HORUS
+  // (375 rows) at order 13 took GCC 72 s in one function.
+  static constexpr int kSplitRows = 100;
 
   // An order-0 program (initial values, event actions): no state recurrence.
   void print_order0(std::ostringstream& o, const char* indent) const {
@@ -224,7 +241,8 @@ std::string cpp_identifier(const std::string& name) {
 }
 
 CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std::string& origin,
-                   const std::string& header_name, const std::vector<int>& unrolled_orders) {
+                   const std::string& header_name, const std::vector<int>& unrolled_orders,
+                   const std::vector<int>& fixed_orders) {
   const Decomposition& d = lowered.dynamics;
   const KernelInfo info = make_kernel_info(m, d);
   CppSource out;
@@ -247,9 +265,16 @@ CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std
     << "  // was generated for run straight-line code for that order.\n"
     << "  template <class T>\n"
     << "  static void jet(T* tape, int order, const StepInputs<T>& in) {\n";
-  if (!unrolled_orders.empty()) {
+  std::vector<int> loop_orders;  // fixed orders without a straight-line variant, each once
+  for (int k : fixed_orders)
+    if (std::find(unrolled_orders.begin(), unrolled_orders.end(), k) == unrolled_orders.end() &&
+        std::find(loop_orders.begin(), loop_orders.end(), k) == loop_orders.end())
+      loop_orders.push_back(k);
+  if (!unrolled_orders.empty() || !loop_orders.empty()) {
     h << "    if constexpr (std::is_same_v<T, double>) {\n      switch (order) {\n";
     for (int k : unrolled_orders) h << "        case " << k << ": jet_fixed_" << k << "(tape, in); return;\n";
+    for (int k : loop_orders)
+      h << "        case " << k << ": jet_loop<T>(tape, std::integral_constant<int, " << k << ">{}, in); return;\n";
     h << "        default: break;\n      }\n    }\n";
   }
   h << "    jet_loop<T>(tape, order, in);\n"
@@ -257,10 +282,19 @@ CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std
   for (int k : unrolled_orders)
     h << "  static void jet_fixed_" << k << "(double* __restrict tape, const StepInputs<double>& in);\n";
   if (!unrolled_orders.empty()) h << "\n";
-  h << "  // Any order. flatten: the recurrences and the per-order lambda are\n"
-    << "  // inlined here.\n"
-    << "  template <class T>\n"
-    << "  [[gnu::flatten]] static void jet_loop(T* __restrict tape, int order, const StepInputs<T>& in) {\n";
+  if (loop_orders.empty()) {  // (the text of the kernels without compile-time orders is unchanged)
+    h << "  // Any order. flatten: the recurrences and the per-order lambda are\n"
+      << "  // inlined here.\n"
+      << "  template <class T>\n"
+      << "  [[gnu::flatten]] static void jet_loop(T* __restrict tape, int order, const StepInputs<T>& in) {\n";
+  } else {
+    h << "  // Any order (Order: int, or std::integral_constant for an order known at\n"
+      << "  // compile time). flatten: the recurrences and the per-order lambda are\n"
+      << "  // inlined here.\n"
+      << "  template <class T, class Order = int>\n"
+      << "  [[gnu::flatten]] static void jet_loop(T* __restrict tape, Order order_arg, const StepInputs<T>& in) {\n"
+      << "    const int order = order_arg;\n";
+  }
   BodyPrinter(d).print_jet(h);
   h << "  }\n\n"
     << "  // Initial state from the parameters (order 0 of the initial-value program).\n"
@@ -289,13 +323,7 @@ CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std
     << "#include \"" << header_name << "\"\n\n"
     << "#include \"runtime/kernel/static_kernel.hpp\"\n\n"
     << "namespace taylorc::generated::" << out.name << " {\n\n";
-  for (int k : unrolled_orders) {
-    c << "// The jet at order " << k << ", straight-line (every coefficient a local, sums expanded).\n"
-      << "void Model::jet_fixed_" << k << "(double* __restrict tape, const StepInputs<double>& in) {\n"
-      << "  using T = double;\n";
-    BodyPrinter(d).print_fixed_jet(c, k);
-    c << "}\n\n";
-  }
+  for (int k : unrolled_orders) BodyPrinter(d).print_fixed_jet(c, k);
   c << "const KernelInfo& Model::info() {\n"
     << "  static const KernelInfo info = [] {\n"
     << "    KernelInfo i;\n"

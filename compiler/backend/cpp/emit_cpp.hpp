@@ -18,11 +18,15 @@ struct CppSource {
 
 // `origin` is named in the banner (the model file); the .cpp includes the
 // header as `header_name`. For each of `unrolled_orders` the double kernel
-// gets a variant with the order as a compile-time constant, which the
-// compiler unrolls completely (fast for small models, long to compile for
-// big ones); other orders and types run the loop over orders.
+// is printed as straight-line code (fast; its compile time grows with rows x
+// order^2, so for small models). For each of `fixed_orders` (not unrolled)
+// the double kernel runs the loop form instantiated with the order as a
+// compile-time constant: constant row offsets and trip counts, at the
+// compile cost of one more instantiation of the loop form (for big models'
+// usual orders). Other orders and types run the loop form at a runtime order.
 CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std::string& origin,
-                   const std::string& header_name, const std::vector<int>& unrolled_orders = {});
+                   const std::string& header_name, const std::vector<int>& unrolled_orders = {},
+                   const std::vector<int>& fixed_orders = {});
 
 // A valid C++ identifier from a model name.
 std::string cpp_identifier(const std::string& name);

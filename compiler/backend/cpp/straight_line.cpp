@@ -1,5 +1,6 @@
 #include "compiler/backend/cpp/straight_line.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <map>
 #include <set>
@@ -53,6 +54,48 @@ class StraightLinePrinter {
         g_(g),
         indent_(indent),
         local_(static_cast<std::size_t>(d.n_vars()) * static_cast<std::size_t>(order + 1), false) {}
+
+  // One function per order (and per order of the output-only rows), each
+  // reading the earlier orders back from the tape, then `prefix` calling
+  // them: GCC's time grows faster than linearly with a function's size
+  // (register allocation, PRE, load CSE after reload), so a big model's
+  // jet compiles in a fraction of the one function's time.
+  void print_functions(const std::string& prefix) {
+    const std::string signature = "(double* __restrict tape, const StepInputs<double>& in)";
+    std::vector<std::string> calls;
+    auto function = [&](const std::string& name, int k, bool outputs) {
+      k_ = k;
+      line("[[gnu::noinline]] static void " + name + signature + " {");
+      indent_ += "  ";
+      line("using T = double;");
+      scalars_.clear();
+      print_inputs();
+      if (outputs) {
+        print_rows(d_.n_step_vars, d_.n_vars());
+      } else {
+        for (int i = 0; i < d_.n_states; ++i) {
+          if (k == 0) declare(i, "tape[" + std::to_string(index(i, 0)) + "]", false);
+          else define(i, cell(d_.der_var[static_cast<std::size_t>(i)], k - 1) + " / " + fp(k));
+        }
+        print_rows(d_.n_states, d_.n_step_vars);
+      }
+      line("(void)in;");
+      indent_.resize(indent_.size() - 2);
+      line("}");
+      std::fill(local_.begin(), local_.end(), false);  // the next function reads the tape
+    };
+    for (int k = 0; k <= order_; ++k) function(prefix + "_order" + std::to_string(k), k, false);
+    const bool outputs = d_.n_step_vars < d_.n_vars();
+    if (outputs)
+      for (int k = 0; k <= order_; ++k) function(prefix + "_outputs" + std::to_string(k), k, true);
+    line("static void " + prefix + signature + " {");
+    for (int k = 0; k <= order_; ++k) line("  " + prefix + "_order" + std::to_string(k) + "(tape, in);");
+    if (outputs) {
+      line("  if (in.skip_outputs) return;");
+      for (int k = 0; k <= order_; ++k) line("  " + prefix + "_outputs" + std::to_string(k) + "(tape, in);");
+    }
+    line("}");
+  }
 
   void print() {
     print_inputs();
@@ -282,6 +325,11 @@ class StraightLinePrinter {
 void print_straight_line_jet(std::ostream& o, const Decomposition& d, int order, const GenericRowText& generic,
                              const std::string& indent) {
   StraightLinePrinter(o, d, order, generic, indent).print();
+}
+
+void print_straight_line_functions(std::ostream& o, const Decomposition& d, int order, const GenericRowText& generic,
+                                   const std::string& prefix) {
+  StraightLinePrinter(o, d, order, generic, "").print_functions(prefix);
 }
 
 }  // namespace taylorc

@@ -39,4 +39,11 @@ struct GenericRowText {
 void print_straight_line_jet(std::ostream& o, const Decomposition& d, int order, const GenericRowText& generic,
                              const std::string& indent);
 
+// The same jet as file-local functions, one per order (each reads the
+// earlier orders from the tape; for big models, whose one function takes GCC
+// minutes): prints `static void <prefix>(double* __restrict tape, const
+// StepInputs<double>& in)` and the functions it calls.
+void print_straight_line_functions(std::ostream& o, const Decomposition& d, int order, const GenericRowText& generic,
+                                   const std::string& prefix);
+
 }  // namespace taylorc
