@@ -21,9 +21,8 @@ using kernel_tapes::mismatches;
 using kernel_tapes::tape_of;
 using Factory = std::function<std::unique_ptr<Kernel<double>>()>;
 
-// HORUS at the orders of its straight-line and compile-time-order double
-// kernels (models/CMakeLists.txt: the reentry app's automatic orders) and
-// one runtime order: the split straight-line form of big models.
+// HORUS at the orders of its straight-line double kernels (models/CMakeLists.txt:
+// 7, 11, 13) and runtime orders around them: the split straight-line form of big models.
 TEST(HorusGeneratedKernel, AgreesBitwiseWithInterpreter) {
   const std::vector<std::pair<std::string, Factory>> models = {
       {"horus", [] { return generated::horus::make_kernel<double>(); }},
