@@ -75,8 +75,11 @@ TEST(Resume, ATornLastLineIsRepaired) {
   remove_campaign(out);
   ASSERT_EQ(run_reentry(kCampaign + " --n 60 --out " + out).rc, 0);
   const std::string whole = read_text(out);
-  // Cut in the middle of a row (as a kill during a write would).
-  const std::size_t cut = whole.size() * 3 / 5;
+  // Cut in the middle of a row (as a kill during a write would): 10 bytes
+  // into the row after 3/5 of the file (the rows' lengths vary with their
+  // cpu_us digits, so a fixed fraction can fall on a row's end).
+  const std::size_t cut = whole.find('\n', whole.size() * 3 / 5) + 11;
+  ASSERT_LT(cut, whole.size());
   ASSERT_NE(whole[cut - 1], '\n');
   std::filesystem::resize_file(out, cut);
   const std::string js = temp_path("torn.json");
