@@ -197,19 +197,7 @@ class BatchDriver {
 
   // From here on, code runs only while some lane is in g's branch.
   void set_guard(const RowGuard& g) {
-    if (g == guard_) return;
-    if (guard_.active()) {
-      ir_.CreateBr(guard_end_);
-      ir_.SetInsertPoint(guard_end_);
-    }
-    guard_ = g;
-    if (!g.active()) return;
-    llvm::Function* f = ir_.GetInsertBlock()->getParent();
-    const std::string name = "branch" + std::to_string(g.piecewise) + "." + std::to_string(g.branch);
-    auto* then = llvm::BasicBlock::Create(m_.getContext(), name, f);
-    guard_end_ = llvm::BasicBlock::Create(m_.getContext(), name + ".end", f);
-    ir_.CreateCondBr(ir_.CreateOrReduce(lane_mask(g.piecewise, g.branch)), then, guard_end_);
-    ir_.SetInsertPoint(then);
+    guarded_.set(ir_, g, [&](const RowGuard& x) { return ir_.CreateOrReduce(lane_mask(x.piecewise, x.branch)); });
   }
 
   // Blend: every branch's coefficient, each lane takes its own.
@@ -226,8 +214,7 @@ class BatchDriver {
   int width_;
   CompactPlan plan_;
   std::vector<RowGuard> guards_;
-  RowGuard guard_;
-  llvm::BasicBlock* guard_end_ = nullptr;
+  GuardedEmission guarded_;
   llvm::IRBuilder<> ir_;
   llvm::Type* vec_;
   llvm::Value* tape_;

@@ -236,22 +236,10 @@ class CompactDriver {
   // What is emitted from here on runs only while g holds: one test of
   // in.branches (loaded once, at entry) per run of groups with one guard.
   void set_guard(const RowGuard& g) {
-    if (g == guard_) return;
-    if (guard_.active()) {
-      ir_.CreateBr(guard_end_);
-      ir_.SetInsertPoint(guard_end_);
-    }
-    guard_ = g;
-    if (!g.active()) return;
-    llvm::LLVMContext& ctx = m_.getContext();
-    llvm::Function* f = ir_.GetInsertBlock()->getParent();
-    const std::string name = "branch" + std::to_string(g.piecewise) + "." + std::to_string(g.branch);
-    auto* then = llvm::BasicBlock::Create(ctx, name, f);
-    guard_end_ = llvm::BasicBlock::Create(ctx, name + ".end", f);
-    llvm::Value* active =
-        ir_.CreateICmpEQ(loader_.branch(g.piecewise, g.n_branches), ir_.getInt32(static_cast<std::uint32_t>(g.branch)));
-    ir_.CreateCondBr(active, then, guard_end_);
-    ir_.SetInsertPoint(then);
+    guarded_.set(ir_, g, [&](const RowGuard& x) {
+      return ir_.CreateICmpEQ(loader_.branch(x.piecewise, x.n_branches),
+                              ir_.getInt32(static_cast<std::uint32_t>(x.branch)));
+    });
   }
 
   void emit_group(const CompactPlan::Group& g, std::size_t offset, llvm::Value* k, bool zero) {
@@ -286,8 +274,7 @@ class CompactDriver {
   const EmitConfig& cfg_;
   CompactPlan plan_;
   std::vector<RowGuard> guards_;  // per row
-  RowGuard guard_;                // the guard of the block ir_ emits into
-  llvm::BasicBlock* guard_end_ = nullptr;
+  GuardedEmission guarded_;
   llvm::IRBuilder<> ir_;
   llvm::Type* real_;
   llvm::Value* tape_;

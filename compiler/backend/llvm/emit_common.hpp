@@ -3,6 +3,7 @@
 #pragma once
 
 #include <map>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -84,6 +85,35 @@ struct RowGuard {
   int n_branches = 0;
   bool active() const { return piecewise >= 0; }
   bool operator==(const RowGuard&) const = default;
+};
+
+// Emission under row guards: what is emitted after set(g) runs only while g
+// holds, with one conditional branch per run of consecutive rows that share
+// a guard. `holds(g)` emits g's i1 test at the current insertion point (the
+// scalar shapes compare the branch index, the batch shape or-reduces a lane
+// mask).
+class GuardedEmission {
+ public:
+  template <class Holds>
+  void set(llvm::IRBuilder<>& ir, const RowGuard& g, Holds&& holds) {
+    if (g == guard_) return;
+    if (guard_.active()) {
+      ir.CreateBr(end_);
+      ir.SetInsertPoint(end_);
+    }
+    guard_ = g;
+    if (!g.active()) return;
+    llvm::Function* f = ir.GetInsertBlock()->getParent();
+    const std::string name = "branch" + std::to_string(g.piecewise) + "." + std::to_string(g.branch);
+    auto* then = llvm::BasicBlock::Create(f->getContext(), name, f);
+    end_ = llvm::BasicBlock::Create(f->getContext(), name + ".end", f);
+    ir.CreateCondBr(holds(g), then, end_);
+    ir.SetInsertPoint(then);
+  }
+
+ private:
+  RowGuard guard_;                   // the guard of the block emission is in
+  llvm::BasicBlock* end_ = nullptr;  // where that block joins the unguarded code
 };
 
 // The guards of d's rows, indexed by row (states: none). A guard naming a
