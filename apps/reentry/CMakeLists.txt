@@ -34,6 +34,7 @@ add_library(reentry_lib STATIC
   cmd_montecarlo.cpp
   tables.cpp
   tables_checkpoint.cpp
+  tables_lanes.cpp
   tables_markdown.cpp
   cmd_tables.cpp
   workprecision.cpp

@@ -103,6 +103,8 @@ class Campaign {
   // splits evenly over its trajectories. Thread-safe.
   std::vector<CampaignRow> fly_rows(std::int64_t first, std::int64_t count) const;
   int batch_width() const { return batch_width_; }
+  // The batch kernel of batch_width() lanes (null when it is 1).
+  const BatchKernel<double>* batch_kernel() const { return batch_.get(); }
 
  private:
   CampaignOptions o_;

@@ -39,9 +39,7 @@ CampaignOptions campaign_options(const MonteCarloArgs& a) {
   o.controls = parse_control_draw(a.controls);
   o.integrator = parse_integrator(a.integrator);
   o.backend = parse_backend(a.backend);
-  if (a.batch == "auto") o.batch = 0;
-  else if (a.batch == "1" || a.batch == "2" || a.batch == "4" || a.batch == "8") o.batch = std::stoi(a.batch);
-  else throw std::invalid_argument("--batch: '" + a.batch + "' (auto, 1, 2, 4 or 8)");
+  o.batch = parse_batch_option(a.batch);
   check_campaign_options(o);
   return o;
 }

@@ -22,6 +22,7 @@ struct TablesArgs {
   std::string tols = "1e-5,1e-6,1e-7,1e-8,1e-10,1e-12,1e-14", orders = "5-25", winds = "none,random";
   bool no_extras = false, resume = false, no_flights = false;
   int threads = 0;
+  std::string batch = "1";
   std::int64_t chunk = 50;
   std::string json, markdown, checkpoint, progress = "auto";
 };
@@ -34,6 +35,7 @@ TablesOptions tables_options(const TablesArgs& a) {
   o.threads = a.threads;
   o.extras = !a.no_extras;
   o.chunk = a.chunk;
+  o.batch = parse_batch_option(a.batch);
   require_at_least("--threads", a.threads, 0);
   require_at_least("--chunk", static_cast<double>(a.chunk), 1);
   if (a.resume && a.checkpoint.empty()) throw std::invalid_argument("--resume needs --checkpoint FILE");
@@ -78,6 +80,10 @@ void add_tables_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-extras", a->no_extras, "skip TSI with automatic order, dopri5 and rkf78");
   cmd->add_option("--threads", a->threads, "threads (0: all cores); cpu_s is summed over them")->capture_default_str();
+  cmd->add_option("--batch", a->batch,
+                  "trajectories per kernel call in the Taylor cells: 1 (one at a time, as the paper), 2, 4, 8 "
+                  "(the lanes of a batch kernel: jit) or auto (the host's widest)")
+      ->capture_default_str();
   cmd->add_option("--chunk", a->chunk,
                   "trajectories per chunk: each is flown with every cell before the next (interleaving)")
       ->capture_default_str();

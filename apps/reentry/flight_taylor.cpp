@@ -71,22 +71,18 @@ TaylorOptions<double> taylor_options(const FlightSpec& spec) {
   return opts;
 }
 
-namespace {
-
-void set_start(TaylorIntegrator<double>& ti, const FlightStart& st, FlightResult& out) {
+void apply_start(TaylorIntegrator<double>& ti, const FlightStart& st) {
   ti.set_params(st.params);
   ti.set_state(Eigen::Map<const Vector<double>>(st.x0.data(), 7));
   ti.set_modes(st.modes);
   for (std::size_t i = 0; i < st.tables.size(); ++i) ti.set_table(static_cast<int>(i), st.tables[i]);
-  out.order = ti.order();
 }
-
-}  // namespace
 
 TaylorFlight::TaylorFlight(const Simulator& sim, const FlightSpec& spec, const FlightStart& st, FlightResult& out,
                            TaylorIntegrator<double>& ti)
     : spec_(&spec), ti_(&ti), rec_(sim, spec, st, out), x_(7) {
-  set_start(ti, st, out);
+  apply_start(ti, st);
+  out.order = ti.order();
   const KernelInfo& info = sim.info();
   rec_.begin();
   // Rows of q_c, n_g, q_bar in the tape: step rows if an event reads them.

@@ -16,6 +16,9 @@ namespace taylorc::reentry::detail {
 // The integrator options of a Taylor flight.
 TaylorOptions<double> taylor_options(const FlightSpec& spec);
 
+// Sets `ti` to the start `st`: parameters, state, modes and tables.
+void apply_start(TaylorIntegrator<double>& ti, const FlightStart& st);
+
 class TaylorFlight {
  public:
   // Sets `ti` (made with taylor_options(spec)) to the start `st`; sim, spec,

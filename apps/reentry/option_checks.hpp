@@ -47,6 +47,13 @@ inline std::vector<std::string> split_commas(const std::string& text) {
   return out;
 }
 
+// --batch: "auto" -> 0, "1", "2", "4", "8" -> the lane count.
+inline int parse_batch_option(const std::string& text) {
+  if (text == "auto") return 0;
+  if (text == "1" || text == "2" || text == "4" || text == "8") return std::stoi(text);
+  throw std::invalid_argument("--batch: '" + text + "' (auto, 1, 2, 4 or 8)");
+}
+
 // "1e-6,1e-8" -> {1e-6, 1e-8}, each a number > 0 (e.g. --tols).
 std::vector<double> parse_positive_list(const std::string& option, const std::string& text);
 

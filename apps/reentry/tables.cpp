@@ -12,6 +12,7 @@
 
 #include "apps/reentry/campaign_runner.hpp"
 #include "apps/reentry/tables_checkpoint.hpp"
+#include "apps/reentry/tables_lanes.hpp"
 
 namespace taylorc::reentry {
 
@@ -57,16 +58,57 @@ std::unique_ptr<Campaign> make_campaign(const TablesOptions& o, bool wind, bool 
   c.jit_shape = "compact";
   c.integrator = Integrator::tsi;
   c.order = 0;
+  c.batch = cartesian ? 1 : o.batch;  // the Cartesian model flies Runge-Kutta cells only
   return std::make_unique<Campaign>(c);
 }
 
 // Flies trajectories [first, first + count) of `wc` with every cell of its
 // plan, trajectory by trajectory (the interleaving of tables.hpp).
+// Whether cell c of `wc` flies in the lanes of the batch kernel.
+bool in_lanes(const WindCase& wc, const CellPlan& c) {
+  return c.integrator == Integrator::tsi && !c.cartesian && wc.spherical->batch_width() > 1;
+}
+
+// The Taylor cells of a chunk in lanes, one cell per task: cpu, terminal
+// and taem of (trajectory i, cell j) at i * cells + j, as fly_chunk's.
+// Returns per cell whether it is flown (a cell whose batch threw is not:
+// fly_chunk flies it one trajectory at a time).
+std::vector<char> fly_lane_cells(const WindCase& wc, std::int64_t first, std::int64_t count, std::vector<double>& cpu,
+                                 std::vector<char>& terminal, std::vector<char>& taem) {
+  const std::size_t cells = wc.plan.size();
+  std::vector<FlightSpec> specs;
+  for (std::int64_t i = 0; i < count; ++i) {
+    specs.push_back(wc.spherical->spec(first + i));
+    specs.back().track = false;
+  }
+  std::vector<char> flown(cells, 0);
+  tbb::parallel_for(std::size_t{0}, cells, [&](std::size_t j) {
+    const CellPlan& c = wc.plan[j];
+    if (!in_lanes(wc, c)) return;
+    LaneCellFlights f;
+    try {
+      f = fly_cell_in_lanes(*wc.spherical, specs, c.eps, c.order);
+    } catch (const std::exception&) {
+      return;
+    }
+    flown[j] = 1;
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      const std::size_t at = i * cells + j;
+      cpu[at] = f.cpu_s / static_cast<double>(specs.size());  // a batch's time is shared evenly
+      terminal[at] = f.terminal[i];
+      taem[at] = f.taem[i];
+    }
+  });
+  return flown;
+}
+
 ChunkSums fly_chunk(const WindCase& wc, std::int64_t first, std::int64_t count, tbb::task_arena& arena) {
   const std::size_t cells = wc.plan.size();
   std::vector<double> cpu(static_cast<std::size_t>(count) * cells, 0.0);
   std::vector<char> terminal(cpu.size(), 0), taem(cpu.size(), 0);
   arena.execute([&] {
+    std::vector<char> in_lanes_flown(cells, 0);
+    if (wc.spherical->batch_width() > 1) in_lanes_flown = fly_lane_cells(wc, first, count, cpu, terminal, taem);
     tbb::parallel_for(std::int64_t{0}, count, [&](std::int64_t i) {
       FlightSpec spherical = wc.spherical->spec(first + i);
       spherical.track = false;  // the integrator alone, as the paper times it
@@ -77,6 +119,7 @@ ChunkSums fly_chunk(const WindCase& wc, std::int64_t first, std::int64_t count, 
       }
       for (std::size_t j = 0; j < cells; ++j) {
         const CellPlan& c = wc.plan[j];
+        if (in_lanes_flown[j]) continue;
         FlightSpec& s = c.cartesian ? *cartesian : spherical;
         s.integrator = c.integrator;
         s.tol = c.eps;
@@ -187,18 +230,21 @@ void assemble(const TablesOptions& o, const WindCase& wc, const std::vector<Chun
 nlohmann::ordered_json tables_identity(const TablesOptions& o) {
   nlohmann::ordered_json winds = nlohmann::ordered_json::array();
   for (bool w : o.winds) winds.push_back(w ? "random" : "none");
-  return {{"n", o.draw.n},
-          {"seed", o.draw.seed},
-          {"controls", to_string(o.draw.controls)},
-          {"alpha_spread_deg", o.draw.alpha_spread_deg},
-          {"sigma_spread_deg", o.draw.sigma_spread_deg},
-          {"t_max", o.draw.t_max},
-          {"tols", o.tols},
-          {"orders", {o.order_min, o.order_max}},
-          {"winds", winds},
-          {"backend", to_string(o.backend)},
-          {"extras", o.extras},
-          {"chunk", o.chunk}};
+  nlohmann::ordered_json id = {{"n", o.draw.n},
+                               {"seed", o.draw.seed},
+                               {"controls", to_string(o.draw.controls)},
+                               {"alpha_spread_deg", o.draw.alpha_spread_deg},
+                               {"sigma_spread_deg", o.draw.sigma_spread_deg},
+                               {"t_max", o.draw.t_max},
+                               {"tols", o.tols},
+                               {"orders", {o.order_min, o.order_max}},
+                               {"winds", winds},
+                               {"backend", to_string(o.backend)},
+                               {"extras", o.extras},
+                               {"chunk", o.chunk}};
+  // Written only when not 1, so that checkpoints from before --batch resume.
+  if (o.batch != 1) id["batch"] = o.batch;
+  return id;
 }
 
 TablesResult compute_tables(const TablesOptions& o, const TablesRun& run) {
@@ -251,6 +297,7 @@ TablesResult compute_tables(const TablesOptions& o, const TablesRun& run) {
   out.n = n;
   for (const WindCase& wc : cases) out.n = std::min(out.n, covered(chunks(), wc.wind));
   out.complete = out.n == n;
+  out.batch_width = cases.front().spherical->batch_width();
   for (const WindCase& wc : cases) assemble(o, wc, chunks(), out.n, out);
   return out;
 }
@@ -286,6 +333,7 @@ nlohmann::ordered_json tables_json(const TablesOptions& o, const TablesResult& r
   j["seed"] = o.draw.seed;
   j["controls"] = to_string(o.draw.controls);
   j["backend"] = to_string(o.backend);
+  j["batch"] = r.batch_width;
   j["cpu_s"] = "CPU time of the whole batch, summed over threads (one core's time)";
   for (const auto& [key, cells] : {std::pair{"table2", &r.table2}, std::pair{"table2_sweep", &r.sweep}}) {
     nlohmann::ordered_json a = nlohmann::ordered_json::array();

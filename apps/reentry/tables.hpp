@@ -11,7 +11,8 @@
 //
 // The cells are interleaved: the batch is flown in chunks of trajectories,
 // and each trajectory of a chunk is flown with every cell's method before
-// the next one, so a drift of the machine's speed (up to 1.7x between
+// the next one (with --batch W > 1, each Taylor cell flies the whole chunk
+// in W lanes, tables_lanes.hpp), so a drift of the machine's speed (up to 1.7x between
 // minutes here) falls on every cell alike, and the chunks done so far are
 // always a complete, smaller set of tables (a stopped run reports them; a
 // checkpoint file lets the next run go on from there).
@@ -39,6 +40,10 @@ struct TablesOptions {
   bool extras = true;  // TSI automatic order, dopri5, rkf78
   int threads = 0;
   std::int64_t chunk = 50;  // trajectories per chunk (the unit of interleaving and of the checkpoint)
+  // Trajectories per kernel call in the Taylor cells (docs/batch.md): 1 one
+  // at a time, as the paper; 2, 4, 8 in the lanes of a batch kernel (jit
+  // or interp); 0 the host's widest. The flights end the same either way.
+  int batch = 1;
 };
 
 // One batch: N flights of one method at one tolerance.
@@ -63,6 +68,7 @@ struct RatioRow {
 struct TablesResult {
   std::int64_t n = 0;             // trajectories per batch in these tables
   bool complete = true;           // false: stopped before options.draw.n
+  int batch_width = 1;            // lanes per kernel call of the Taylor cells
   std::vector<BatchCell> sweep;   // every TSI fixed-order cell
   std::vector<BatchCell> table2;  // the fastest order per (eps, wind)
   std::vector<RatioRow> table5, table6;

@@ -321,6 +321,32 @@ TEST(Tables, ACheckpointCutMidLineResumesToTheSameTables) {
   EXPECT_NE(r.err.find("--checkpoint"), std::string::npos) << r.err;
 }
 
+// --batch 4: the Taylor cells in the lanes of a batch kernel; every flight
+// ends as it does one at a time (the lanes are the scalar kernel bit for bit).
+TEST(Tables, TaylorCellsInLanesEndAsOneAtATime) {
+  const std::string grid =
+      "tables --n 6 --chunk 3 --tols 1e-6 --orders 7-8 --winds none,random --threads 2 --progress off";
+  const std::string one = temp_path("tables_b1.json"), four = temp_path("tables_b4.json");
+  auto r = run_reentry(grid + " --json " + one);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  r = run_reentry(grid + " --batch 4 --json " + four);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto a = nlohmann::json::parse(read_text(one)), b = nlohmann::json::parse(read_text(four));
+  EXPECT_EQ(a["batch"], 1);
+  EXPECT_EQ(b["batch"], 4);
+  EXPECT_EQ(cell_outcomes(a), cell_outcomes(b));
+  for (const auto& c : b["table2_sweep"]) {
+    EXPECT_GT(c["cpu_s"].get<double>(), 0.0);
+    EXPECT_EQ(c["terminal"].get<int>(), 6);  // the comparison is not of failed flights
+  }
+  r = run_reentry(grid + " --batch 3");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--batch"), std::string::npos) << r.err;
+  r = run_reentry(grid + " --backend cpp --batch 4");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find("--batch"), std::string::npos) << r.err;
+}
+
 TEST(WorkPrecision, ErrorsShrinkWithTheTolerance) {
   const std::string js = temp_path("wp.json");
   const auto r = run_reentry("workprecision --n 2 --tols 1e-6,1e-10 --methods tsi-cpp,rkf56-gstop --json " + js);
