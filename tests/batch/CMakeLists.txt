@@ -12,3 +12,5 @@ endfunction()
 taylorc_batch_test(batch_tests test_batch_integrator.cpp compiler runtime)
 taylorc_batch_test(batch_jit_tests test_batch_jit.cpp compiler_llvm runtime)
 taylorc_batch_test(batch_campaign_tests test_campaign_batch.cpp reentry_lib)
+# The batch kernels' memory and disk caches, in the JIT tests' executable.
+target_sources(batch_jit_tests PRIVATE test_batch_cache.cpp)

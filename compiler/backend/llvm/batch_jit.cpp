@@ -1,11 +1,21 @@
 #include "compiler/backend/llvm/batch_jit.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <future>
+#include <mutex>
 #include <string>
+#include <unordered_map>
+
+#include <llvm/Support/SHA256.h>
 
 #include "compiler/backend/kernel_info.hpp"
 #include "compiler/backend/llvm/batch_emitter.hpp"
+#include "compiler/backend/llvm/cache_key.hpp"
 #include "compiler/backend/llvm/codegen.hpp"
+#include "compiler/backend/llvm/disk_cache.hpp"
 #include "compiler/backend/llvm/host_target.hpp"
 #include "compiler/backend/llvm/jit.hpp"
 #include "compiler/backend/llvm/jit_api.hpp"
@@ -17,36 +27,131 @@ namespace taylorc {
 
 namespace {
 
+using namespace llvm_backend;
+
+using JetFn = void (*)(double*, int, const BatchInputs<double>*);
+
+// Linked batch code, shared by every kernel of one key in the process.
+struct BatchCode {
+  std::unique_ptr<LinkedObject> object;
+  JetFn jet = nullptr;
+  std::size_t object_bytes = 0;
+};
+using BatchCodePtr = std::shared_ptr<const BatchCode>;
+
 class JitBatchKernel final : public BatchKernel<double> {
  public:
-  using JetFn = void (*)(double*, int, const BatchInputs<double>*);
-
-  JitBatchKernel(std::unique_ptr<llvm_backend::LinkedObject> object, std::shared_ptr<const Kernel<double>> scalar,
-                 int width)
-      : object_(std::move(object)),
-        scalar_(std::move(scalar)),
-        width_(width),
-        jet_(reinterpret_cast<JetFn>(object_->address(llvm_backend::kBatchJetSymbol))) {}
+  JitBatchKernel(BatchCodePtr code, std::shared_ptr<const Kernel<double>> scalar, BatchJitStats stats)
+      : code_(std::move(code)), scalar_(std::move(scalar)), stats_(stats) {}
 
   const KernelInfo& info() const override { return scalar_->info(); }
-  int width() const override { return width_; }
+  int width() const override { return stats_.width; }
   void jet(double* tape, int order, const BatchInputs<double>& in) const override {
     if (order < 0) throw std::invalid_argument("taylorc: jet order must be >= 0, got " + std::to_string(order));
-    jet_(tape, order, &in);
+    code_->jet(tape, order, &in);
   }
   const Kernel<double>& scalar() const override { return *scalar_; }
+  const BatchJitStats& stats() const { return stats_; }
 
  private:
-  std::unique_ptr<llvm_backend::LinkedObject> object_;
+  BatchCodePtr code_;
   std::shared_ptr<const Kernel<double>> scalar_;
-  int width_;
-  JetFn jet_;
+  BatchJitStats stats_;
 };
+
+// Everything that changes the batch code: the dynamics (the only
+// decomposition the batch jet runs), the lane width, the input counts, the
+// shape (compact, any order: the order is a runtime argument; always exact)
+// and what the scalar key has of the host and the code format.
+CacheKey batch_cache_key(const LoweredModel& lowered, int width, const InputCounts& counts) {
+  const std::string text = "taylorc jit batch code v" + std::to_string(kCodeFormatVersion) + "\n" +
+                           host_target().description() + "\nwidth " + std::to_string(width) +
+                           " shape compact order any exact\ninputs " + std::to_string(counts.n_params) + " " +
+                           std::to_string(counts.n_modes) + " " + std::to_string(counts.n_tables) + " " +
+                           std::to_string(counts.n_piecewise) + "\n[dynamics]\n" + canonical_text(lowered.dynamics);
+  CacheKey key;
+  key.digest =
+      llvm::SHA256::hash(llvm::ArrayRef<std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+  return key;
+}
+
+std::string entry_name(const model::Model& m, int width) { return m.name + "_batch" + std::to_string(width); }
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+DiskEntry compile_batch_object(const model::Model& m, const LoweredModel& lowered, int width) {
+  llvm::LLVMContext ctx;
+  auto tm = create_host_machine();
+  auto module = std::make_unique<llvm::Module>(entry_name(m, width), ctx);
+  module->setTargetTriple(tm->getTargetTriple().str());
+  module->setDataLayout(tm->createDataLayout());
+  emit_batch_jet(*module, lowered.dynamics, width, input_counts(m));
+  verify_module(*module);
+  optimise_module(*module, *tm, false);
+  DiskEntry entry;
+  entry.ir_instructions = count_instructions(*module);
+  entry.object = emit_object(*module, *tm);
+  return entry;
+}
+
+BatchCodePtr link_batch(const DiskEntry& entry, const std::string& name, BatchJitStats& stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto code = std::make_shared<BatchCode>();
+  code->object = LinkedObject::link(entry.object, name);
+  code->jet = reinterpret_cast<JetFn>(code->object->address(kBatchJetSymbol));
+  code->object_bytes = entry.object.size();
+  stats.link_ms = ms_since(t0);
+  return code;
+}
+
+// Disk, then a cold compilation (stored back to disk), as the scalar JIT.
+BatchCodePtr build(const model::Model& m, const LoweredModel& lowered, int width, const CacheKey& key,
+                   const JitOptions& opts, BatchJitStats& stats) {
+  const std::string name = entry_name(m, width);
+  const std::optional<DiskCache> disk = DiskCache::open(opts);
+  if (disk) {
+    if (auto entry = disk->load(key, name)) {
+      try {
+        BatchCodePtr code = link_batch(*entry, name, stats);
+        stats.cache = JitCacheHit::Disk;
+        return code;
+      } catch (const CompileError& e) {  // checksummed but unloadable: treat as corrupt
+        DiskCache::warn_corrupt(disk->entry_path(key, name), e.what());
+      }
+    }
+  }
+  const DiskEntry entry = compile_batch_object(m, lowered, width);
+  BatchCodePtr code = link_batch(entry, name, stats);
+  if (disk) disk->store(key, name, entry);
+  return code;
+}
+
+struct MemoryCache {
+  std::mutex mutex;
+  std::unordered_map<std::string, std::shared_future<BatchCodePtr>> entries;
+
+  static MemoryCache& global() {
+    static MemoryCache instance;
+    return instance;
+  }
+  bool contains(const std::string& id) {
+    std::lock_guard lock(mutex);
+    return entries.count(id) != 0;
+  }
+};
+
+int checked_width(int width) {
+  if (width == 0) width = host_batch_width();
+  if (width < 1 || width > 8) throw CompileError("taylorc: batch width must be 1 to 8, not " + std::to_string(width));
+  return width;
+}
 
 }  // namespace
 
 int host_batch_width() {
-  const auto& f = llvm_backend::host_target().features;
+  const auto& f = host_target().features;
   auto has = [&](const char* name) { return std::find(f.begin(), f.end(), name) != f.end(); };
   if (has("+avx512f")) return 8;
   if (has("+avx")) return 4;
@@ -54,23 +159,74 @@ int host_batch_width() {
 }
 
 std::shared_ptr<const BatchKernel<double>> jit_compile_batch(const model::Model& m, int width, const JitOptions& opts) {
-  using namespace llvm_backend;
-  if (width == 0) width = host_batch_width();
-  if (width < 1 || width > 8) throw CompileError("taylorc: batch width must be 1 to 8, not " + std::to_string(width));
+  const auto t0 = std::chrono::steady_clock::now();
+  width = checked_width(width);
   std::shared_ptr<const Kernel<double>> scalar = jit_compile(m, opts);
   const LoweredModel lowered = lower_for_jit(m);
+  const CacheKey key = batch_cache_key(lowered, width, input_counts(m));
+  const std::string id = key.hex();
 
-  llvm::LLVMContext ctx;
-  auto tm = create_host_machine();
-  auto module = std::make_unique<llvm::Module>(m.name + "_batch", ctx);
-  module->setTargetTriple(tm->getTargetTriple().str());
-  module->setDataLayout(tm->createDataLayout());
-  emit_batch_jet(*module, lowered.dynamics, width, input_counts(m));
-  verify_module(*module);
-  optimise_module(*module, *tm, false);
-  const std::string object = emit_object(*module, *tm);
-  auto linked = LinkedObject::link(object, m.name + "_batch" + std::to_string(width));
-  return std::make_shared<JitBatchKernel>(std::move(linked), std::move(scalar), width);
+  BatchJitStats stats;
+  stats.width = width;
+  MemoryCache& memory = MemoryCache::global();
+  std::promise<BatchCodePtr> promise;
+  std::shared_future<BatchCodePtr> future;
+  bool owner = false;
+  {
+    std::lock_guard lock(memory.mutex);
+    if (auto it = memory.entries.find(id); it != memory.entries.end()) {
+      future = it->second;
+    } else {
+      owner = true;
+      future = promise.get_future().share();
+      memory.entries.emplace(id, future);
+    }
+  }
+  BatchCodePtr code;
+  if (owner) {
+    try {
+      code = build(m, lowered, width, key, opts, stats);
+      promise.set_value(code);
+    } catch (...) {
+      promise.set_exception(std::current_exception());
+      std::lock_guard lock(memory.mutex);
+      memory.entries.erase(id);  // a later request tries again
+      throw;
+    }
+  } else {
+    code = future.get();  // rethrows the owner's failure
+    stats.cache = JitCacheHit::Memory;
+  }
+  stats.object_bytes = code->object_bytes;
+  stats.compile_ms = ms_since(t0);
+  if (opts.verbose)
+    std::fprintf(stderr, "taylorc: jit %s: batch W=%d, %zu-byte object, %.2f ms (cache: %s; link %.2f ms)\n",
+                 m.name.c_str(), width, stats.object_bytes, stats.compile_ms, to_string(stats.cache), stats.link_ms);
+  return std::make_shared<JitBatchKernel>(std::move(code), std::move(scalar), stats);
+}
+
+const BatchJitStats* batch_jit_stats(const BatchKernel<double>& k) {
+  const auto* j = dynamic_cast<const JitBatchKernel*>(&k);
+  return j ? &j->stats() : nullptr;
+}
+
+bool batch_kernel_cached(const model::Model& m, int width, const JitOptions& opts) {
+  width = checked_width(width);
+  const LoweredModel lowered = lower_for_jit(m);
+  const CacheKey key = batch_cache_key(lowered, width, input_counts(m));
+  if (MemoryCache::global().contains(key.hex())) return true;
+  const std::optional<std::filesystem::path> dir = DiskCache::directory_for(opts);
+  if (!dir) return false;
+  std::error_code ec;
+  // The entry's name, without opening (and so trusting) the directory: a
+  // look-up, not a load; jit_compile_batch checks it as any entry.
+  return std::filesystem::exists(DiskCache(*dir, 0).entry_path(key, entry_name(m, width)), ec);
+}
+
+void clear_batch_jit_memory_cache() {
+  MemoryCache& memory = MemoryCache::global();
+  std::lock_guard lock(memory.mutex);
+  memory.entries.clear();
 }
 
 }  // namespace taylorc

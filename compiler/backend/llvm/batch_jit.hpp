@@ -7,10 +7,13 @@
 //   BatchTaylorIntegrator<double> bi(*k, opts);
 //
 // Its scalar() kernel is the scalar JIT kernel of the same model (bit for
-// bit the interpreter, as every lane of the batch kernel). Compiled per call
-// (tens of milliseconds; no cache). CompileError on failure.
+// bit the interpreter, as every lane of the batch kernel). Cached as the
+// scalar kernels are (docs/jit-cache.md): once per process in memory, once
+// per machine on disk (the same directory, trust rules and bound; the key
+// adds the lane width). CompileError on failure.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 
 #include "compiler/backend/llvm/jit_options.hpp"
@@ -23,9 +26,28 @@ namespace taylorc {
 // AVX-512, 4 with AVX, else 2.
 int host_batch_width();
 
-// width 0: host_batch_width(). opts: the scalar kernel's options (the batch
-// code is always exact: fast-math options do not apply to it).
+// width 0: host_batch_width(). opts: the scalar kernel's options, and the
+// disk cache's (use_disk_cache, cache_dir, verbose); the batch code is
+// always exact: fast-math options do not apply to it.
 std::shared_ptr<const BatchKernel<double>> jit_compile_batch(const model::Model& m, int width = 0,
                                                              const JitOptions& opts = {});
+
+struct BatchJitStats {
+  int width = 0;
+  JitCacheHit cache = JitCacheHit::None;
+  double compile_ms = 0.0;  // wall time of the request (scalar kernel and look-ups included)
+  double link_ms = 0.0;     // linking the object (cold or from disk)
+  std::size_t object_bytes = 0;
+};
+// The stats of a JIT batch kernel, nullptr for other batch kernels.
+const BatchJitStats* batch_jit_stats(const BatchKernel<double>& k);
+
+// Whether jit_compile_batch(m, width, opts) would find its code in this
+// process's memory or in the disk cache (no compilation, no warning).
+bool batch_kernel_cached(const model::Model& m, int width = 0, const JitOptions& opts = {});
+
+// Forgets the batch code held in memory (kernels handed out stay valid), as
+// a new process would start.
+void clear_batch_jit_memory_cache();
 
 }  // namespace taylorc
