@@ -37,6 +37,11 @@ std::vector<CampaignRow> Campaign::fly_batch(std::int64_t first, std::int64_t co
   options.tol = o_.tol;
   options.order = o_.order;
   BatchTaylorIntegrator<double> bi(*batch_, detail::taylor_options(options));
+  // The recorder's maxima read the rows of q_c, n_g and q_bar (TaylorFlight).
+  std::vector<int> recorded;
+  for (int c = 0; c < 3; ++c)
+    recorded.push_back(sim_->info().output_var[static_cast<std::size_t>(sim_->limit_output(c))]);
+  bi.read_rows(recorded);
 
   double spec_cpu = 0;  // drawing the trajectories and their winds
   const auto fail = [](LaneFlight& f, const std::exception& e) {

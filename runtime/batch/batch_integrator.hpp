@@ -18,7 +18,8 @@
 // discontinuity layer's State: branches, segments, event log, Zeno run).
 // Per round, one batch jet for every lane in flight, then each lane takes
 // one step of its propagate_until (Propagation) with its slice of the jet
-// (LaneKernel): its own step size, G-stops, events and terminal outcome.
+// (LaneKernel: the rows a step reads, see read_rows): its own step size,
+// G-stops, events and terminal outcome.
 // A jet a lane needs again within a step (a branch switched at the step
 // start, after an event) is the scalar kernel's. A lane whose trajectory ends
 // reports it and takes the next one at once (refill), so no lane idles while
@@ -79,6 +80,13 @@ class BatchTaylorIntegrator {
   using Advance = std::function<bool(int index, int lane, TaylorIntegrator<T>& ti)>;
   using End = std::function<void(int index, int lane, TaylorIntegrator<T>& ti)>;
   void run_steps(int n, const Begin& begin, const Advance& advance, const End& end);
+
+  // Rows of the lanes' tape() the caller reads besides a step's own
+  // (states, event functions, switch arguments), which are the only rows a
+  // lane's tape is given from the batch jet; before run.
+  void read_rows(const std::vector<int>& rows) {
+    for (Lane& lane : lanes_) lane.kernel->read_rows(rows);
+  }
 
   const BatchStats& stats() const { return stats_; }
 

@@ -1,6 +1,10 @@
 // A lane of a batch as a scalar Kernel<T>: each lane's TaylorIntegrator
 // calls it as it would any kernel, and it hands back the lane's slice of the
-// batch jet the BatchTaylorIntegrator computed for all lanes at once.
+// batch jet the BatchTaylorIntegrator computed for all lanes at once: the
+// rows a step reads (states, event functions, the arguments of piecewise
+// definitions and tables) and those the caller names (read_rows), a few of
+// the model's hundreds for HORUS; the other rows of the lane's tape are not
+// written (as the output rows a skip_outputs jet leaves).
 //
 // It does so only when the call's inputs are exactly those the batch was
 // computed for (state, time, parameters, modes, branches, segments: compared
@@ -10,6 +14,7 @@
 // takes exactly the scalar integrator's steps.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -28,6 +33,22 @@ class LaneKernel final : public Kernel<T> {
     modes_.resize(info.mode_names.size());
     branches_.resize(static_cast<std::size_t>(info.n_piecewise));
     segments_.resize(info.tables.size() * kTableSegmentStride);
+    std::vector<int> rows;
+    for (int i = 0; i < info.n_states; ++i) rows.push_back(i);
+    for (const EventInfo& e : info.events) rows.push_back(e.var);
+    for (const PiecewiseInfo& p : info.piecewise) rows.push_back(p.arg_var);
+    for (const TableInfo& t : info.tables) rows.push_back(t.arg_var);
+    read_rows(rows);
+  }
+
+  // Rows of the lane's tape the caller reads too (say, an output among the
+  // step rows, TaylorIntegrator::tape()); rows outside [0, n_step_vars)
+  // are never computed for a step and are ignored.
+  void read_rows(const std::vector<int>& rows) {
+    for (int v : rows)
+      if (v >= 0 && v < batch_->info().n_step_vars) rows_.push_back(v);
+    std::sort(rows_.begin(), rows_.end());
+    rows_.erase(std::unique(rows_.begin(), rows_.end()), rows_.end());
   }
 
   const KernelInfo& info() const override { return batch_->info(); }
@@ -56,9 +77,8 @@ class LaneKernel final : public Kernel<T> {
   bool pending() const { return pending_; }
 
   void jet(T* tape, int order, const StepInputs<T>& in) const override {
-    const int n_rows = batch_->info().n_step_vars;
     if (pending_ && tape_ != nullptr && order == order_ && in.skip_outputs && matches(tape, order, in)) {
-      gather_lane(tape_, n_rows, order, batch_->width(), lane_, tape);
+      gather_rows(tape_, rows_, order, batch_->width(), lane_, tape);
       pending_ = false;
       ++served_;
       return;
@@ -88,6 +108,7 @@ class LaneKernel final : public Kernel<T> {
 
   const BatchKernel<T>* batch_;
   int lane_;
+  std::vector<int> rows_;  // served from the batch tape, ascending
   std::vector<T> state_, params_, modes_, segments_;
   std::vector<std::int32_t> branches_;
   T t_ = T(0);

@@ -19,6 +19,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "runtime/kernel/kernel.hpp"
 
@@ -57,12 +58,15 @@ inline std::size_t batch_index(int v, int k, int order, int width, int lane) {
          static_cast<std::size_t>(lane);
 }
 
-// Copies rows [0, n_rows) of one lane of a batch tape into a scalar tape.
+// Copies the given rows of one lane of a batch tape into a scalar tape.
 template <class T>
-void gather_lane(const T* batch, int n_rows, int order, int width, int lane, T* scalar) {
-  const std::size_t n = static_cast<std::size_t>(n_rows) * static_cast<std::size_t>(order + 1);
-  const T* src = batch + lane;
-  for (std::size_t i = 0; i < n; ++i) scalar[i] = src[i * static_cast<std::size_t>(width)];
+void gather_rows(const T* batch, const std::vector<int>& rows, int order, int width, int lane, T* scalar) {
+  const std::size_t n = static_cast<std::size_t>(order + 1), w = static_cast<std::size_t>(width);
+  for (int v : rows) {
+    const T* src = batch + static_cast<std::size_t>(v) * n * w + static_cast<std::size_t>(lane);
+    T* dst = scalar + static_cast<std::size_t>(v) * n;
+    for (std::size_t k = 0; k < n; ++k) dst[k] = src[k * w];
+  }
 }
 
 }  // namespace taylorc
