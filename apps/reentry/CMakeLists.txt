@@ -25,6 +25,7 @@ add_library(reentry_lib STATIC
   option_checks.cpp
   campaign.cpp
   campaign_batch.cpp
+  campaign_batch_width.cpp
   campaign_csv.cpp
   campaign_runner.cpp
   campaign_writer.cpp

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "apps/reentry/campaign_batch_width.hpp"
 #include "apps/reentry/option_checks.hpp"
 #include "compiler/backend/llvm/batch_jit.hpp"
 #include "runtime/integrator/step_control.hpp"
@@ -93,8 +94,14 @@ Campaign::Campaign(const CampaignOptions& o) : o_(o) {
   req.models_dir = o_.models_dir;
   req.jit_shape = o_.jit_shape;
   sim_ = std::make_unique<Simulator>(load_horus_kernel(req).kernel);
-  const bool batchable = o_.integrator == Integrator::tsi && o_.backend != Backend::cpp;
-  batch_width_ = o_.batch != 0 ? o_.batch : batchable ? host_batch_width() : 1;
+  BatchWidthQuery q;  // --batch auto: campaign_batch_width.hpp
+  q.requested = o_.batch;
+  q.batchable = o_.integrator == Integrator::tsi && o_.backend != Backend::cpp;
+  q.compiles = o_.backend == Backend::jit;
+  q.host_width = host_batch_width();
+  q.trajectories = o_.n;
+  q.cached = q.requested == 0 && q.batchable && q.compiles && horus_batch_kernel_cached(req, q.host_width);
+  batch_width_ = choose_batch_width(q);
   if (batch_width_ > 1) batch_ = load_horus_batch_kernel(req, batch_width_);
   if (o_.wind) {
     const std::string dir = o_.models_dir.empty() ? default_models_dir() : o_.models_dir;

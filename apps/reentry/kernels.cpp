@@ -76,6 +76,12 @@ std::shared_ptr<const BatchKernel<double>> load_horus_batch_kernel(const KernelR
   return jit_compile_batch(m, width, jit_options(req));
 }
 
+bool horus_batch_kernel_cached(const KernelRequest& req, int width) {
+  if (req.backend != Backend::jit) return false;
+  const std::string dir = req.models_dir.empty() ? default_models_dir() : req.models_dir;
+  return batch_kernel_cached(load_model_file(dir + "/" + model_name(req) + ".ode"), width, jit_options(req));
+}
+
 LoadedKernel load_horus_kernel(const KernelRequest& req) {
   const auto start = std::chrono::steady_clock::now();
   const std::string name = model_name(req);

@@ -49,5 +49,7 @@ LoadedKernel load_horus_kernel(const KernelRequest& request);
 // std::invalid_argument for cpp): its scalar() computes what
 // load_horus_kernel's kernel does, bit for bit.
 std::shared_ptr<const BatchKernel<double>> load_horus_batch_kernel(const KernelRequest& request, int width);
+// Whether that batch kernel is JIT code already in the cache (memory or disk).
+bool horus_batch_kernel_cached(const KernelRequest& request, int width);
 
 }  // namespace taylorc::reentry

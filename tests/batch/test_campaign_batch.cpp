@@ -9,7 +9,10 @@
 #include <vector>
 
 #include "apps/reentry/campaign.hpp"
+#include "apps/reentry/campaign_batch_width.hpp"
 #include "apps/reentry/campaign_csv.hpp"
+#include "compiler/backend/llvm/batch_jit.hpp"
+#include "runtime/integrator/step_control.hpp"
 
 namespace taylorc::reentry {
 namespace {
@@ -52,10 +55,41 @@ TEST(CampaignBatch, HorusLanesGiveTheScalarRows) { check_campaign(false, 1e-8, 4
 TEST(CampaignBatch, HorusWindLanesGiveTheScalarRows) { check_campaign(true, 1e-8, 8); }
 TEST(CampaignBatch, HorusWindTightToleranceTwoLanes) { check_campaign(true, 1e-12, 2); }
 
-TEST(CampaignBatch, AutoIsTheHostsWidthForTsiOnJitElseOne) {
+// --batch auto (campaign_batch_width.hpp): the widest native width, but 1
+// where a cold batch kernel would cost more than it saves.
+TEST(CampaignBatch, AutoChoosesTheWidthByCacheAndCampaignSize) {
+  BatchWidthQuery q;
+  q.batchable = true;
+  q.compiles = true;
+  q.host_width = 4;
+  q.trajectories = 100;
+  EXPECT_EQ(choose_batch_width(q), 1);  // cold and small: the compilation would not pay
+  q.trajectories = kBatchCompilePaysFrom;
+  EXPECT_EQ(choose_batch_width(q), 4);  // cold but long enough
+  q.trajectories = 1;
+  q.cached = true;
+  EXPECT_EQ(choose_batch_width(q), 4);  // cached: milliseconds
+  q.cached = false;
+  q.compiles = false;
+  EXPECT_EQ(choose_batch_width(q), 4);  // the interpreter compiles nothing
+  q.host_width = 8;
+  EXPECT_EQ(choose_batch_width(q), 8);
+  q.batchable = false;
+  EXPECT_EQ(choose_batch_width(q), 1);  // rkf56, odeint, the cpp backend
+  q.requested = 2;
+  EXPECT_EQ(choose_batch_width(q), 2);  // an explicit width is taken as given
+}
+
+TEST(CampaignBatch, AutoIsTheHostsWidthForTsiOnACachedOrInterpretedKernelElseOne) {
   CampaignOptions o;
   o.n = 1;
-  EXPECT_GE(Campaign(o).batch_width(), 2);
+  KernelRequest req;
+  req.order = automatic_order(o.tol);
+  load_horus_batch_kernel(req, host_batch_width());  // now in the memory cache
+  EXPECT_EQ(Campaign(o).batch_width(), host_batch_width());
+  o.backend = Backend::interp;
+  EXPECT_EQ(Campaign(o).batch_width(), host_batch_width());
+  o.backend = Backend::jit;
   o.integrator = Integrator::rkf56;
   EXPECT_EQ(Campaign(o).batch_width(), 1);
   o.batch = 4;
