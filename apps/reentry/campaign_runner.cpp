@@ -20,9 +20,12 @@ std::optional<Chunk> ChunkQueue::next() {
   return Chunk{first, std::min(size_, end_ - first)};
 }
 
-std::int64_t default_chunk_size(std::int64_t n, int workers) {
-  // About 16 chunks per worker, at most 64 trajectories (~0.1 s) each.
-  return std::clamp<std::int64_t>(n / (16 * std::max(1, workers)), 1, 64);
+std::int64_t default_chunk_size(std::int64_t n, int workers, int batch_width) {
+  // About 16 chunks per worker, at most 64 trajectories (~0.1 s) each; in
+  // batch mode at least 16 batches, so that the ragged last rounds of a
+  // chunk (lanes idle when no trajectory is left) cost little.
+  const std::int64_t chunk = std::clamp<std::int64_t>(n / (16 * std::max(1, workers)), 1, 64);
+  return batch_width > 1 ? std::max<std::int64_t>(chunk, 16 * batch_width) : chunk;
 }
 
 int resolve_threads(int threads) { return threads > 0 ? threads : tbb::info::default_concurrency(); }

@@ -35,8 +35,9 @@ class ChunkQueue {
 };
 
 // A chunk size for n indices on `workers` threads: small enough to balance
-// and to show progress, large enough to cost nothing (1 ... 64).
-std::int64_t default_chunk_size(std::int64_t n, int workers);
+// and to show progress, large enough to cost nothing (1 ... 64; with
+// batch_width > 1 at least 16 batches).
+std::int64_t default_chunk_size(std::int64_t n, int workers, int batch_width = 1);
 
 // Where finished chunks go; called from any thread, one call at a time.
 using ChunkSink = std::function<void(const Chunk&, std::vector<CampaignRow>&&)>;

@@ -103,7 +103,9 @@ int montecarlo(const MonteCarloArgs& a) {
     {
       const InterruptGuard guard;
       const std::int64_t workers = static_cast<std::int64_t>(run.threads) * mpi.size();
-      ChunkQueue queue(begin, o.n, a.chunk > 0 ? a.chunk : default_chunk_size(o.n, static_cast<int>(workers)));
+      ChunkQueue queue(
+          begin, o.n,
+          a.chunk > 0 ? a.chunk : default_chunk_size(o.n, static_cast<int>(workers), campaign.batch_width()));
       run.threads_total = fly_chunks_mpi(
           mpi, campaign, queue, run.threads,
           [&](const Chunk& c, std::vector<CampaignRow>&& rows) {

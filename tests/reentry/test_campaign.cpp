@@ -226,6 +226,10 @@ TEST(CampaignRunner, ChunksCoverTheRangeOnceInOrder) {
   EXPECT_FALSE(s.next());
   EXPECT_GE(default_chunk_size(5000, 2), 1);
   EXPECT_LE(default_chunk_size(5000000, 2), 64);
+  // Batch mode: at least 16 batches per chunk (few idle lanes in its last rounds).
+  EXPECT_EQ(default_chunk_size(400, 1, 8), 128);
+  EXPECT_EQ(default_chunk_size(5000000, 2, 4), 64);
+  EXPECT_EQ(default_chunk_size(400, 1, 1), 25);
 }
 
 TEST(CampaignSummary, StatisticsOfKnownSamples) {
