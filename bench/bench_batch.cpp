@@ -1,7 +1,11 @@
 // Batch mode (issue 12): the Kepler jet in ns per trajectory-step at orders
 // 11 and 19, scalar JIT kernels (compact and unrolled) against the JIT's
 // batch kernels of W lanes (compact shape on <W x double>): the time of one
-// batch call divided by W. docs/batch.md has the numbers.
+// batch call divided by W. And whole integrations (BM_*Integration): Kepler,
+// 100 orbits from pericentre at e = 0.5 (+1e-3 per lane), tol 1e-8 (order
+// 11) and 1e-15 (order 19), heyoka's anchor problem (kepler_heyoka), in ns
+// per trajectory-step: scalar TaylorIntegrator vs BatchTaylorIntegrator of W
+// lanes. docs/batch.md has the numbers.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -11,6 +15,7 @@
 #include "compiler/backend/llvm/batch_jit.hpp"
 #include "compiler/backend/llvm/jit_api.hpp"
 #include "compiler/check/load.hpp"
+#include "runtime/batch/batch_integrator.hpp"
 
 namespace {
 
@@ -73,6 +78,57 @@ void batch_jet(benchmark::State& state) {
       static_cast<double>(state.iterations()) * w, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+// heyoka's anchor (kepler_heyoka.cpp): the orbit of lane l at e = 0.5 + 1e-3 l.
+std::vector<double> kepler_start(int lane) {
+  const double e = 0.5 + 1e-3 * lane;
+  return {1 - e, 0.0, 0.0, std::sqrt((1 + e) / (1 - e))};
+}
+
+TaylorOptions<double> kepler_options(int order) {
+  TaylorOptions<double> o;
+  o.order = order;
+  o.tol_abs = o.tol_rel = order == 11 ? 1e-8 : 1e-15;
+  return o;
+}
+
+constexpr double kKeplerEnd = 100 * 2 * M_PI;
+
+void scalar_integration(benchmark::State& state) {
+  const int order = static_cast<int>(state.range(0));
+  JitOptions opts;
+  opts.order = order;  // the JIT's choice for this order: unrolled for Kepler
+  const auto k = jit_compile(kepler(), opts);
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    TaylorIntegrator<double> ti(*k, kepler_options(order));
+    const std::vector<double> x0 = kepler_start(0);
+    ti.set_state(Eigen::Map<const Vector<double>>(x0.data(), 4));
+    steps += ti.propagate_until(kKeplerEnd).n_steps;
+  }
+  state.counters["ns_per_trajectory_step"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void batch_integration(benchmark::State& state) {
+  const int order = static_cast<int>(state.range(0));
+  const int w = static_cast<int>(state.range(1));
+  const auto k = jit_compile_batch(kepler(), w);
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    BatchTaylorIntegrator<double> bi(*k, kepler_options(order));
+    bi.run(
+        w,
+        [&](int i, TaylorIntegrator<double>& lane) {
+          const std::vector<double> x0 = kepler_start(i);
+          lane.set_state(Eigen::Map<const Vector<double>>(x0.data(), 4));
+          return kKeplerEnd;
+        },
+        [&](int, const TaylorIntegrator<double>&, const PropagateResult<double>& r) { steps += r.n_steps; });
+  }
+  state.counters["ns_per_trajectory_step"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 void BM_ScalarCompact(benchmark::State& s) { scalar_jet(s, JitShape::Compact); }
 void BM_ScalarUnrolled(benchmark::State& s) { scalar_jet(s, JitShape::Unrolled); }
 
@@ -81,4 +137,6 @@ void BM_ScalarUnrolled(benchmark::State& s) { scalar_jet(s, JitShape::Unrolled);
 BENCHMARK(BM_ScalarCompact)->Arg(11)->Arg(19);
 BENCHMARK(BM_ScalarUnrolled)->Arg(11)->Arg(19);
 BENCHMARK(batch_jet)->ArgsProduct({{11, 19}, {1, 2, 4, 8}});
+BENCHMARK(scalar_integration)->Arg(11)->Arg(19)->Unit(benchmark::kMillisecond);
+BENCHMARK(batch_integration)->ArgsProduct({{11, 19}, {1, 4, 8}})->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
