@@ -30,14 +30,27 @@ TEST(JitApi, EmitsReadableIrBeforeAndAfterOptimisation) {
     EXPECT_NE(raw.find("define void @taylorc_jet(ptr noalias"), std::string::npos) << raw;
     EXPECT_NE(raw.find("define void @taylorc_initial_state("), std::string::npos);
     EXPECT_NE(opt.find("define void @taylorc_jet("), std::string::npos);
+    // The unrolled module holds no compact code: its fallback for other
+    // orders is a module of its own, compiled on first use.
     if (shape == JitShape::Compact) EXPECT_NE(raw.find("@taylorc.rec.div.k("), std::string::npos);
-    else EXPECT_NE(raw.find("@taylorc_jet_any_order("), std::string::npos);
+    else EXPECT_EQ(raw.find("@taylorc.rec."), std::string::npos) << raw;
   }
 }
 
 TEST(JitApi, AutoShapeUnrollsSmallModelsWithAKnownOrder) {
   EXPECT_EQ(jit_stats(*jit_compile(kepler(), test::memory_only(JitShape::Auto, 19)))->shape, JitShape::Unrolled);
   EXPECT_EQ(jit_stats(*jit_compile(kepler(), test::memory_only(JitShape::Auto, 0)))->shape, JitShape::Compact);
+}
+
+// kepler at order 19 is ~1600 sum terms, ~0.16 s of O3 by the estimate.
+TEST(JitApi, AutoShapeUnrollsWithinTheCompileBudget) {
+  JitOptions o = test::memory_only(JitShape::Auto, 19);
+  o.auto_compile_budget_s = 0.1;
+  EXPECT_EQ(jit_stats(*jit_compile(kepler(), o))->shape, JitShape::Compact);
+  o.auto_compile_budget_s = 0.2;
+  EXPECT_EQ(jit_stats(*jit_compile(kepler(), o))->shape, JitShape::Unrolled);
+  o.auto_compile_budget_s = -1.0;
+  EXPECT_THROW(jit_compile(kepler(), o), CompileError);
 }
 
 TEST(JitApi, StatisticsDescribeTheCompilation) {

@@ -161,10 +161,26 @@ TEST_F(JitDiskCache, ConcurrentWritersLeaveOneValidEntry) {
 // Auto compiles the Compact shape for a model whose unrolled code is costly
 // to compile, but takes the unrolled code once the disk cache holds it (an
 // earlier explicit Unrolled compilation), with the same numbers.
+// An unrolled kernel compiles its compact fallback only when another order
+// is asked for, as an entry of its own (the one a Compact request uses).
+TEST_F(JitDiskCache, TheCompactFallbackIsCompiledOnFirstUse) {
+  const auto k = compile_fresh();
+  EXPECT_EQ(entries().size(), 1u);
+  expect_correct(*k);  // order 11: the unrolled code
+  EXPECT_EQ(entries().size(), 1u);
+  const auto ref = make_interpreter<double>(model_);
+  const auto c =
+      test::compare_tapes(test::tape_of<double>(*k, 7), test::tape_of<double>(*ref, 7), ref->info().n_vars, 7);
+  EXPECT_EQ(c.bitwise_equal, c.coefficients);
+  EXPECT_EQ(entries().size(), 2u);
+  EXPECT_EQ(compile_fresh(JitShape::Compact)->stats().cache, JitCacheHit::Disk);
+}
+
 TEST_F(JitDiskCache, AutoTakesUnrolledCodeFromTheCache) {
   model_ = load_model_file(test::model_path("functions"));  // ~12600 sum terms at order 25
   JitOptions automatic = options(JitShape::Auto);
   automatic.order = 25;
+  automatic.auto_compile_budget_s = 0.1;  // ~0.5 s cold: over it
   EXPECT_EQ(JitCompiler().get<double>(model_, automatic)->stats().shape, JitShape::Compact);
   JitOptions unrolled = automatic;
   unrolled.shape = JitShape::Unrolled;

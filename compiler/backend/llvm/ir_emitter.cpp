@@ -15,8 +15,14 @@ namespace {
 
 }  // namespace
 
+double unrolled_compile_seconds(double cost, bool quick_codegen) {
+  return cost / (quick_codegen && cost >= kQuickCodegenMinCost ? kQuickTermsPerSecond : kO3TermsPerSecond);
+}
+
 ModuleSpec resolve_spec(const Decomposition& dynamics, const JitOptions& opts, ScalarType scalar,
                         const InputCounts& counts) {
+  if (!(opts.auto_compile_budget_s >= 0.0))
+    bad_option("auto_compile_budget_s must be >= 0, got " + std::to_string(opts.auto_compile_budget_s));
   if (opts.order < 0 || opts.order > kMaxOrder)
     bad_option("order " + std::to_string(opts.order) + " out of range [0, " + std::to_string(kMaxOrder) + "]");
   ModuleSpec spec;
@@ -29,7 +35,9 @@ ModuleSpec resolve_spec(const Decomposition& dynamics, const JitOptions& opts, S
   const double cost = opts.order > 0 ? unrolled_cost(dynamics, opts.order) : 0.0;
   switch (opts.shape) {
     case JitShape::Auto:
-      spec.shape = opts.order > 0 && cost <= kAutoUnrolledMaxCost ? JitShape::Unrolled : JitShape::Compact;
+      spec.shape = opts.order > 0 && unrolled_compile_seconds(cost, opts.quick_codegen) <= opts.auto_compile_budget_s
+                       ? JitShape::Unrolled
+                       : JitShape::Compact;
       break;
     case JitShape::Unrolled:
       if (opts.order < 1)
@@ -65,9 +73,11 @@ std::unique_ptr<llvm::Module> emit_module(llvm::LLVMContext& ctx, const LoweredM
   m->setDataLayout(layout);
 
   const Decomposition& d = lowered.dynamics;
+  // An unrolled kernel's compact fallback is a module of its own, compiled
+  // when first needed (LazyCode in jit_kernel.hpp).
   if (spec.shape == JitShape::Unrolled) {
     emit_unrolled_jet(*m, d, spec.config, spec.counts, spec.order, kJetSymbol);
-    if (spec.compact_fallback) emit_compact_jet(*m, d, spec.config, spec.counts, kJetAnyOrderSymbol);
+    emit_unrolled_jet(*m, d, spec.config, spec.counts, 0, kJetOrderZeroSymbol);
   } else {
     emit_compact_jet(*m, d, spec.config, spec.counts, kJetSymbol);
   }

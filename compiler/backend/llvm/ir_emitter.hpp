@@ -4,9 +4,9 @@
 //   void taylorc_jet(T* tape, i32 order, const StepInputs<T>* in)
 //       Unrolled: order fixed at compile time (ModuleSpec::order);
 //       Compact: any order.
-//   void taylorc_jet_any_order(T*, i32, const StepInputs<T>*)
-//       Unrolled with compact_fallback only: the Compact code, for the
-//       other orders.
+//   void taylorc_jet_order0(T*, i32, const StepInputs<T>*)
+//       Unrolled only: order 0 (stride 1), which outputs, saltations and
+//       branch selection ask for; other orders run the compact fallback.
 //   void taylorc_initial_state(const T* params, const T* modes, T* x)
 //       The initial state; modes are passed because the interpreter gives
 //       initial expressions the model's default modes.
@@ -26,7 +26,7 @@
 namespace taylorc::llvm_backend {
 
 inline constexpr const char* kJetSymbol = "taylorc_jet";
-inline constexpr const char* kJetAnyOrderSymbol = "taylorc_jet_any_order";
+inline constexpr const char* kJetOrderZeroSymbol = "taylorc_jet_order0";
 inline constexpr const char* kInitialStateSymbol = "taylorc_initial_state";
 inline constexpr const char* kActionValuesSymbol = "taylorc_action_values";
 
@@ -34,23 +34,29 @@ inline constexpr const char* kActionValuesSymbol = "taylorc_action_values";
 struct ModuleSpec {
   JitShape shape = JitShape::Compact;  // never Auto
   int order = -1;                      // Unrolled: the compiled order
-  bool compact_fallback = true;        // Unrolled: also emit taylorc_jet_any_order
+  bool compact_fallback = true;        // Unrolled: other orders run Compact code compiled on demand
   bool quick_codegen = false;          // Unrolled: JitOptions::quick_codegen applies
   EmitConfig config;
   InputCounts counts;
 };
 
-// Auto picks Unrolled when an order is known and the expanded code stays
-// small (unrolled_cost, in sum terms: compile time is ~linear in it, about
-// 0.1 s per 1000 terms; kepler at order 19 is ~1600, `functions` at order
-// 25 ~12600). Explicit Unrolled is refused beyond a hard limit, where compile
-// time and memory would explode.
-inline constexpr double kAutoUnrolledMaxCost = 5000.0;
+// Auto picks Unrolled when an order is known and the estimated cold
+// compile time (unrolled_cost, in sum terms, over the rate of the code
+// generation that applies) fits JitOptions::auto_compile_budget_s. Explicit
+// Unrolled is refused beyond a hard limit, where compile time and memory
+// would explode. Rates measured on the 2.1 GHz EPYC of docs/benchmarks.md:
+// O3 ~0.1 s per 1000 terms (kepler at order 19 is ~1600 terms); quick code
+// generation ~1 s per 27000 (horus_wind at order 13: 25800 terms).
+inline constexpr double kO3TermsPerSecond = 10000.0;
+inline constexpr double kQuickTermsPerSecond = 27000.0;
 // From this size on JitOptions::quick_codegen applies (smaller unrolled
-// code compiles in well under 0.1 s with O3 anyway).
+// code compiles in well under 0.5 s with O3 anyway).
 inline constexpr double kQuickCodegenMinCost = 5000.0;
 inline constexpr double kUnrolledMaxCost = 1.0e6;
 inline constexpr int kMaxOrder = 10000;
+
+// Estimated cold compile seconds of the unrolled shape of that cost.
+double unrolled_compile_seconds(double cost, bool quick_codegen);
 
 // Validates the options (CompileError on nonsense) and resolves Auto.
 ModuleSpec resolve_spec(const Decomposition& dynamics, const JitOptions& opts, ScalarType scalar,

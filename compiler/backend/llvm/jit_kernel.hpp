@@ -6,7 +6,9 @@
 // through function pointers.
 #pragma once
 
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "compiler/backend/llvm/jit_options.hpp"
@@ -15,12 +17,31 @@
 namespace taylorc::llvm_backend {
 
 class LinkedObject;
+struct CompiledCode;
+
+// The compact code an unrolled kernel runs for the other orders, compiled
+// (or loaded from the caches) on the first such call, not with the unrolled
+// code: most runs never ask for another order, and compiling it cold was
+// ~30 % of a big model's unrolled compile. Thread-safe; a failed build is
+// retried by the next call.
+class LazyCode {
+ public:
+  using Build = std::function<std::shared_ptr<const CompiledCode>()>;
+  explicit LazyCode(Build build) : build_(std::move(build)) {}
+  const CompiledCode& get() const;
+
+ private:
+  Build build_;
+  mutable std::once_flag once_;
+  mutable std::shared_ptr<const CompiledCode> code_;
+};
 
 // Machine code in memory and its entry points (see ir_emitter.hpp).
 struct CompiledCode {
   std::unique_ptr<LinkedObject> object;
   void* jet = nullptr;
-  void* jet_any_order = nullptr;  // Unrolled with compact fallback
+  void* jet_order0 = nullptr;          // Unrolled: order 0
+  std::shared_ptr<LazyCode> fallback;  // Unrolled with compact fallback
   void* initial_state = nullptr;
   void* action_values = nullptr;
   JitShape shape = JitShape::Compact;
@@ -44,8 +65,8 @@ class JitKernel final : public Kernel<T> {
   JitKernel(std::shared_ptr<const llvm_backend::CompiledCode> code, KernelInfo info, JitStats stats);
 
   const KernelInfo& info() const override { return info_; }
-  // Compact: any order >= 0. Unrolled: the compiled order, other orders via
-  // the compact fallback or std::invalid_argument if it was not compiled.
+  // Compact: any order >= 0. Unrolled: the compiled order and order 0, other
+  // orders via the compact fallback (compiled on the first such call) or std::invalid_argument if it was not compiled.
   void jet(T* tape, int order, const StepInputs<T>& in) const override;
   void initial_state(const T* params, T* x) const override;
   void action_values(const T* x, const StepInputs<T>& in, T* out) const override;
@@ -62,7 +83,7 @@ class JitKernel final : public Kernel<T> {
   JitStats stats_;
   std::vector<T> default_modes_;
   JetFn jet_;
-  JetFn jet_any_order_;
+  JetFn jet_order0_;
   InitialFn initial_;
   ActionsFn actions_;
 };

@@ -9,8 +9,9 @@ namespace taylorc {
 
 // How the recurrences are laid out in machine code.
 enum class JitShape {
-  // Unrolled if an order is given and the fully expanded code stays small
-  // (see choose_shape in ir_emitter.hpp), else Compact.
+  // Unrolled if an order is given and its cold compilation is estimated to
+  // fit JitOptions::auto_compile_budget_s (see resolve_spec in
+  // ir_emitter.hpp), or the disk cache already holds it; else Compact.
   Auto,
   // Every sum fully expanded for one order K fixed at compile time: fastest
   // for small models. Other orders run the Compact code compiled alongside
@@ -50,6 +51,10 @@ struct JitOptions {
   // pass that changes floating-point results is involved), nearly as fast
   // to run (docs/benchmarks.md). false: O3 and SelectionDAG throughout.
   bool quick_codegen = true;
+  // Auto: the longest cold compilation (estimated, seconds on a quiet
+  // 2 GHz core) worth spending on the unrolled shape. HORUS with wind at its
+  // default order 13 fits 1 s; an N-body model of 10 bodies does not.
+  double auto_compile_budget_s = 1.0;
 };
 
 enum class JitCacheHit { None, Memory, Disk };

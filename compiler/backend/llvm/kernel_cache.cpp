@@ -25,12 +25,43 @@ namespace {
 
 using CodePtr = std::shared_ptr<const CompiledCode>;
 
-CodePtr link_code(const DiskEntry& entry, const ModuleSpec& spec, const std::string& name) {
+CodePtr build(const LoweredModel& lowered, const ModuleSpec& spec, const CacheKey& key, const JitOptions& opts,
+              JitStats& stats);
+void report(const std::string& model, const JitStats& s);
+
+// The compact code for an unrolled kernel's other orders, built when first
+// asked for: from the disk cache (the entry an explicit Compact request
+// writes too) or compiled. The closure keeps its own copy of the model.
+std::shared_ptr<LazyCode> lazy_fallback(const LoweredModel& lowered, const ModuleSpec& unrolled,
+                                        const JitOptions& opts) {
+  ModuleSpec compact = unrolled;
+  compact.shape = JitShape::Compact;
+  compact.order = -1;
+  compact.compact_fallback = false;
+  compact.quick_codegen = false;
+  auto model = std::make_shared<const LoweredModel>(lowered);
+  return std::make_shared<LazyCode>([model, compact, opts] {
+    const auto t0 = std::chrono::steady_clock::now();
+    JitStats stats;
+    CodePtr code = build(*model, compact, make_cache_key(*model, compact, host_target().description()), opts, stats);
+    stats.ir_instructions = code->ir_instructions;
+    stats.object_bytes = code->object_bytes;
+    stats.compile_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    if (opts.verbose) report(model->dynamics.model_name + " (fallback for other orders)", stats);
+    return code;
+  });
+}
+
+CodePtr link_code(const DiskEntry& entry, const LoweredModel& lowered, const ModuleSpec& spec, const JitOptions& opts) {
+  const std::string& name = lowered.dynamics.model_name;
   CompiledCode code;
   code.object = LinkedObject::link(entry.object, name);
   auto fn = [&](const char* symbol) { return reinterpret_cast<void*>(code.object->address(symbol)); };
   code.jet = fn(kJetSymbol);
-  if (spec.compact_fallback) code.jet_any_order = fn(kJetAnyOrderSymbol);
+  if (spec.shape == JitShape::Unrolled) {
+    code.jet_order0 = fn(kJetOrderZeroSymbol);
+    if (spec.compact_fallback) code.fallback = lazy_fallback(lowered, spec, opts);
+  }
   code.initial_state = fn(kInitialStateSymbol);
   code.action_values = fn(kActionValuesSymbol);
   code.shape = spec.shape;
@@ -76,7 +107,7 @@ CodePtr build(const LoweredModel& lowered, const ModuleSpec& spec, const CacheKe
     if (auto entry = disk->load(key, name)) {
       const auto t0 = std::chrono::steady_clock::now();
       try {
-        CodePtr code = link_code(*entry, spec, name);
+        CodePtr code = link_code(*entry, lowered, spec, opts);
         stats.link_ms = ms_since(t0);
         stats.cache = JitCacheHit::Disk;
         return code;
@@ -87,7 +118,7 @@ CodePtr build(const LoweredModel& lowered, const ModuleSpec& spec, const CacheKe
   }
   DiskEntry entry = compile_object(lowered, spec, stats);
   const auto t0 = std::chrono::steady_clock::now();
-  CodePtr code = link_code(entry, spec, name);
+  CodePtr code = link_code(entry, lowered, spec, opts);
   stats.link_ms = ms_since(t0);
   if (disk) disk->store(key, name, entry);
   return code;

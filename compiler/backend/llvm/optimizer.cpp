@@ -58,6 +58,12 @@ void optimise_module(llvm::Module& m, llvm::TargetMachine& tm, bool slp_vectoris
     for (llvm::Function* f : light) {
       fpm.run(*f, fam);
       f->addFnAttr(llvm::Attribute::OptimizeNone);  // O3 below passes them by
+      // The generic scheduling model instead of the host CPU's: no post-RA
+      // list scheduler (19 % of their code generation) and a cheaper
+      // machine scheduler; the same instructions (target-cpu keeps the
+      // features), the same jet speed on an out-of-order core
+      // (docs/benchmarks.md, issue 10's third round).
+      f->addFnAttr("tune-cpu", "generic");
     }
   }
   llvm::ModulePassManager mpm = pb.buildPerModuleDefaultPipeline(llvm::OptimizationLevel::O3);
