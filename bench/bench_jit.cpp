@@ -6,6 +6,7 @@
 // Jets are timed as integrators call them (skip_outputs set).
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -18,6 +19,7 @@
 #include "compiler/backend/interp/interpreter.hpp"
 #include "compiler/backend/llvm/kernel_cache.hpp"
 #include "compiler/check/load.hpp"
+#include "runtime/integrator/taylor_integrator.hpp"
 
 namespace {
 
@@ -79,6 +81,28 @@ void jet(benchmark::State& state, const std::string& stem, int backend) {
   jet_loop(state, *k, order);
 }
 
+// ns per step of a whole integration on the JIT kernel (Unrolled at
+// range(0), as Auto takes it): Kepler e = 0.5, 100 orbits, tol 1e-15, the
+// problem of bench_kernels' kepler_orbits and of the heyoka anchor's
+// kepler_heyoka.
+void kepler_orbits(benchmark::State& state) {
+  const int order = static_cast<int>(state.range(0));
+  const auto k = taylorc::JitCompiler::global().get<double>(model("kepler"), options(JitShape::Unrolled, order));
+  taylorc::TaylorOptions<double> opts;
+  opts.order = order;
+  opts.tol_abs = opts.tol_rel = 1e-15;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    taylorc::TaylorIntegrator<double> ti(*k, opts);
+    const auto r = ti.propagate_until(200.0 * M_PI);
+    steps += r.n_steps;
+    benchmark::DoNotOptimize(ti.state().data());
+  }
+  state.counters["steps"] = static_cast<double>(steps) / static_cast<double>(state.iterations());
+  state.counters["ns_per_step"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
 // Wall time of a compilation request. cache: 0 cold (fresh compiler, no
 // disk), 1 disk (fresh compiler, warm disk cache), 2 memory.
 // quick: JitOptions::quick_codegen.
@@ -121,6 +145,8 @@ BENCHMARK_CAPTURE(jet, horus_compact, "horus", 2)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, horus_wind_compact, "horus_wind", 2)->Arg(13);
 BENCHMARK_CAPTURE(jet, horus_wind_unrolled, "horus_wind", 1)->Arg(13);
 BENCHMARK_CAPTURE(jet, horus_wind_unrolled_o3, "horus_wind", 3)->Arg(13);
+
+BENCHMARK(kepler_orbits)->Arg(11)->Arg(19)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_CAPTURE(compile, kepler_unrolled_cold, "kepler", JitShape::Unrolled, 0)
     ->Arg(11)
