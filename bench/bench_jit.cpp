@@ -6,7 +6,6 @@
 // Jets are timed as integrators call them (skip_outputs set).
 #include <benchmark/benchmark.h>
 
-#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -19,7 +18,7 @@
 #include "compiler/backend/interp/interpreter.hpp"
 #include "compiler/backend/llvm/kernel_cache.hpp"
 #include "compiler/check/load.hpp"
-#include "runtime/integrator/taylor_integrator.hpp"
+#include "kepler_orbits.hpp"
 
 namespace {
 
@@ -82,25 +81,11 @@ void jet(benchmark::State& state, const std::string& stem, int backend) {
 }
 
 // ns per step of a whole integration on the JIT kernel (Unrolled at
-// range(0), as Auto takes it): Kepler e = 0.5, 100 orbits, tol 1e-15, the
-// problem of bench_kernels' kepler_orbits and of the heyoka anchor's
-// kepler_heyoka.
+// range(0), as Auto takes it): kepler_orbits.hpp.
 void kepler_orbits(benchmark::State& state) {
   const int order = static_cast<int>(state.range(0));
-  const auto k = taylorc::JitCompiler::global().get<double>(model("kepler"), options(JitShape::Unrolled, order));
-  taylorc::TaylorOptions<double> opts;
-  opts.order = order;
-  opts.tol_abs = opts.tol_rel = 1e-15;
-  std::int64_t steps = 0;
-  for (auto _ : state) {
-    taylorc::TaylorIntegrator<double> ti(*k, opts);
-    const auto r = ti.propagate_until(200.0 * M_PI);
-    steps += r.n_steps;
-    benchmark::DoNotOptimize(ti.state().data());
-  }
-  state.counters["steps"] = static_cast<double>(steps) / static_cast<double>(state.iterations());
-  state.counters["ns_per_step"] =
-      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  taylorc::bench::kepler_orbits(
+      state, *taylorc::JitCompiler::global().get<double>(model("kepler"), options(JitShape::Unrolled, order)), order);
 }
 
 // Wall time of a compilation request. cache: 0 cold (fresh compiler, no

@@ -11,6 +11,7 @@
 #include "bench_model_kepler/kepler.hpp"
 #include "compiler/backend/interp/interpreter.hpp"
 #include "compiler/check/load.hpp"
+#include "kepler_orbits.hpp"
 #include "runtime/integrator/taylor_integrator.hpp"
 
 namespace {
@@ -54,20 +55,7 @@ void jet(benchmark::State& state, const std::string& model, bool generated) {
 
 // Kepler e = 0.5, 100 orbits at tol 1e-15 (the heyoka comparison), fixed order.
 void kepler_orbits(benchmark::State& state, bool generated) {
-  const auto k = kernel("kepler", generated);
-  taylorc::TaylorOptions<double> opts;
-  opts.order = static_cast<int>(state.range(0));
-  opts.tol_abs = opts.tol_rel = 1e-15;
-  std::int64_t steps = 0;
-  for (auto _ : state) {
-    taylorc::TaylorIntegrator<double> ti(*k, opts);
-    const auto r = ti.propagate_until(200.0 * M_PI);
-    steps += r.n_steps;
-    benchmark::DoNotOptimize(ti.state().data());
-  }
-  state.counters["steps"] = static_cast<double>(steps) / static_cast<double>(state.iterations());
-  state.counters["ns_per_step"] =
-      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  taylorc::bench::kepler_orbits(state, *kernel("kepler", generated), static_cast<int>(state.range(0)));
 }
 
 }  // namespace
