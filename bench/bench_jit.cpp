@@ -18,6 +18,7 @@
 #include "compiler/backend/interp/interpreter.hpp"
 #include "compiler/backend/llvm/kernel_cache.hpp"
 #include "compiler/check/load.hpp"
+#include "kepler_orbits.hpp"
 
 namespace {
 
@@ -79,6 +80,14 @@ void jet(benchmark::State& state, const std::string& stem, int backend) {
   jet_loop(state, *k, order);
 }
 
+// ns per step of a whole integration on the JIT kernel (Unrolled at
+// range(0), as Auto takes it): kepler_orbits.hpp.
+void kepler_orbits(benchmark::State& state) {
+  const int order = static_cast<int>(state.range(0));
+  taylorc::bench::kepler_orbits(
+      state, *taylorc::JitCompiler::global().get<double>(model("kepler"), options(JitShape::Unrolled, order)), order);
+}
+
 // Wall time of a compilation request. cache: 0 cold (fresh compiler, no
 // disk), 1 disk (fresh compiler, warm disk cache), 2 memory.
 // quick: JitOptions::quick_codegen.
@@ -121,6 +130,8 @@ BENCHMARK_CAPTURE(jet, horus_compact, "horus", 2)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, horus_wind_compact, "horus_wind", 2)->Arg(13);
 BENCHMARK_CAPTURE(jet, horus_wind_unrolled, "horus_wind", 1)->Arg(13);
 BENCHMARK_CAPTURE(jet, horus_wind_unrolled_o3, "horus_wind", 3)->Arg(13);
+
+BENCHMARK(kepler_orbits)->Arg(11)->Arg(19)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_CAPTURE(compile, kepler_unrolled_cold, "kepler", JitShape::Unrolled, 0)
     ->Arg(11)
