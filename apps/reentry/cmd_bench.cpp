@@ -251,7 +251,9 @@ void add_bench_command(CLI::App& app) {
       ->check(cli_checks::positive())
       ->capture_default_str();
   cmd->add_option("--json", o->json, "also write the rows as JSON to this file");
-  cmd->add_option("--jit-shape", o->jit_shape, "JIT code shape of the Taylor kernels (auto: unrolled when small)")
+  cmd->add_option("--jit-shape", o->jit_shape,
+                  "JIT code shape of the Taylor kernels (auto: unrolled when its cold compile fits a 1 s budget or it "
+                  "is in the disk cache)")
       ->check(CLI::IsMember({"auto", "unrolled", "compact"}))
       ->capture_default_str();
   cmd->add_option("--models", o->models_dir, "folder with horus.ode, horus_wind.ode and data/");

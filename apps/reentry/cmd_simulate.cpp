@@ -149,7 +149,8 @@ void add_simulate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print the final report as JSON");
   cmd->add_flag("--timing", o->timing, "add kernel and flight times to the report (no longer deterministic)");
-  cmd->add_option("--jit-shape", o->run.jit_shape, "JIT code shape (auto: unrolled when small)")
+  cmd->add_option("--jit-shape", o->run.jit_shape,
+                  "JIT code shape (auto: unrolled when its cold compile fits a 1 s budget or it is in the disk cache)")
       ->check(CLI::IsMember({"auto", "unrolled", "compact"}))
       ->capture_default_str();
   cmd->add_option("--models", o->run.models_dir, "folder with horus.ode, horus_wind.ode and data/ (jit, interp)");
