@@ -1,5 +1,5 @@
 # taylorc_add_model(<target> <model.ode> [DEPENDS <imported.ode>...] [UNROLL_ORDERS <K>...]
-#                   [FIXED_ORDERS <K>...] [WRT <list>] [NATIVE])
+#                   [FIXED_ORDERS <K>...] [JETS_OPT <O1|O2|O3>] [WRT <list>] [NATIVE])
 #
 # Generates the model's C++ kernel at build time with `taylorc emit-cpp` into
 # ${CMAKE_BINARY_DIR}/generated/<target>/<stem>.{hpp,cpp} (<stem> is the file
@@ -19,6 +19,11 @@
 # -fno-tree-slp-vectorize. No -ffast-math. NATIVE
 # (or the cache option TAYLORC_NATIVE_KERNELS for every model) adds
 # -march=native: only for programs that run on the machine that builds them.
+# JETS_OPT O1: the optimisation level of the straight-line jets (the
+# translation unit <stem>_jets.cpp, compiled apart from the loop forms):
+# straight-line code needs no loop optimisation, and at -O1 GCC compiles a big
+# model's jets several times faster for ~2 % more instructions (HORUS,
+# docs/benchmarks.md). Default: the library's -O3.
 # WRT "x,y,mu": the kernel of the model augmented with these first-order
 # sensitivities (taylorc emit-cpp --wrt; docs/sensitivities.md).
 # The same file serves this tree and installed packages (taylorcConfig.cmake
@@ -27,7 +32,7 @@
 option(TAYLORC_NATIVE_KERNELS "Build the generated model kernels with -march=native" OFF)
 
 function(taylorc_add_model target model)
-  cmake_parse_arguments(ARG "NATIVE" "WRT" "DEPENDS;UNROLL_ORDERS;FIXED_ORDERS" ${ARGN})
+  cmake_parse_arguments(ARG "NATIVE" "WRT;JETS_OPT" "DEPENDS;UNROLL_ORDERS;FIXED_ORDERS" ${ARGN})
   set(unroll "")
   if(ARG_UNROLL_ORDERS)
     list(JOIN ARG_UNROLL_ORDERS "," unroll_list)
@@ -49,13 +54,17 @@ function(taylorc_add_model target model)
     get_filename_component(dep_abs "${dep}" ABSOLUTE)
     list(APPEND deps "${dep_abs}")
   endforeach()
+  set(outputs "${out_dir}/${stem}.hpp" "${out_dir}/${stem}.cpp")
+  if(ARG_UNROLL_ORDERS)
+    list(APPEND outputs "${out_dir}/${stem}_jets.cpp")  # the straight-line jets
+  endif()
   add_custom_command(
-    OUTPUT "${out_dir}/${stem}.hpp" "${out_dir}/${stem}.cpp"
+    OUTPUT ${outputs}
     COMMAND taylorc::taylorc emit-cpp "${model_abs}" -o "${out_dir}" --stem "${stem}" ${unroll} ${wrt}
     DEPENDS taylorc::taylorc ${deps}
     COMMENT "taylorc: generating C++ kernel of ${model}"
     VERBATIM)
-  add_library(${target} STATIC "${out_dir}/${stem}.cpp" "${out_dir}/${stem}.hpp")
+  add_library(${target} STATIC ${outputs})
   target_include_directories(${target} PUBLIC "${CMAKE_BINARY_DIR}/generated")
   target_link_libraries(${target} PUBLIC taylorc::runtime)
   if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
@@ -65,6 +74,9 @@ function(taylorc_add_model target model)
       # neighbouring rows (vinsertf128/vunpcklpd shuffles) made them ~15 %
       # slower (Kepler orders 11/19, docs/benchmarks.md).
       target_compile_options(${target} PRIVATE -fno-tree-slp-vectorize)
+    endif()
+    if(ARG_UNROLL_ORDERS AND ARG_JETS_OPT)
+      set_source_files_properties("${out_dir}/${stem}_jets.cpp" PROPERTIES COMPILE_OPTIONS "-${ARG_JETS_OPT}")
     endif()
     if(ARG_NATIVE OR TAYLORC_NATIVE_KERNELS)
       target_compile_options(${target} PRIVATE -march=native)

@@ -65,14 +65,17 @@ void add_emit_cpp_command(CLI::App& app) {
     const CppSource src =
         emit_cpp(m, lowered, std::filesystem::path(*file).filename().string(), name + ".hpp", *orders, *fixed);
     std::filesystem::create_directories(*dir);
-    for (auto [ext, text] : {std::pair{".hpp", &src.header}, std::pair{".cpp", &src.source}}) {
+    for (auto [ext, text] :
+         {std::pair{".hpp", &src.header}, std::pair{".cpp", &src.source}, std::pair{"_jets.cpp", &src.jets}}) {
+      if (text->empty()) continue;  // (no _jets.cpp without --unroll-orders)
       const auto path = std::filesystem::path(*dir) / (name + ext);
       std::ofstream out(path);
       out << *text;
       if (!out) throw std::runtime_error("cannot write '" + path.string() + "'");
     }
     std::cout << "wrote " << (std::filesystem::path(*dir) / name).string()
-              << ".{hpp,cpp} (namespace taylorc::generated::" << src.name << ")\n";
+              << (src.jets.empty() ? ".{hpp,cpp}" : ".{hpp,cpp} and _jets.cpp")
+              << " (namespace taylorc::generated::" << src.name << ")\n";
   });
 }
 

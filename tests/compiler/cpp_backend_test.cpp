@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <memory>
+#include <type_traits>
 
 #include "compiler/backend/interp/interpreter.hpp"
 #include "compiler/check/load.hpp"
@@ -21,6 +22,7 @@ namespace {
 
 using kernel_tapes::Inputs;
 using kernel_tapes::mismatches;
+using kernel_tapes::promised_cells;
 using kernel_tapes::tape_of;
 
 template <class T>
@@ -80,7 +82,11 @@ void agree_bitwise() {
         const auto ta = tape_of<T>(*compiled, order, T(0.375), branch);
         const auto tb = tape_of<T>(*interpreted, order, T(0.375), branch);
         ASSERT_EQ(ta.size(), tb.size());
-        EXPECT_EQ(mismatches(ta, tb), 0u) << "order " << order;
+        // (Straight-line orders: the cells the kernel promises, the other rows
+        // live in locals; the loop form's orders: every cell.)
+        if (std::is_same_v<T, double> && order >= 5)
+          EXPECT_EQ(mismatches(ta, tb, promised_cells(compiled->info(), order)), 0u) << "order " << order;
+        else EXPECT_EQ(mismatches(ta, tb), 0u) << "order " << order;
       }
   }
 }

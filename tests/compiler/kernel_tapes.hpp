@@ -57,4 +57,36 @@ std::size_t mismatches(const std::vector<T>& a, const std::vector<T>& b) {
   return n;
 }
 
+// The cells of a tape at `order` that a kernel promises (runtime/kernel/kernel.hpp):
+// the states, their derivatives, the outputs, the event and switching
+// functions' rows. The straight-line C++ leaves the other rows' cells
+// unspecified (they live in locals).
+inline std::vector<bool> promised_cells(const KernelInfo& info, int order) {
+  std::vector<bool> rows(static_cast<std::size_t>(info.n_vars), false);
+  auto mark = [&](int v) {
+    if (v >= 0 && v < info.n_vars) rows[static_cast<std::size_t>(v)] = true;
+  };
+  for (int v = 0; v < info.n_states; ++v) mark(v);
+  for (int v : info.der_var) mark(v);
+  for (int v : info.output_var) mark(v);
+  for (const auto& e : info.events) mark(e.var);
+  for (const auto& p : info.piecewise) mark(p.arg_var);
+  for (const auto& t : info.tables) mark(t.arg_var);
+  std::vector<bool> cells;
+  for (bool r : rows) cells.insert(cells.end(), static_cast<std::size_t>(order + 1), r);
+  return cells;
+}
+
+// mismatches() over the promised cells only.
+template <class T>
+std::size_t mismatches(const std::vector<T>& a, const std::vector<T>& b, const std::vector<bool>& cells) {
+  std::vector<T> pa, pb;
+  for (std::size_t i = 0; i < a.size() && i < cells.size(); ++i)
+    if (cells[i]) {
+      pa.push_back(a[i]);
+      pb.push_back(b[i]);
+    }
+  return mismatches(pa, pb);
+}
+
 }  // namespace taylorc::kernel_tapes

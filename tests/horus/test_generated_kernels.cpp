@@ -18,11 +18,12 @@ namespace taylorc {
 namespace {
 
 using kernel_tapes::mismatches;
+using kernel_tapes::promised_cells;
 using kernel_tapes::tape_of;
 using Factory = std::function<std::unique_ptr<Kernel<double>>()>;
 
 // HORUS at the orders of its straight-line double kernels (models/CMakeLists.txt:
-// 7, 11, 13) and runtime orders around them: the split straight-line form of big models.
+// 7, 11, 13, 15, 18) and runtime orders around them: the split straight-line form of big models.
 TEST(HorusGeneratedKernel, AgreesBitwiseWithInterpreter) {
   const std::vector<std::pair<std::string, Factory>> models = {
       {"horus", [] { return generated::horus::make_kernel<double>(); }},
@@ -38,7 +39,11 @@ TEST(HorusGeneratedKernel, AgreesBitwiseWithInterpreter) {
         const auto ta = tape_of<double>(*compiled, order, 12.5, branch);
         const auto tb = tape_of<double>(*interpreted, order, 12.5, branch);
         ASSERT_EQ(ta.size(), tb.size());
-        EXPECT_EQ(mismatches(ta, tb), 0u) << "order " << order;
+        // The straight-line orders keep rows nothing reads back in locals
+        // only: the cells the kernel promises there, every cell elsewhere.
+        const bool straight = order == 7 || order == 11 || order == 13 || order == 15 || order == 18;
+        if (straight) EXPECT_EQ(mismatches(ta, tb, promised_cells(compiled->info(), order)), 0u) << "order " << order;
+        else EXPECT_EQ(mismatches(ta, tb), 0u) << "order " << order;
         // Not a comparison of NaNs only (rows of branches that do not fit
         // the initial altitude are NaN): a quarter of the cells are numbers.
         std::size_t finite = 0;

@@ -13,7 +13,11 @@ namespace taylorc {
 struct CppSource {
   std::string header;  // <name>.hpp: the kernel templates
   std::string source;  // <name>.cpp: instantiations for double, long double, __float128
-  std::string name;    // C++ identifier of the model (namespace and file stem)
+  // <name>_jets.cpp: the straight-line double jets (Model::jet_fixed_<K>), a
+  // translation unit of its own so that the build compiles it in parallel
+  // with the loop forms and with its own flags; empty without unrolled orders.
+  std::string jets;
+  std::string name;  // C++ identifier of the model (namespace and file stem)
 };
 
 // `origin` is named in the banner (the model file); the .cpp includes the

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <vector>
 
 namespace taylorc {
@@ -22,6 +23,7 @@ bool expanded(AuxOp op) {
     case AuxOp::ScalarSub:
     case AuxOp::Neg:
     case AuxOp::Mul:
+    case AuxOp::Scale:
     case AuxOp::MulScalar:
     case AuxOp::Div:
     case AuxOp::DivScalar:
@@ -39,21 +41,120 @@ bool expanded(AuxOp op) {
     case AuxOp::Acos:
     case AuxOp::Atan:
     case AuxOp::Atan2:
+    case AuxOp::AngleWrap:
     case AuxOp::Select: return true;
     default: return false;
   }
 }
 
+// Whether `op` reads its operand `i` only at the order it computes (then a
+// local of the same order serves it; otherwise it reads earlier orders).
+bool same_order_operand(AuxOp op, std::size_t i) {
+  switch (op) {
+    case AuxOp::Add:
+    case AuxOp::AddScalar:
+    case AuxOp::Sub:
+    case AuxOp::SubScalar:
+    case AuxOp::ScalarSub:
+    case AuxOp::Neg:
+    case AuxOp::MulScalar:
+    case AuxOp::DivScalar:
+    case AuxOp::AngleWrap:
+    case AuxOp::Select: return true;
+    case AuxOp::Scale:
+    case AuxOp::Div:
+    case AuxOp::Asin:
+    case AuxOp::Acos:
+    case AuxOp::Atan: return i == 0;  // (a_k; the other operand at every order / order 0)
+    case AuxOp::Sqrt: return true;    // (a_k; the earlier orders are its own)
+    default: return false;
+  }
+}
+
+// Whether a row's recurrence reads its own earlier coefficients (or its
+// pair's).
+bool reads_itself(AuxOp op) {
+  switch (op) {
+    case AuxOp::Div:
+    case AuxOp::ScalarDiv:
+    case AuxOp::Pow:
+    case AuxOp::Sqrt:
+    case AuxOp::Exp:
+    case AuxOp::Log:
+    case AuxOp::Sin:
+    case AuxOp::Cos:
+    case AuxOp::Sinh:
+    case AuxOp::Cosh:
+    case AuxOp::Asin:
+    case AuxOp::Acos:
+    case AuxOp::Atan:
+    case AuxOp::Atan2: return true;
+    default: return false;
+  }
+}
+
+// The rows whose coefficients must be stored to the tape: those the runtime
+// reads (states, derivatives, outputs, event and switching functions) and
+// those a later statement reads back from it (an earlier order in the split
+// form, a local of a closed guard block, the output rows' functions). The
+// other rows live in locals only; their tape cells are left unspecified.
+std::vector<bool> stored_rows(const Decomposition& d, bool split) {
+  const int n = d.n_vars();
+  std::vector<bool> stored(static_cast<std::size_t>(n), false);
+  auto mark = [&](int v) {
+    if (v >= 0 && v < n) stored[static_cast<std::size_t>(v)] = true;
+  };
+  for (int v = 0; v < d.n_states; ++v) mark(v);
+  for (const auto* rows : {&d.der_var, &d.output_var, &d.event_var, &d.piecewise_arg_var, &d.table_arg_var})
+    for (int v : *rows) mark(v);
+  // Guard blocks as print_rows opens them: a new block at every change of guard.
+  std::vector<int> block(static_cast<std::size_t>(n), -1);
+  int current = -1, last_guard = -1, last_branch = -1;
+  for (int v = d.n_states; v < n; ++v) {
+    const AuxVar& a = d.var(v);
+    if (a.op == AuxOp::Cos || a.op == AuxOp::Cosh) continue;  // printed with its partner
+    if (v == d.n_step_vars || a.guard != last_guard || a.guard_branch != last_branch) {
+      ++current;
+      last_guard = a.guard;
+      last_branch = a.guard_branch;
+    }
+    block[static_cast<std::size_t>(v)] = a.guard >= 0 ? current : -1;
+    if (a.partner >= 0) block[static_cast<std::size_t>(a.partner)] = block[static_cast<std::size_t>(v)];
+  }
+  // (In one function the unguarded rows' locals of every order stay in
+  // scope; a guarded row's go with its block, at every order.)
+  auto guarded = [&](int u) { return block[static_cast<std::size_t>(u)] >= 0; };
+  for (int v = d.n_states; v < n; ++v) {
+    const AuxVar& a = d.var(v);
+    const bool pair_row = a.op == AuxOp::Cos || a.op == AuxOp::Cosh;  // (printed by its partner)
+    if (!expanded(a.op) && !pair_row) {                               // the generic statement: tape in, tape out
+      mark(v);
+      for (int u : a.args) mark(u);
+      continue;
+    }
+    if (reads_itself(a.op) && (split || guarded(v))) mark(v);
+    for (std::size_t i = 0; i < a.args.size(); ++i) {
+      const int u = a.args[i];
+      const bool earlier_orders = !same_order_operand(a.op, i) && (split || guarded(u));
+      const bool other_function = split && u < d.n_step_vars && v >= d.n_step_vars;
+      const bool closed_block = guarded(u) && block[static_cast<std::size_t>(u)] != block[static_cast<std::size_t>(v)];
+      if (earlier_orders || other_function || closed_block) mark(u);
+    }
+  }
+  return stored;
+}
+
 class StraightLinePrinter {
  public:
   StraightLinePrinter(std::ostream& o, const Decomposition& d, int order, const GenericRowText& g,
-                      const std::string& indent)
+                      const std::string& indent, bool split)
       : o_(o),
         d_(d),
         order_(order),
         g_(g),
         indent_(indent),
-        local_(static_cast<std::size_t>(d.n_vars()) * static_cast<std::size_t>(order + 1), false) {}
+        local_(static_cast<std::size_t>(d.n_vars()) * static_cast<std::size_t>(order + 1), false),
+        stored_(stored_rows(d, split)) {}
 
   // One function per order (and per order of the output-only rows), each
   // reading the earlier orders back from the tape, then `prefix` calling
@@ -193,6 +294,7 @@ class StraightLinePrinter {
       case AuxOp::ScalarSub: return define(v, k == 0 ? s + " - " + ak(0) : "-" + ak(0));
       case AuxOp::Neg: return define(v, "-" + ak(0));
       case AuxOp::Mul: return define(v, convolution(a.args[0], a.args[1], 0));
+      case AuxOp::Scale: return define(v, ak(0) + " * " + arg(1, 0));  // b constant over the step
       case AuxOp::MulScalar: return define(v, ak(0) + " * " + s);
       case AuxOp::Div: return define(v, "(" + ak(0) + " - " + convolution(a.args[1], v, 1) + ") / " + arg(1, 0));
       case AuxOp::DivScalar: return define(v, ak(0) + " / " + s);
@@ -241,6 +343,8 @@ class StraightLinePrinter {
             "(" + weighted(a.args[0], a.args[1], k) + " - " + weighted(a.args[1], a.args[0], k) + ")";
         return define(v, "(" + num + " - " + weighted(v, a.args[2], k - 1) + ") / (" + fp(k) + " * " + arg(2, 0) + ")");
       }
+      case AuxOp::AngleWrap:  // a's series from order 1 on
+        return define(v, k == 0 ? "math::atan2(math::sin(" + ak(0) + "), math::cos(" + ak(0) + "))" : ak(0));
       case AuxOp::Select: {
         // As the loop form's switch: branch i picks args[i], anything else the last.
         std::string e = ak(a.args.size() - 1);
@@ -280,7 +384,7 @@ class StraightLinePrinter {
   }
 
   // (v)_k = expr, a local and its tape cell.
-  void define(int v, const std::string& expr) { declare(v, expr, true); }
+  void define(int v, const std::string& expr) { declare(v, expr, stored_[static_cast<std::size_t>(v)]); }
   void declare(int v, const std::string& expr, bool store) {
     const std::size_t c = index(v, k_);
     line("const T " + local_name(v, k_) + " = " + expr + ";" +
@@ -291,7 +395,10 @@ class StraightLinePrinter {
 
   std::string cell(int v, int j) const {
     const std::size_t c = index(v, j);
-    return local_[c] ? local_name(v, j) : "tape[" + std::to_string(c) + "]";
+    if (local_[c]) return local_name(v, j);
+    if (!stored_[static_cast<std::size_t>(v)])  // a gap in stored_rows, not a model error
+      throw std::logic_error("straight-line C++: row " + std::to_string(v) + " is read from the tape but not stored");
+    return "tape[" + std::to_string(c) + "]";
   }
   std::size_t index(int v, int j) const {
     return static_cast<std::size_t>(v) * static_cast<std::size_t>(order_ + 1) + static_cast<std::size_t>(j);
@@ -314,7 +421,8 @@ class StraightLinePrinter {
   const GenericRowText& g_;
   std::string indent_;
   int k_ = 0;
-  std::vector<bool> local_;  // per tape cell: a local of that name is in scope
+  std::vector<bool> local_;   // per tape cell: a local of that name is in scope
+  std::vector<bool> stored_;  // per row: stored to the tape (stored_rows)
   int guard_ = -1, guard_branch_ = -1;
   std::vector<std::size_t> scoped_;             // cells declared inside the open guard block
   std::map<std::string, std::string> scalars_;  // the loop form's text -> the local holding it
@@ -324,12 +432,12 @@ class StraightLinePrinter {
 
 void print_straight_line_jet(std::ostream& o, const Decomposition& d, int order, const GenericRowText& generic,
                              const std::string& indent) {
-  StraightLinePrinter(o, d, order, generic, indent).print();
+  StraightLinePrinter(o, d, order, generic, indent, false).print();
 }
 
 void print_straight_line_functions(std::ostream& o, const Decomposition& d, int order, const GenericRowText& generic,
                                    const std::string& prefix) {
-  StraightLinePrinter(o, d, order, generic, "").print_functions(prefix);
+  StraightLinePrinter(o, d, order, generic, "", true).print_functions(prefix);
 }
 
 }  // namespace taylorc

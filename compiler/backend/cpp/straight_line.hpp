@@ -3,8 +3,10 @@
 // built, so that GCC needs no loop unrolling, inlining or alias analysis to
 // see it:
 //
-//   - every coefficient is a local constant (c<row>_<order>), also stored to
-//     the tape (which is __restrict: nothing else is written);
+//   - every coefficient is a local constant (c<row>_<order>), stored to the
+//     tape (which is __restrict: nothing else is written) only where the
+//     runtime or a later statement reads it back (stored_rows: the other
+//     rows' cells stay unspecified);
 //   - the convolutions are printed expanded, with constant indices and
 //     constant factors (T(j), the pow factors), in exactly the operation
 //     order of runtime/kernel/recurrences.hpp (sums from T(0), left to
@@ -12,9 +14,9 @@
 //   - the step's inputs (t, parameters, modes, table segments, branches) are
 //     read once, before the first store.
 //
-// Rows of an operation this printer does not expand run the generic
-// statement (the rec:: call of the loop form) at a constant k and are read
-// back from the tape.
+// Rows of an operation this printer does not expand would run the generic
+// statement (the rec:: call of the loop form) at a constant k and be read
+// back from the tape; today it expands every operation.
 #pragma once
 
 #include <functional>
