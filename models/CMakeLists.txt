@@ -18,13 +18,14 @@ endforeach()
 
 # The HORUS reentry models (the reentry application's `--backend cpp`).
 file(GLOB TAYLORC_HORUS_PARTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/horus/*.ode)
-# The double kernels at the reentry app's automatic orders for 1e-5, 1e-8,
-# simulate's default 1e-10, 1e-12 and 1e-14 (runtime/integrator/step_control.hpp)
-# straight-line (split by order, in <stem>_jets.cpp at -O1: a fraction of -O3's
-# compile time for ~2 % more instructions); the loop form at other orders.
-# (FIXED_ORDERS at the other orders cut instructions but made order 18 4x
-# slower in wall time: not used, docs/benchmarks.md.)
-set(TAYLORC_HORUS_ORDERS UNROLL_ORDERS 7 11 13 15 18 JETS_OPT O1)
+# The double kernels at the reentry app's automatic orders for 1e-5, 1e-8 and
+# simulate's default 1e-10 (runtime/integrator/step_control.hpp) straight-line
+# (split by order, in <stem>_jets.cpp at -O1: a fraction of -O3's compile time
+# for ~2 % more instructions); the loop form at other orders. (Straight-line
+# orders 15 and 18 halve the instructions but are 470 and 660 KiB of code per
+# jet, more than this CPU's L2, and ran 2x slower in wall time; FIXED_ORDERS
+# likewise: docs/benchmarks.md.)
+set(TAYLORC_HORUS_ORDERS UNROLL_ORDERS 7 11 13 JETS_OPT O1)
 taylorc_add_model(model_horus horus.ode DEPENDS ${TAYLORC_HORUS_PARTS} ${TAYLORC_HORUS_ORDERS})
 taylorc_add_model(model_horus_wind horus_wind.ode DEPENDS ${TAYLORC_HORUS_PARTS} ${TAYLORC_HORUS_ORDERS})
 # The same no-wind physics in Earth-fixed Cartesian states (the paper's RKF

@@ -11,41 +11,11 @@ namespace taylorc {
 
 namespace {
 
-// Whether print_row expands the operation itself (else: the generic statement).
-bool expanded(AuxOp op) {
-  switch (op) {
-    case AuxOp::Time:
-    case AuxOp::FromScalar:
-    case AuxOp::Add:
-    case AuxOp::AddScalar:
-    case AuxOp::Sub:
-    case AuxOp::SubScalar:
-    case AuxOp::ScalarSub:
-    case AuxOp::Neg:
-    case AuxOp::Mul:
-    case AuxOp::Scale:
-    case AuxOp::MulScalar:
-    case AuxOp::Div:
-    case AuxOp::DivScalar:
-    case AuxOp::ScalarDiv:
-    case AuxOp::Square:
-    case AuxOp::Pow:
-    case AuxOp::Sqrt:
-    case AuxOp::Exp:
-    case AuxOp::Log:
-    case AuxOp::Sin:
-    case AuxOp::Cos:
-    case AuxOp::Sinh:
-    case AuxOp::Cosh:
-    case AuxOp::Asin:
-    case AuxOp::Acos:
-    case AuxOp::Atan:
-    case AuxOp::Atan2:
-    case AuxOp::AngleWrap:
-    case AuxOp::Select: return true;
-    default: return false;
-  }
-}
+// Whether print_row expands the operation itself (else: the generic
+// statement, the loop form's rec:: call, reading and writing the tape). It
+// expands every operation today; a new row kind that print_row does not
+// print returns false here until it does.
+bool expanded(AuxOp) { return true; }
 
 // Whether `op` reads its operand `i` only at the order it computes (then a
 // local of the same order serves it; otherwise it reads earlier orders).
@@ -126,8 +96,7 @@ std::vector<bool> stored_rows(const Decomposition& d, bool split) {
   auto guarded = [&](int u) { return block[static_cast<std::size_t>(u)] >= 0; };
   for (int v = d.n_states; v < n; ++v) {
     const AuxVar& a = d.var(v);
-    const bool pair_row = a.op == AuxOp::Cos || a.op == AuxOp::Cosh;  // (printed by its partner)
-    if (!expanded(a.op) && !pair_row) {                               // the generic statement: tape in, tape out
+    if (!expanded(a.op)) {  // the generic statement: tape in, tape out
       mark(v);
       for (int u : a.args) mark(u);
       continue;
