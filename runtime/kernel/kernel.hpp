@@ -8,7 +8,12 @@
 //
 // Rows 0 .. n_states-1 are the states; the caller writes their order-0
 // coefficients (the current state) before the call and the kernel fills
-// everything else. Outputs and event functions are rows too (see KernelInfo).
+// the rest. Outputs and event functions are rows too (see KernelInfo).
+// What a kernel promises are the rows of the states, their derivatives, the
+// outputs, the event functions and the arguments of piecewise definitions
+// and tables: a caller reads only those. The other rows are the kernel's
+// scratch (the interpreter and the JIT write them; the generated
+// straight-line C++ keeps most of them in locals and leaves them unwritten).
 // Order 0 is the plain right-hand side: afterwards the derivative of state i
 // is tape[der_var[i] * 1 + 0].
 #pragma once
