@@ -17,7 +17,8 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t") - b + 1);
 }
 
-const char* kWhat = "sensitivities are taken with respect to states (their initial values) and params";
+const char* kWhat =
+    "sensitivities are taken with respect to states (their initial values), params and table knot values T[k]";
 
 void add_param(const model::Param& p, int element, std::vector<Wrt>& out) {
   if (element < 0) {
@@ -64,8 +65,12 @@ void resolve_one(const model::Model& m, const std::string& written, std::vector<
     if (mode.name == name) reject("a mode", " (discrete)");
   for (const auto& o : m.outputs)
     if (o.name == name) reject("an output", "");
-  for (const auto& t : m.tables)
-    if (t.name == name) reject("a table", "");
+  for (std::size_t t = 0; t < m.tables.size(); ++t)
+    if (m.tables[t].name == name) {
+      if (element < 0) reject("a table", " (its knot values are T[0], T[1], ...)");
+      out.push_back({name + "[" + std::to_string(element) + "]", false, element, static_cast<int>(t)});
+      return;
+    }
   if (name == "t") reject("the time", "");
   throw RequestError("unknown name '" + name + "' in model " + m.name + "; " + kWhat);
 }
@@ -95,6 +100,10 @@ std::vector<ExprPtr> table_arguments(const model::Model& m) {
 
 }  // namespace
 
+std::string knot_table_name(const std::string& table, int knot) {
+  return "d(" + table + ")/d(" + table + "[" + std::to_string(knot) + "])";
+}
+
 std::vector<std::string> split_list(const std::string& list) {
   std::vector<std::string> out;
   std::size_t start = 0;
@@ -119,8 +128,14 @@ std::vector<Wrt> resolve(const model::Model& m, const std::vector<std::string>& 
   return out;
 }
 
-model::Model augment(const model::Model& m, const std::vector<std::string>& names) {
-  if (names.empty()) return m;
+model::Model augment(const model::Model& m, const std::vector<std::string>& names) { return augment(m, names, {}); }
+
+model::Model augment(const model::Model& m, const std::vector<std::string>& names,
+                     const std::vector<std::string>& outputs) {
+  if (names.empty()) {
+    if (!outputs.empty()) throw RequestError("output sensitivities need a --wrt list");
+    return m;
+  }
   if (m.sensitivity.active()) throw RequestError("the model has sensitivities already");
   const std::vector<Wrt> wrt = resolve(m, names);
   const int n = static_cast<int>(m.states.size());
@@ -130,14 +145,24 @@ model::Model augment(const model::Model& m, const std::vector<std::string>& name
   for (const auto& w : wrt) a.sensitivity.wrt.push_back(w.name);
 
   // One differentiator per direction w_j (seeds: S_kj, and 1 for its
-  // param), and one along the flow (x_k' = f_k, t' = 1) for gdot, hdot.
+  // param or the knot-value table T_y for a table's knot value), and one
+  // along the flow (x_k' = f_k, t' = 1) for gdot, hdot.
+  std::vector<ExprPtr> table_args = table_arguments(m);
   std::vector<Differentiator> d;
   for (int j = 0; j < nw; ++j) {
+    const Wrt& w = wrt[static_cast<std::size_t>(j)];
     Seed seed;
     for (int k = 0; k < n; ++k) seed.states.push_back(build::state(a.sensitivity.state(k, j)));
     seed.params.assign(static_cast<std::size_t>(m.n_params()), nullptr);
-    if (!wrt[static_cast<std::size_t>(j)].is_state)
-      seed.params[static_cast<std::size_t>(wrt[static_cast<std::size_t>(j)].index)] = build::constant(1.0);
+    if (w.table >= 0) {
+      const model::Table& t = m.tables[static_cast<std::size_t>(w.table)];
+      seed.table_nodes.assign(m.tables.size(), -1);
+      seed.table_nodes[static_cast<std::size_t>(w.table)] = static_cast<int>(a.tables.size());
+      a.tables.push_back({knot_table_name(t.name, w.index), t.loc});
+      table_args.push_back(table_args[static_cast<std::size_t>(w.table)]);  // T_y switches where T does
+    } else if (!w.is_state) {
+      seed.params[static_cast<std::size_t>(w.index)] = build::constant(1.0);
+    }
     d.emplace_back(m, std::move(seed));
   }
   Seed flow_seed;
@@ -166,7 +191,7 @@ model::Model augment(const model::Model& m, const std::vector<std::string>& name
   a.sensitivity.first_output = static_cast<int>(a.outputs.size());
   std::vector<ExprPtr> functions;
   for (const auto& pw : m.piecewise) functions.push_back(pw.argument);
-  for (const auto& arg : table_arguments(m)) functions.push_back(arg ? arg : build::constant(0.0));
+  for (const auto& arg : table_args) functions.push_back(arg ? arg : build::constant(0.0));
   for (const auto& ev : m.events) functions.push_back(ev.function);
   for (std::size_t f = 0; f < functions.size(); ++f) {
     const std::string tag = std::to_string(f);
@@ -192,6 +217,14 @@ model::Model augment(const model::Model& m, const std::vector<std::string>& name
       a.sensitivity.resets[e].push_back({act.target, static_cast<int>(a.outputs.size())});
       a.outputs.push_back({"__dh" + std::to_string(e) + "/dt", flow.derivative_or_zero(act.value), act.loc});
     }
+  }
+  for (const auto& name : outputs) {
+    const auto it =
+        std::find_if(m.outputs.begin(), m.outputs.end(), [&](const model::Output& o) { return o.name == name; });
+    if (it == m.outputs.end()) throw RequestError("unknown output '" + name + "' in model " + m.name);
+    for (int j = 0; j < nw; ++j)
+      a.outputs.push_back({"d(" + name + ")/d(" + wrt[static_cast<std::size_t>(j)].name + ")",
+                           d[static_cast<std::size_t>(j)].derivative_or_zero(it->expr), it->loc});
   }
   return a;
 }

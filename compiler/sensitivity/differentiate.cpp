@@ -121,11 +121,20 @@ ExprPtr Differentiator::uncached(const Expr& e, const ExprPtr& self) {
     }
     case Expr::Kind::Table: {
       if (e.value != 0.0) throw CompileError(e.loc, "sensitivities: a table's second derivative is not supported");
+      // D T(u) = T'(u) D u + T_y(u): the knot-value table on the same knots
+      // and argument (its own segment record), for a direction y of T's.
+      ExprPtr node;
+      const auto t = static_cast<std::size_t>(e.index);
+      if (t < seed_.table_nodes.size() && seed_.table_nodes[t] >= 0) {
+        auto ty = std::make_shared<Expr>(e);
+        ty->index = seed_.table_nodes[t];
+        node = ty;
+      }
       ExprPtr du = derivative(e.args.at(0));
-      if (!du) return nullptr;
+      if (!du) return node;
       auto slope = std::make_shared<Expr>(e);
       slope->value = 1.0;
-      return mul(slope, du);
+      return add(mul(slope, du), node);
     }
     case Expr::Kind::Call: break;
   }

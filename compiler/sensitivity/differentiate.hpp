@@ -17,6 +17,10 @@ struct Seed {
   std::vector<model::ExprPtr> states;  // per state
   std::vector<model::ExprPtr> params;  // per flattened parameter
   model::ExprPtr time;
+  // Per table of the model: the table T_y(u) = dT(u)/dy (y one of its knot
+  // values) added by the augmentation, -1 where the direction is not one of
+  // this table's knot values (absent: none).
+  std::vector<int> table_nodes;
 };
 
 class Differentiator {
@@ -25,7 +29,8 @@ class Differentiator {
 
   // D(e); null where it is identically zero. Piecewise definitions are
   // differentiated branch by branch (the same regions), tables by their
-  // cubic's derivative. Memoised per node.
+  // cubic's derivative (plus the knot-value table T_y where seeded).
+  // Memoised per node.
   model::ExprPtr derivative(const model::ExprPtr& e);
   // D(e), a zero as the constant 0.
   model::ExprPtr derivative_or_zero(const model::ExprPtr& e);

@@ -132,6 +132,61 @@ Eigen::VectorXd pchip_slopes(const Eigen::VectorXd& x, const Eigen::VectorXd& y)
   return d;
 }
 
+Eigen::MatrixXd pchip_slope_jacobian(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
+  check_points(x, y);
+  const Eigen::Index n = x.size() - 1;
+  const Eigen::VectorXd h = x.tail(n) - x.head(n);
+  const Eigen::VectorXd delta = (y.tail(n) - y.head(n)).cwiseQuotient(h);
+  // ddelta_i/dy = (e_{i+1} - e_i) / h_i.
+  const auto ddelta = [&](Eigen::Index i) {
+    Eigen::RowVectorXd r = Eigen::RowVectorXd::Zero(n + 1);
+    r[i] = -1 / h[i];
+    r[i + 1] = 1 / h[i];
+    return r;
+  };
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(n + 1, n + 1);
+  if (n == 1) {
+    J.row(0) = J.row(1) = ddelta(0);
+    return J;
+  }
+  // Interior: d = delta1 delta2 / (w1 delta1 + w2 delta2) (the harmonic
+  // mean, same-signed slopes), so dd = (w2 delta2^2 ddelta1 + w1 delta1^2
+  // ddelta2) / (w1 delta1 + w2 delta2)^2; zero where pchip_slopes sets 0.
+  for (Eigen::Index i = 1; i < n; ++i) {
+    if (sign(delta[i - 1]) * sign(delta[i]) <= 0) continue;
+    const double hs = h[i - 1] + h[i];
+    const double w1 = (h[i - 1] + hs) / (3 * hs);
+    const double w2 = (hs + h[i]) / (3 * hs);
+    const double den = w1 * delta[i - 1] + w2 * delta[i];
+    J.row(i) = (w2 * delta[i] * delta[i] * ddelta(i - 1) + w1 * delta[i - 1] * delta[i - 1] * ddelta(i)) / (den * den);
+  }
+  // Ends: the three-point formula, or its limited values 0 and 3 delta1.
+  const auto end = [&](Eigen::Index row, Eigen::Index i1, Eigen::Index i2) {
+    const double h1 = h[i1], h2 = h[i2];
+    const double d = ((2 * h1 + h2) * delta[i1] - h1 * delta[i2]) / (h1 + h2);
+    if (sign(d) != sign(delta[i1])) return;
+    if (sign(delta[i1]) != sign(delta[i2]) && std::fabs(d) > std::fabs(3 * delta[i1])) J.row(row) = 3 * ddelta(i1);
+    else J.row(row) = ((2 * h1 + h2) * ddelta(i1) - h1 * ddelta(i2)) / (h1 + h2);
+  };
+  end(0, 0, 1);
+  end(n, n - 1, n - 2);
+  return J;
+}
+
+Table knot_derivative_table(Interpolation kind, const Eigen::VectorXd& x, const Eigen::VectorXd& y, int k) {
+  check_points(x, y);
+  if (k < 0 || k >= x.size())
+    throw std::invalid_argument("knot derivative: knot " + std::to_string(k) + " is out of range (the table has " +
+                                std::to_string(x.size()) + " knots)");
+  const Eigen::VectorXd e = Eigen::VectorXd::Unit(x.size(), k);
+  switch (kind) {
+    case Interpolation::linear: return linear_table(x, e);
+    case Interpolation::natural_spline: return natural_spline_table(x, e);
+    case Interpolation::pchip: return hermite_table(x, e, pchip_slope_jacobian(x, y).col(k));
+  }
+  throw std::invalid_argument("table: unknown interpolation");
+}
+
 Table pchip_table(const Eigen::VectorXd& x, const Eigen::VectorXd& y) {
   return hermite_table(x, y, pchip_slopes(x, y));
 }

@@ -9,6 +9,7 @@ add_executable(sensitivity_tests
   jump_test.cpp
   discontinuous_test.cpp
   horus_test.cpp
+  knot_test.cpp
   backends_test.cpp
 )
 target_link_libraries(sensitivity_tests PRIVATE compiler compiler_llvm sens_model_ball runtime Eigen3::Eigen

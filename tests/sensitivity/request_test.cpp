@@ -66,12 +66,15 @@ TEST(SensitivityRequest, InitialValuesAreDifferentiated) {
 TEST(SensitivityRequest, BadNamesAreClearErrors) {
   EXPECT_EQ(error_of({"nope"}),
             "unknown name 'nope' in model request; sensitivities are taken with respect to states (their initial "
-            "values) and params");
+            "values), params and table knot values T[k]");
   EXPECT_NE(error_of({"c"}).find("'c' is a const (folded at compile time: declare it a param)"), std::string::npos);
   EXPECT_NE(error_of({"r"}).find("'r' is a let"), std::string::npos);
   EXPECT_NE(error_of({"m"}).find("'m' is a mode (discrete)"), std::string::npos);
   EXPECT_NE(error_of({"energy"}).find("'energy' is an output"), std::string::npos);
-  EXPECT_NE(error_of({"drag"}).find("'drag' is a table"), std::string::npos);
+  EXPECT_NE(error_of({"drag"}).find("'drag' is a table (its knot values are T[0], T[1], ...)"), std::string::npos);
+  EXPECT_EQ(error_of({"drag[3]"}), "(no error)");  // a knot value: the count is run-time data
+  EXPECT_EQ(error_of({"drag[1]", "drag[1]"}), "'drag[1]' is requested twice");
+  EXPECT_EQ(error_of({"drag[x]"}), "'drag[x]': the index must be a non-negative integer");
   EXPECT_NE(error_of({"t"}).find("'t' is the time"), std::string::npos);
   EXPECT_EQ(error_of({"mu", "mu"}), "'mu' is requested twice");
   EXPECT_EQ(error_of({"w", "w[2]"}), "'w[2]' is requested twice");
