@@ -22,6 +22,7 @@ add_library(reentry_lib STATIC
   cmd_bench.cpp
   cmd_optimize.cpp
   optimize.cpp
+  flight_gradient.cpp
   option_checks.cpp
   campaign.cpp
   campaign_batch.cpp

@@ -1,8 +1,10 @@
 // reentry optimize: the reference control profile (optimize.hpp).
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +26,7 @@ struct OptimizeCli {
   std::string models_dir;
   std::string json;
   bool verbose = false;
+  bool gradient = false;
 };
 
 std::string nodes_text(const std::array<double, 6>& v) {
@@ -53,6 +56,23 @@ void run_optimize(OptimizeCli& c) {
   req.models_dir = c.models_dir;
   const Simulator sim(load_horus_kernel(req).kernel);
   const Profile start = choose_profile(sim, c.profile, c.alpha, c.sigma);
+  if (c.gradient && (c.opt.algorithm == "sbplx" || c.opt.algorithm == "neldermead"))
+    throw std::invalid_argument("--gradient: the algorithm is slsqp or mma");
+  if (!c.gradient && (c.opt.algorithm == "slsqp" || c.opt.algorithm == "mma"))
+    throw std::invalid_argument("--algorithm " + c.opt.algorithm + " needs --gradient");
+  if (c.gradient && c.opt.algorithm == "cobyla") c.opt.algorithm = "slsqp";
+  // --gradient: HORUS augmented with the 12 control nodes, JIT-compiled
+  // here (interp with --backend interp; there is no generated C++ of it).
+  std::unique_ptr<GradientSimulator> gsim;
+  double compile_ms = 0;
+  if (c.gradient) {
+    KernelRequest greq = req;
+    if (greq.backend == Backend::cpp) greq.backend = Backend::jit;
+    request_gradients(greq);
+    LoadedKernel k = load_horus_kernel(greq);
+    compile_ms = k.load_ms;
+    gsim = std::make_unique<GradientSimulator>(k.kernel);
+  }
   if (c.verbose)
     c.opt.progress = [](int n, const Profile&, const FlightResult& r, bool feasible) {
       if (n % 50 == 0)
@@ -60,14 +80,19 @@ void run_optimize(OptimizeCli& c) {
                      r.outcome.c_str(), r.state[6], r.q_c.value / 1e3, r.n_g.value, r.q_bar.value,
                      feasible ? " (feasible)" : "");
     };
-  const OptimizeResult res = optimize_profile(sim, start, c.opt);
+  const auto t0 = std::chrono::steady_clock::now();
+  const OptimizeResult res =
+      gsim ? optimize_profile_gradient(*gsim, start, c.opt) : optimize_profile(sim, start, c.opt);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // The profile as shipped: 4 decimals; check it at several tolerances.
   Profile shipped;
   shipped.alpha_deg = rounded(res.best.alpha_deg);
   shipped.sigma_deg = rounded(res.best.sigma_deg);
-  std::printf("optimize (%s, tol %g, margin %g): %d evaluations, %s; best %s\n", c.opt.algorithm.c_str(), c.opt.tol,
-              c.opt.margin, res.evals, res.stop_reason.c_str(), res.feasible ? "feasible" : "NOT feasible");
+  std::printf("optimize (%s, tol %g, margin %g): %d evaluations in %.2f s, %s; best %s\n", c.opt.algorithm.c_str(),
+              c.opt.tol, c.opt.margin, res.evals, seconds, res.stop_reason.c_str(),
+              res.feasible ? "feasible" : "NOT feasible");
+  if (gsim) std::printf("  gradients: HORUS with 12 node sensitivities, compiled in %.0f ms\n", compile_ms);
   std::printf("  --alpha %s --sigma %s\n", nodes_text(shipped.alpha_deg).c_str(),
               nodes_text(shipped.sigma_deg).c_str());
   nlohmann::ordered_json checks = nlohmann::ordered_json::array();
@@ -109,6 +134,8 @@ void run_optimize(OptimizeCli& c) {
     j["tol"] = c.opt.tol;
     j["margin"] = c.opt.margin;
     j["evaluations"] = res.evals;
+    j["seconds"] = seconds;
+    j["gradient"] = c.gradient;
     j["stop_reason"] = res.stop_reason;
     j["feasible"] = res.feasible;
     j["alpha_nodes_deg"] = shipped.alpha_deg;
@@ -134,8 +161,9 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--margin", c->opt.margin, "relative margin on q_c, n_g, q_bar (and Mach at taem)")
       ->check(cli_checks::non_negative())
       ->capture_default_str();
-  cmd->add_option("--algorithm", c->opt.algorithm, "cobyla (constraints) or sbplx / neldermead (penalty)")
-      ->check(CLI::IsMember({"cobyla", "sbplx", "neldermead"}))
+  cmd->add_option("--algorithm", c->opt.algorithm,
+                  "cobyla (constraints) or sbplx / neldermead (penalty); with --gradient slsqp (default) or mma")
+      ->check(CLI::IsMember({"cobyla", "sbplx", "neldermead", "slsqp", "mma"}))
       ->capture_default_str();
   cmd->add_option("--h-end-min", c->opt.h_end_min, "lowest altitude at the end [m]")
       ->check(cli_checks::finite())
@@ -163,6 +191,8 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--models", c->models_dir, "folder with horus.ode, horus_wind.ode and data/");
   cmd->add_option("--json", c->json, "write the result as JSON to this file");
   cmd->add_flag("--verbose", c->verbose, "progress every 50 evaluations on stderr");
+  cmd->add_flag("--gradient", c->gradient,
+                "gradient-based (SLSQP or MMA) on the exact derivatives with respect to the nodes");
   cmd->callback([c] { run_optimize(*c); });
 }
 

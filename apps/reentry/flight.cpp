@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "apps/reentry/flight_recorder.hpp"
+#include "compiler/sensitivity/augment.hpp"
 #include "runtime/tables/table_builders.hpp"
 
 namespace taylorc::reentry {
@@ -27,6 +28,21 @@ int table_index(const KernelInfo& info, const std::string& name) {
   for (std::size_t i = 0; i < info.tables.size(); ++i)
     if (info.tables[i].name == name) return static_cast<int>(i);
   return -1;
+}
+
+// The knot-value tables d(T)/d(T[k]) of an augmented kernel (T the alpha or
+// sigma profile, k an ascending knot index): the pchip tables' derivatives.
+void set_knot_tables(const KernelInfo& info, const Eigen::VectorXd& E, const Eigen::VectorXd& a,
+                     const Eigen::VectorXd& s, std::vector<std::shared_ptr<const tables::Table>>& out) {
+  if (!info.sensitivity.active()) return;
+  for (const auto& [name, y] :
+       {std::pair<const char*, const Eigen::VectorXd*>{"alpha_profile", &a}, {"sigma_profile", &s}})
+    for (int k = 0; k < static_cast<int>(E.size()); ++k) {
+      const int t = table_index(info, sensitivity::knot_table_name(name, k));
+      if (t >= 0)
+        out[static_cast<std::size_t>(t)] = std::make_shared<const tables::Table>(
+            tables::knot_derivative_table(tables::Interpolation::pchip, E, *y, k));
+    }
 }
 
 }  // namespace
@@ -85,7 +101,10 @@ Profile reference_profile() {
 
 Simulator::Simulator(std::shared_ptr<const Kernel<double>> kernel) : kernel_(std::move(kernel)) {
   const KernelInfo& info = kernel_->info();
-  if (info.n_states != 7) throw std::invalid_argument("not a HORUS model: expected 7 states");
+  // An augmented kernel (sensitivities wrt the control nodes, flight_gradient.hpp)
+  // has the 7 states first.
+  const int n_model = info.sensitivity.active() ? info.sensitivity.n_base : info.n_states;
+  if (n_model != 7) throw std::invalid_argument("not a HORUS model: expected 7 states");
   // Spherical (r, tau, delta, V, gamma, chi, Q) or Cartesian states; the
   // latter report the spherical state from outputs of those names.
   const char* spherical[6] = {"r", "tau", "delta", "V", "gamma", "chi"};
@@ -148,6 +167,7 @@ FlightStart Simulator::start(const FlightSpec& spec) const {
   st.tables.resize(info.tables.size());
   st.tables[static_cast<std::size_t>(t_alpha_)] = std::make_shared<const tables::Table>(tables::pchip_table(E, a));
   st.tables[static_cast<std::size_t>(t_sigma_)] = std::make_shared<const tables::Table>(tables::pchip_table(E, s));
+  set_knot_tables(info, E, a, s, st.tables);
   if (has_wind_) {
     if (spec.wind) {
       auto w = wind_tables(*spec.wind);
@@ -167,7 +187,7 @@ FlightStart Simulator::start(const FlightSpec& spec) const {
       throw std::invalid_argument("the model has a table the application does not know: " + info.tables[i].name);
 
   // Initial state (Table 1) and the initial bank sign: towards the target.
-  st.x0.resize(7);
+  st.x0.resize(static_cast<std::size_t>(info.n_states));
   kernel_->initial_state(st.params.data(), st.x0.data());
   st.modes = info.default_modes;
   OutputEvaluator ev(*kernel_);

@@ -75,7 +75,7 @@ namespace {
 
 void set_start(TaylorIntegrator<double>& ti, const FlightStart& st, FlightResult& out) {
   ti.set_params(st.params);
-  ti.set_state(Eigen::Map<const Vector<double>>(st.x0.data(), 7));
+  ti.set_state(Eigen::Map<const Vector<double>>(st.x0.data(), static_cast<Eigen::Index>(st.x0.size())));
   ti.set_modes(st.modes);
   for (std::size_t i = 0; i < st.tables.size(); ++i) ti.set_table(static_cast<int>(i), st.tables[i]);
   out.order = ti.order();
@@ -85,7 +85,7 @@ void set_start(TaylorIntegrator<double>& ti, const FlightStart& st, FlightResult
 
 TaylorFlight::TaylorFlight(const Simulator& sim, const FlightSpec& spec, const FlightStart& st, FlightResult& out,
                            TaylorIntegrator<double>& ti)
-    : spec_(&spec), ti_(&ti), rec_(sim, spec, st, out), x_(7) {
+    : spec_(&spec), ti_(&ti), rec_(sim, spec, st, out), x_(static_cast<std::size_t>(sim.info().n_states)) {
   set_start(ti, st, out);
   const KernelInfo& info = sim.info();
   rec_.begin();
@@ -115,6 +115,7 @@ bool TaylorFlight::step() {
       for (int c = 0; c < 3; ++c) {
         const auto [v, s] = polynomial_max(ti.tape() + rows_[static_cast<std::size_t>(c)] * stride, K, r.h);
         rec_.update_maximum(c, v, t0 + s);
+        if (on_maximum_) on_maximum_(c, v, t0, s, rec_.modes_before());
       }
     } else {  // not step rows: the step end and 8 points inside
       const StepPolynomial<double> p = ti.dense();
@@ -138,7 +139,7 @@ bool TaylorFlight::step() {
 }
 
 void TaylorFlight::finish() {
-  for (int i = 0; i < 7; ++i) x_[static_cast<std::size_t>(i)] = ti_->state()[i];
+  for (Eigen::Index i = 0; i < ti_->state().size(); ++i) x_[static_cast<std::size_t>(i)] = ti_->state()[i];
   rec_.end(*ti_, x_.data());
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "apps/reentry/flight_recorder.hpp"
@@ -26,6 +27,13 @@ class TaylorFlight {
   bool step();
   // The end state, events and violations into `out`.
   void finish();
+  // Called with (constraint, value, the step's start t0, the maximum's
+  // offset s in the step, the step's modes) for every step's polynomial
+  // maximum, right after the step (flight_gradient.cpp).
+  using MaximumHook = std::function<void(int, double, double, double, const double*)>;
+  void on_maximum(MaximumHook f) { on_maximum_ = std::move(f); }
+  // The tape row of constraint c (q_c, n_g, q_bar).
+  int row(int c) const { return rows_[static_cast<std::size_t>(c)]; }
 
  private:
   const FlightSpec* spec_;
@@ -34,6 +42,7 @@ class TaylorFlight {
   std::array<int, 3> rows_{};  // tape rows of q_c, n_g, q_bar
   bool rows_ok_ = true;
   std::vector<double> x_;
+  MaximumHook on_maximum_;
 };
 
 }  // namespace taylorc::reentry::detail

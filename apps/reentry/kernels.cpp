@@ -10,6 +10,7 @@
 #include "compiler/backend/llvm/batch_jit.hpp"
 #include "compiler/backend/llvm/jit_api.hpp"
 #include "compiler/check/load.hpp"
+#include "compiler/sensitivity/augment.hpp"
 #include "model_horus/horus.hpp"
 #include "model_horus_cartesian/horus_cartesian.hpp"
 #include "model_horus_wind/horus_wind.hpp"
@@ -80,6 +81,8 @@ LoadedKernel load_horus_kernel(const KernelRequest& req) {
   const auto start = std::chrono::steady_clock::now();
   const std::string name = model_name(req);
   LoadedKernel out;
+  if (req.backend == Backend::cpp && !req.wrt.empty())
+    throw std::invalid_argument("sensitivities: the cpp backend has no augmented kernels (jit or interp)");
   if (req.backend == Backend::cpp) {
     if (req.wind) out.kernel = generated::horus_wind::make_kernel<double>();
     else if (req.cartesian) out.kernel = generated::horus_cartesian::make_kernel<double>();
@@ -87,7 +90,7 @@ LoadedKernel load_horus_kernel(const KernelRequest& req) {
     out.detail = "generated C++ (build time)";
   } else {
     const std::string dir = req.models_dir.empty() ? default_models_dir() : req.models_dir;
-    const model::Model m = load_model_file(dir + "/" + name + ".ode");
+    const model::Model m = sensitivity::augment(load_model_file(dir + "/" + name + ".ode"), req.wrt, req.wrt_outputs);
     if (req.backend == Backend::interp) {
       out.kernel = make_interpreter<double>(m);
       out.detail = "interpreter";

@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "runtime/kernel/batch_kernel.hpp"
 #include "runtime/kernel/kernel.hpp"
@@ -31,6 +32,9 @@ struct KernelRequest {
   int order = 0;                   // the order the kernel will run at (JIT shape choice); 0: unknown
   std::string models_dir;          // empty: default_models_dir()
   std::string jit_shape = "auto";  // auto | unrolled | compact (JitShape)
+  // Sensitivities (compiler/sensitivity augment): wrt and output names;
+  // jit or interp only (the augmented HORUS is compiled at run time).
+  std::vector<std::string> wrt, wrt_outputs;
 };
 
 struct LoadedKernel {

@@ -39,6 +39,8 @@ void to_scaled(const Profile& p, double* u) {
 #ifdef TAYLORC_HAS_NLOPT
 struct Problem {
   const Simulator* sim;
+  const GradientSimulator* gsim = nullptr;  // gradient runs
+  FlightGradient last_gradient;
   const OptimizeOptions* opts;
   FlightSpec spec;
   std::vector<double> last_u;
@@ -55,7 +57,12 @@ struct Problem {
     if (!last_u.empty() && std::equal(last_u.begin(), last_u.end(), u)) return last;
     last_u.assign(u, u + 12);
     spec.profile = from_scaled(u);
-    last = sim->fly(spec);
+    if (gsim) {
+      last_gradient = gsim->fly(spec);
+      last = last_gradient.flight;
+    } else {
+      last = sim->fly(spec);
+    }
     ++evals;
     const auto c = constraint_values(last, opts->margin, opts->h_end_min, opts->h_end_max, opts->mach_end_min);
     const double worst = *std::max_element(c.begin(), c.end());
@@ -99,6 +106,28 @@ void constraints(unsigned m, double* result, unsigned, const double* u, double*,
   for (unsigned i = 0; i < m && i < c.size(); ++i) result[i] = c[i];
 }
 
+// d/du of a node gradient: the scaled variables' ranges (from_scaled).
+double node_range(int j) { return j < 6 ? kAlphaMaxDeg - kAlphaMinDeg : kSigmaMaxDeg - kSigmaMinDeg; }
+
+double objective_with_gradient(unsigned n, const double* u, double* grad, void* data) {
+  auto* p = static_cast<Problem*>(data);
+  const double q = p->evaluate(u).state[6] / kObjectiveScale;
+  if (grad)
+    for (unsigned j = 0; j < n; ++j)
+      grad[j] = p->last_gradient.state[6][j] * node_range(static_cast<int>(j)) / kObjectiveScale;
+  return q;
+}
+
+void constraints_with_gradient(unsigned m, double* result, unsigned n, const double* u, double* grad, void* data) {
+  constraints(m, result, n, u, nullptr, data);
+  if (!grad) return;
+  auto* p = static_cast<Problem*>(data);
+  const auto g = constraint_gradients(p->last_gradient, p->opts->margin, p->opts->h_end_min, p->opts->h_end_max,
+                                      p->opts->mach_end_min);
+  for (unsigned i = 0; i < m; ++i)
+    for (unsigned j = 0; j < n; ++j) grad[i * n + j] = g[i][j] * node_range(static_cast<int>(j));
+}
+
 const char* result_name(nlopt_result r) {
   switch (r) {
     case NLOPT_SUCCESS: return "success";
@@ -134,6 +163,22 @@ std::array<double, kConstraints> constraint_values(const FlightResult& r, double
   return c;
 }
 
+std::array<NodeGradient, kConstraints> constraint_gradients(const FlightGradient& g, double m, double h_lo, double h_hi,
+                                                            double mach_min) {
+  const FlightResult& r = g.flight;
+  (void)mach_min;  // c_reach's constant part
+  std::array<NodeGradient, kConstraints> d{};
+  const double limits[3] = {kHeatFluxLimit, kLoadLimit, kDynPressureLimit};
+  const bool taem = r.outcome == "taem", near = r.outcome == "low_mach" || r.outcome == "miss";
+  const double h_sign = r.H - h_hi >= h_lo - r.H ? 1.0 : -1.0;
+  for (std::size_t j = 0; j < kNodes; ++j) {
+    for (std::size_t c = 0; c < 3; ++c) d[c][j] = g.maxima[c][j] / (limits[c] * (1 - m));
+    d[3][j] = taem ? -g.mach[j] / kLowMach : near ? g.d[j] / kTaemDistance : 0.0;
+    d[4][j] = h_sign * g.H[j] / 25000.0;
+  }
+  return d;
+}
+
 bool nlopt_available() {
 #ifdef TAYLORC_HAS_NLOPT
   return true;
@@ -142,21 +187,21 @@ bool nlopt_available() {
 #endif
 }
 
-OptimizeResult optimize_profile(const Simulator& sim, const Profile& start, const OptimizeOptions& opts) {
-#ifndef TAYLORC_HAS_NLOPT
-  (void)sim;
-  (void)start;
-  (void)opts;
-  throw std::runtime_error("reentry was built without NLopt (install libnlopt-cxx-dev and reconfigure)");
-#else
+#ifdef TAYLORC_HAS_NLOPT
+namespace {
+
+OptimizeResult run(Problem& prob, const Profile& start, const OptimizeOptions& opts) {
   check_profile(start);
-  Problem prob;
-  prob.sim = &sim;
   prob.opts = &opts;
   prob.spec.tol = opts.tol;
   prob.spec.wind = opts.wind;
+  const bool gradient = prob.gsim != nullptr;
   nlopt_algorithm alg;
-  if (opts.algorithm == "cobyla") alg = NLOPT_LN_COBYLA;
+  if (gradient) {
+    if (opts.algorithm == "slsqp" || opts.algorithm == "cobyla") alg = NLOPT_LD_SLSQP;
+    else if (opts.algorithm == "mma") alg = NLOPT_LD_MMA;
+    else throw std::invalid_argument("unknown gradient algorithm '" + opts.algorithm + "' (slsqp, mma)");
+  } else if (opts.algorithm == "cobyla") alg = NLOPT_LN_COBYLA;
   else if (opts.algorithm == "sbplx") alg = NLOPT_LN_SBPLX;
   else if (opts.algorithm == "neldermead") alg = NLOPT_LN_NELDERMEAD;
   else throw std::invalid_argument("unknown algorithm '" + opts.algorithm + "' (cobyla, sbplx, neldermead)");
@@ -168,7 +213,11 @@ OptimizeResult optimize_profile(const Simulator& sim, const Profile& start, cons
   nlopt_set_initial_step(o, step.data());
   nlopt_set_maxeval(o, opts.max_evals);
   nlopt_set_xtol_rel(o, opts.xtol_rel);
-  if (alg == NLOPT_LN_COBYLA) {
+  if (gradient) {
+    nlopt_set_min_objective(o, objective_with_gradient, &prob);
+    std::vector<double> tol(kConstraints, 1e-9);
+    nlopt_add_inequality_mconstraint(o, kConstraints, constraints_with_gradient, &prob, tol.data());
+  } else if (alg == NLOPT_LN_COBYLA) {
     nlopt_set_min_objective(o, objective, &prob);
     std::vector<double> tol(kConstraints, 1e-9);
     nlopt_add_inequality_mconstraint(o, kConstraints, constraints, &prob, tol.data());
@@ -188,6 +237,36 @@ OptimizeResult optimize_profile(const Simulator& sim, const Profile& start, cons
   out.evals = prob.evals;
   out.stop_reason = result_name(res);
   return out;
+}
+
+}  // namespace
+#endif
+
+OptimizeResult optimize_profile(const Simulator& sim, const Profile& start, const OptimizeOptions& opts) {
+#ifndef TAYLORC_HAS_NLOPT
+  (void)sim;
+  (void)start;
+  (void)opts;
+  throw std::runtime_error("reentry was built without NLopt (install libnlopt-cxx-dev and reconfigure)");
+#else
+  Problem prob;
+  prob.sim = &sim;
+  return run(prob, start, opts);
+#endif
+}
+
+OptimizeResult optimize_profile_gradient(const GradientSimulator& sim, const Profile& start,
+                                         const OptimizeOptions& opts) {
+#ifndef TAYLORC_HAS_NLOPT
+  (void)sim;
+  (void)start;
+  (void)opts;
+  throw std::runtime_error("reentry was built without NLopt (install libnlopt-cxx-dev and reconfigure)");
+#else
+  Problem prob;
+  prob.sim = &sim.simulator();
+  prob.gsim = &sim;
+  return run(prob, start, opts);
 #endif
 }
 

@@ -18,6 +18,13 @@
 // COBYLA with the four inequality constraints (default), or Sbplx /
 // Nelder-Mead on the objective plus a quadratic penalty. Variables scaled to
 // [0, 1] by their bounds. Deterministic: the same start gives the same result.
+//
+// Gradient-based (optimize_profile_gradient): SLSQP (default) or MMA on the
+// exact derivatives of Q and of the five constraints with respect to the
+// nodes from one augmented flight per evaluation (flight_gradient.hpp): the
+// maxima by the envelope theorem, c_reach and c_H by the derivatives of
+// Mach, d and H at the end (c_reach's branch is the flight's outcome; the
+// constant 10 of a flight that ends elsewhere has gradient 0).
 #pragma once
 
 #include <functional>
@@ -25,13 +32,14 @@
 #include <string>
 
 #include "apps/reentry/flight.hpp"
+#include "apps/reentry/flight_gradient.hpp"
 
 namespace taylorc::reentry {
 
 struct OptimizeOptions {
   double tol = 1e-8;                 // integration tolerance of the evaluations
   double margin = 0.02;              // relative margin on every constraint
-  std::string algorithm = "cobyla";  // cobyla | sbplx | neldermead
+  std::string algorithm = "cobyla";  // cobyla | sbplx | neldermead; with gradients slsqp | mma
   int max_evals = 3000;
   double xtol_rel = 1e-7;
   double initial_step = 0.05;                       // in the scaled variables
@@ -59,8 +67,17 @@ inline constexpr int kConstraints = 5;
 std::array<double, kConstraints> constraint_values(const FlightResult& r, double margin, double h_lo = 22500.0,
                                                    double h_hi = 27500.0, double mach_min = 0.0);
 
+// Their derivatives with respect to the nodes (per degree), as constraint_values.
+std::array<NodeGradient, kConstraints> constraint_gradients(const FlightGradient& g, double margin,
+                                                            double h_lo = 22500.0, double h_hi = 27500.0,
+                                                            double mach_min = 0.0);
+
 bool nlopt_available();
 // Throws std::runtime_error if NLopt is not available or fails to start.
 OptimizeResult optimize_profile(const Simulator& sim, const Profile& start, const OptimizeOptions& opts);
+// The same with gradients (opts.algorithm slsqp or mma; "cobyla", the
+// default, means slsqp here).
+OptimizeResult optimize_profile_gradient(const GradientSimulator& sim, const Profile& start,
+                                         const OptimizeOptions& opts);
 
 }  // namespace taylorc::reentry

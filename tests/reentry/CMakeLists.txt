@@ -8,6 +8,7 @@ add_executable(reentry_tests
   test_campaign.cpp
   test_montecarlo.cpp
   test_resume.cpp
+  test_gradient.cpp
 )
 target_link_libraries(reentry_tests PRIVATE reentry_lib GTest::gtest_main)
 target_compile_definitions(reentry_tests PRIVATE

@@ -90,6 +90,7 @@ double check_against_differences(const std::vector<std::string>& wrt, const std:
     const auto o = static_cast<std::size_t>(offset_of(info, param[j]) + element[j]);
     // The differences' truncation error scales as h^2 (V0: 3.5e-3, 3.5e-5,
     // 3.5e-7 at h = 1e-5, 1e-6, 1e-7 relative); at 1e-8 the rest is ~1e-7.
+    double worst_j = 0;  // this column's worst (the docs' table)
     const long double w0 = std::max(std::abs(p0[o]), w_floor);
     const long double h = 1e-8L * w0;
     std::vector<long double> pp = p0, pm = p0;
@@ -100,7 +101,8 @@ double check_against_differences(const std::vector<std::string>& wrt, const std:
     const Vector<long double> fm = horus_flight<long double>(*plain, 1e-18L, pm, &tm);
     const double fd_t = static_cast<double>((tp - tm) / (2 * h));
     const double err_t = std::abs(dtau[j] - fd_t) / std::max(std::abs(fd_t), 1e-6 * t_end / static_cast<double>(w0));
-    worst = std::max(worst, err_t);
+    worst_j = std::max(worst_j, err_t);
+    ::testing::Test::RecordProperty("t_" + wrt[j], sci(err_t));
     EXPECT_LT(err_t, 1e-6) << "t_end wrt " << wrt[j] << ": " << dtau[j] << " vs " << fd_t;
     for (int i = 0; i < 7; ++i) {
       const double fd = static_cast<double>((fp[i] - fm[i]) / (2 * h));
@@ -108,10 +110,13 @@ double check_against_differences(const std::vector<std::string>& wrt, const std:
       const double scale =
           std::max(std::abs(fd), 1e-6 * std::abs(static_cast<double>(fp[i])) / static_cast<double>(w0));
       const double err = std::abs(S(i, static_cast<Eigen::Index>(j)) - fd) / scale;
-      worst = std::max(worst, err);
+      worst_j = std::max(worst_j, err);
+      if (i == 6) ::testing::Test::RecordProperty("Q_" + wrt[j], sci(err));
       EXPECT_LT(err, 1e-6) << info.state_names[static_cast<std::size_t>(i)] << " wrt " << wrt[j] << ": "
                            << S(i, static_cast<Eigen::Index>(j)) << " vs " << fd;
     }
+    ::testing::Test::RecordProperty("state_and_t_" + wrt[j], sci(worst_j));
+    worst = std::max(worst, worst_j);
   }
   return worst;
 }
