@@ -74,8 +74,8 @@ void run_optimize(OptimizeCli& c) {
     gsim = std::make_unique<GradientSimulator>(k.kernel);
   }
   if (c.verbose)
-    c.opt.progress = [](int n, const Profile&, const FlightResult& r, bool feasible) {
-      if (n % 50 == 0)
+    c.opt.progress = [every = c.gradient ? 1 : 50](int n, const Profile&, const FlightResult& r, bool feasible) {
+      if (n % every == 0)
         std::fprintf(stderr, "  eval %d: %s Q = %.6e, q_c %.1f kW/m^2, n_g %.3f, q_bar %.1f Pa%s\n", n,
                      r.outcome.c_str(), r.state[6], r.q_c.value / 1e3, r.n_g.value, r.q_bar.value,
                      feasible ? " (feasible)" : "");
@@ -190,7 +190,7 @@ void add_optimize_command(CLI::App& app) {
   add_wind_options(*cmd, c->wind);
   cmd->add_option("--models", c->models_dir, "folder with horus.ode, horus_wind.ode and data/");
   cmd->add_option("--json", c->json, "write the result as JSON to this file");
-  cmd->add_flag("--verbose", c->verbose, "progress every 50 evaluations on stderr");
+  cmd->add_flag("--verbose", c->verbose, "progress every 50 evaluations (--gradient: every one) on stderr");
   cmd->add_flag("--gradient", c->gradient,
                 "gradient-based (SLSQP or MMA) on the exact derivatives with respect to the nodes");
   cmd->callback([c] { run_optimize(*c); });

@@ -242,32 +242,34 @@ OptimizeResult run(Problem& prob, const Profile& start, const OptimizeOptions& o
 }  // namespace
 #endif
 
-OptimizeResult optimize_profile(const Simulator& sim, const Profile& start, const OptimizeOptions& opts) {
+namespace {
+
+// gsim: the gradient flights (null: derivative-free).
+OptimizeResult optimize(const Simulator& sim, const GradientSimulator* gsim, const Profile& start,
+                        const OptimizeOptions& opts) {
 #ifndef TAYLORC_HAS_NLOPT
   (void)sim;
+  (void)gsim;
   (void)start;
   (void)opts;
   throw std::runtime_error("reentry was built without NLopt (install libnlopt-cxx-dev and reconfigure)");
 #else
   Problem prob;
   prob.sim = &sim;
+  prob.gsim = gsim;
   return run(prob, start, opts);
 #endif
 }
 
+}  // namespace
+
+OptimizeResult optimize_profile(const Simulator& sim, const Profile& start, const OptimizeOptions& opts) {
+  return optimize(sim, nullptr, start, opts);
+}
+
 OptimizeResult optimize_profile_gradient(const GradientSimulator& sim, const Profile& start,
                                          const OptimizeOptions& opts) {
-#ifndef TAYLORC_HAS_NLOPT
-  (void)sim;
-  (void)start;
-  (void)opts;
-  throw std::runtime_error("reentry was built without NLopt (install libnlopt-cxx-dev and reconfigure)");
-#else
-  Problem prob;
-  prob.sim = &sim.simulator();
-  prob.gsim = &sim;
-  return run(prob, start, opts);
-#endif
+  return optimize(sim.simulator(), &sim, start, opts);
 }
 
 }  // namespace taylorc::reentry

@@ -5,9 +5,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+
+#ifdef TAYLORC_HAS_NLOPT
+#include <nlopt.h>
+#endif
 
 #include "apps/reentry/flight_gradient.hpp"
 #include "apps/reentry/optimize.hpp"
+#include "compiler/backend/interp/interpreter.hpp"
+#include "compiler/check/load.hpp"
+#include "compiler/sensitivity/augment.hpp"
+#include "runtime/integrator/taylor_integrator.hpp"
+#include "runtime/tables/table_builders.hpp"
 #include "tests/reentry/reentry_support.hpp"
 
 namespace taylorc::reentry {
@@ -23,6 +33,12 @@ const GradientSimulator& gradient_simulator() {
     g = std::make_unique<GradientSimulator>(load_horus_kernel(r).kernel);
   }
   return *g;
+}
+
+std::string sci(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
 }
 
 Profile nudged(Profile p, int node, double h) {
@@ -68,11 +84,112 @@ TEST(GradientFlight, MatchesCentralDifferencesOfPlainFlights) {
       // Relative to the quantity's own scale per degree (|x| / 100 deg).
       const double err = std::abs(col[q] - fd) / std::max(std::abs(fd), 1e-2 * std::abs(ref[q]));
       worst = std::max(worst, err);
+      if (q >= 5) RecordProperty(std::string(kNames[q]) + " node " + std::to_string(j), sci(err));
       EXPECT_LT(err, 1e-4) << kNames[q] << " wrt node " << j << ": " << col[q] << " vs " << fd;
     }
   }
-  RecordProperty("worst_relative_error", std::to_string(worst));
+  RecordProperty("worst_relative_error", sci(worst));
 }
 
 }  // namespace
+
+#ifdef TAYLORC_HAS_NLOPT
+// A small problem with the same machinery (knot-value sensitivities of a
+// pchip control table, SLSQP on exact gradients) against COBYLA: the
+// least control energy J = int u^2 to travel x(2) >= 1 with v <= 0.75 on a
+// grid, u(t) pchip through 5 knots in time; both must find one optimum.
+namespace {
+
+const char* kControl = R"(model control
+table u(t)
+state x = 0
+state v = 0
+state J = 0
+der x = v
+der v = u(t) - 0.5 * v
+der J = u(t)^2
+)";
+constexpr int kGrid = 21;
+constexpr double kVmax = 0.75;
+
+struct ControlProblem {
+  std::shared_ptr<const Kernel<double>> plain, augmented;
+  int evals = 0;
+  Eigen::VectorXd knots = Eigen::VectorXd::LinSpaced(5, 0.0, 2.0);
+
+  // J(2); c = [1 - x(2), v(t_k) - vmax]; their gradients if wanted.
+  double fly(const double* y, double* c, double* grad, double* cgrad) {
+    ++evals;
+    const bool derive = grad || cgrad;
+    const Kernel<double>& k = derive ? *augmented : *plain;
+    TaylorOptions<double> o;
+    o.tol_abs = o.tol_rel = 1e-12;
+    TaylorIntegrator<double> ti(k, o);
+    const Eigen::VectorXd yy = Eigen::Map<const Eigen::VectorXd>(y, 5);
+    ti.set_table("u", tables::pchip_table(knots, yy));
+    if (derive)
+      for (int j = 0; j < 5; ++j)
+        ti.set_table(sensitivity::knot_table_name("u", j),
+                     tables::knot_derivative_table(tables::Interpolation::pchip, knots, yy, j));
+    ti.set_params(std::vector<double>{});
+    ti.set_state(Vector<double>::Zero(k.info().n_states));
+    const SensitivityInfo& si = k.info().sensitivity;
+    for (int g = 1; g <= kGrid; ++g) {
+      ti.propagate_until(2.0 * g / kGrid);
+      const Vector<double>& x = ti.state();
+      c[g] = x[1] - kVmax;
+      if (cgrad)
+        for (int j = 0; j < 5; ++j) cgrad[g * 5 + j] = x[si.state(1, j)];
+    }
+    const Vector<double>& x = ti.state();
+    c[0] = 1 - x[0];
+    if (cgrad)
+      for (int j = 0; j < 5; ++j) cgrad[j] = -x[si.state(0, j)];
+    if (grad)
+      for (int j = 0; j < 5; ++j) grad[j] = x[si.state(2, j)];
+    return x[2];
+  }
+};
+
+double control_objective(unsigned, const double* y, double* grad, void* data) {
+  double c[kGrid + 1], cg[(kGrid + 1) * 5];
+  return static_cast<ControlProblem*>(data)->fly(y, c, grad, grad ? cg : nullptr);
+}
+void control_constraints(unsigned, double* result, unsigned, const double* y, double* grad, void* data) {
+  static_cast<ControlProblem*>(data)->fly(y, result, nullptr, grad);
+}
+
+std::pair<std::vector<double>, double> solve(ControlProblem& p, nlopt_algorithm alg) {
+  nlopt_opt o = nlopt_create(alg, 5);
+  std::vector<double> lb(5, 0.0), ub(5, 3.0), y(5, 1.0), tol(kGrid + 1, 1e-10);
+  nlopt_set_lower_bounds(o, lb.data());
+  nlopt_set_upper_bounds(o, ub.data());
+  nlopt_set_min_objective(o, control_objective, &p);
+  nlopt_add_inequality_mconstraint(o, kGrid + 1, control_constraints, &p, tol.data());
+  nlopt_set_xtol_rel(o, 1e-9);
+  nlopt_set_maxeval(o, 5000);
+  double f = 0;
+  EXPECT_GT(nlopt_optimize(o, y.data(), &f), 0);
+  nlopt_destroy(o);
+  return {y, f};
+}
+
+}  // namespace
+
+TEST(GradientOptimisation, SlsqpReachesCobylasOptimumOnASmallProblem) {
+  const model::Model m = load_model_string(kControl, "control.ode");
+  std::vector<std::string> wrt;
+  for (int j = 0; j < 5; ++j) wrt.push_back("u[" + std::to_string(j) + "]");
+  ControlProblem cobyla{make_interpreter<double>(m), make_interpreter<double>(sensitivity::augment(m, wrt))};
+  ControlProblem slsqp{cobyla.plain, cobyla.augmented};
+  const auto [y_free, J_free] = solve(cobyla, NLOPT_LN_COBYLA);
+  const auto [y_grad, J_grad] = solve(slsqp, NLOPT_LD_SLSQP);
+  EXPECT_NEAR(J_grad, J_free, 1e-6 * J_free);
+  for (int j = 0; j < 5; ++j) EXPECT_NEAR(y_grad[j], y_free[j], 1e-3) << "knot " << j;
+  EXPECT_LT(slsqp.evals * 5, cobyla.evals) << "the gradient run should need far fewer flights";
+  RecordProperty("flights_cobyla", std::to_string(cobyla.evals));
+  RecordProperty("flights_slsqp", std::to_string(slsqp.evals));
+}
+#endif
+
 }  // namespace taylorc::reentry

@@ -1,6 +1,7 @@
 # taylorc run --wrt: the JSON "sensitivities" against the bouncing ball's
 # closed form, and one-line errors with exit 2 (run by ctest: cmake -P).
 #   -DTAYLORC=<taylorc binary> -DMODEL=<tests/sensitivity/data/ball_apex.ode>
+# and a table's knot values (--wrt f[k], the table from points).
 function(fail what)
   message(FATAL_ERROR "sensitivity cli test: ${what}")
 endfunction()
@@ -42,3 +43,27 @@ foreach(case "nope;unknown name 'nope'" "g,g;'g' is requested twice" "h[0];'h[0]
     fail("--wrt ${wrt}: '${err}'")
   endif()
 endforeach()
+
+# Knot values: x(2) = int_0^2 f, f linear through (0, 1), (1, 3), (2, 2):
+# dx/dy_0 = 0.5, dx/dy_1 = 1 (the hat functions' integrals).
+get_filename_component(data ${MODEL} DIRECTORY)
+execute_process(COMMAND ${TAYLORC} run ${data}/knot_table.ode --t-end 2 --wrt f[0],f[1] --linear
+                        f=${data}/knot_points.csv --json --backend interp
+                OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+if(NOT (rc EQUAL 0))
+  fail("knot run failed (${rc}): ${err}")
+endif()
+string(JSON d0 GET "${out}" sensitivities x "f[0]")
+string(JSON d1 GET "${out}" sensitivities x "f[1]")
+# (to 1e-9: the integration's rounding)
+if(NOT (d0 MATCHES "^(0\\.5(0000000[0-9]*)?|0\\.4999999[0-9]*)$"))
+  fail("dx/df[0] = ${d0}, expected 0.5")
+endif()
+if(NOT (d1 MATCHES "^(1(\\.0+|\\.0000000[0-9]*)?|0\\.9999999[0-9]*)$"))
+  fail("dx/df[1] = ${d1}, expected 1")
+endif()
+execute_process(COMMAND ${TAYLORC} run ${data}/knot_table.ode --t-end 2 --wrt f[3] --linear f=${data}/knot_points.csv
+                OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+if(NOT (rc EQUAL 2) OR NOT ("${err}" MATCHES "is made from T's points"))
+  fail("--wrt f[3] with 3 points: exit ${rc}, '${err}'")
+endif()
