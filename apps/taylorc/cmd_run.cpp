@@ -108,6 +108,8 @@ int run(const RunOptions& o) {
   IntegratorStatus status;
   int stop_event = -1;
   std::int64_t steps = 0;
+  std::vector<double> grid_times;  // --grid: for the JSON's sensitivities on the grid
+  StateMatrix<double> grid_states;
   if (o.grid > 0.0) {
     std::vector<double> times;
     const double n = cli_checks::grid_points(o.t_end, o.grid, "--grid") - 1;
@@ -146,6 +148,8 @@ int run(const RunOptions& o) {
       states.conservativeResize(rows, info.n_states);
     }
     if (!o.csv.empty()) write_csv(o.csv, info, times, states, outs);
+    grid_times = times;
+    grid_states = std::move(states);
   } else {
     const PropagateResult<double> r = ti.propagate_until(o.t_end);
     status = r.status;
@@ -178,6 +182,22 @@ int run(const RunOptions& o) {
         for (int w = 0; w < sens.n_wrt(); ++w)
           sj["t"][sens.wrt[static_cast<std::size_t>(w)]] = jump.dtau[static_cast<std::size_t>(w)];
       j["sensitivities"] = std::move(sj);
+      // With --grid: [{"t": t_k, "sensitivities": {state: {wrt: dx/dw}}}, ...]
+      // (S at each grid time, the jumps of the switches before it applied).
+      if (grid_states.rows() > 0) {
+        nlohmann::ordered_json grid = nlohmann::ordered_json::array();
+        for (Eigen::Index r = 0; r < grid_states.rows(); ++r) {
+          const SensitivityMatrix<double> Sr = sensitivity_matrix<double>(info, grid_states.row(r).transpose());
+          nlohmann::ordered_json point, gj = nlohmann::ordered_json::object();
+          for (int i = 0; i < sens.n_base; ++i)
+            for (int w = 0; w < sens.n_wrt(); ++w)
+              gj[info.state_names[static_cast<std::size_t>(i)]][sens.wrt[static_cast<std::size_t>(w)]] = Sr(i, w);
+          point["t"] = grid_times[static_cast<std::size_t>(r)];
+          point["sensitivities"] = std::move(gj);
+          grid.push_back(std::move(point));
+        }
+        j["grid"] = std::move(grid);
+      }
     }
     j["modes"] = nlohmann::ordered_json::object();
     for (std::size_t i = 0; i < info.mode_names.size(); ++i)

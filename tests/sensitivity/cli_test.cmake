@@ -67,3 +67,17 @@ execute_process(COMMAND ${TAYLORC} run ${data}/knot_table.ode --t-end 2 --wrt f[
 if(NOT (rc EQUAL 2) OR NOT ("${err}" MATCHES "is made from T's points"))
   fail("--wrt f[3] with 3 points: exit ${rc}, '${err}'")
 endif()
+
+# --grid with --json: S on the grid; before the impact (t = 1.33 s) the
+# free fall gives dh/dh0 = 1 and dh/de = 0 exactly.
+execute_process(COMMAND ${TAYLORC} run ${MODEL} --t-end 10 --wrt h,e --json --grid 0.5 --backend interp
+                OUTPUT_VARIABLE out ERROR_VARIABLE err RESULT_VARIABLE rc)
+if(NOT (rc EQUAL 0))
+  fail("grid run failed (${rc}): ${err}")
+endif()
+string(JSON t2 GET "${out}" grid 2 t)
+string(JSON hh GET "${out}" grid 2 sensitivities h h)
+string(JSON he GET "${out}" grid 2 sensitivities h e)
+if(NOT (t2 MATCHES "^1(\\.0+)?$") OR NOT (hh MATCHES "^1(\\.0+)?$") OR NOT (he MATCHES "^0(\\.0+)?$"))
+  fail("grid point 2: t = ${t2}, dh/dh0 = ${hh}, dh/de = ${he}; expected 1, 1, 0")
+endif()
