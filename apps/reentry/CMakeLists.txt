@@ -26,6 +26,7 @@ add_library(reentry_lib STATIC
   option_checks.cpp
   campaign.cpp
   campaign_batch.cpp
+  campaign_batch_width.cpp
   campaign_csv.cpp
   campaign_runner.cpp
   campaign_writer.cpp
@@ -35,6 +36,7 @@ add_library(reentry_lib STATIC
   cmd_montecarlo.cpp
   tables.cpp
   tables_checkpoint.cpp
+  tables_lanes.cpp
   tables_markdown.cpp
   cmd_tables.cpp
   workprecision.cpp

@@ -39,9 +39,7 @@ CampaignOptions campaign_options(const MonteCarloArgs& a) {
   o.controls = parse_control_draw(a.controls);
   o.integrator = parse_integrator(a.integrator);
   o.backend = parse_backend(a.backend);
-  if (a.batch == "auto") o.batch = 0;
-  else if (a.batch == "1" || a.batch == "2" || a.batch == "4" || a.batch == "8") o.batch = std::stoi(a.batch);
-  else throw std::invalid_argument("--batch: '" + a.batch + "' (auto, 1, 2, 4 or 8)");
+  o.batch = parse_batch_option(a.batch);
   check_campaign_options(o);
   return o;
 }
@@ -103,7 +101,9 @@ int montecarlo(const MonteCarloArgs& a) {
     {
       const InterruptGuard guard;
       const std::int64_t workers = static_cast<std::int64_t>(run.threads) * mpi.size();
-      ChunkQueue queue(begin, o.n, a.chunk > 0 ? a.chunk : default_chunk_size(o.n, static_cast<int>(workers)));
+      ChunkQueue queue(
+          begin, o.n,
+          a.chunk > 0 ? a.chunk : default_chunk_size(o.n, static_cast<int>(workers), campaign.batch_width()));
       run.threads_total = fly_chunks_mpi(
           mpi, campaign, queue, run.threads,
           [&](const Chunk& c, std::vector<CampaignRow>&& rows) {
