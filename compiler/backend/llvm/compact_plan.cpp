@@ -4,6 +4,7 @@
 #include <bit>
 #include <cstdint>
 #include <map>
+#include <numeric>
 #include <tuple>
 #include <utility>
 
@@ -22,6 +23,23 @@ bool has_scalar(AuxOp op) {
     case AuxOp::ScalarDiv: return true;
     default: return false;
   }
+}
+
+// Sorts by guard, keeping the order of equal guards (what std::stable_sort
+// does; its temporary buffer is deprecated in GCC 12's libstdc++ and warns).
+template <class Items>
+void order_by_guard(Items& items) {
+  std::vector<std::size_t> order(items.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (items[a].guard < items[b].guard) return true;
+    if (items[b].guard < items[a].guard) return false;
+    return a < b;
+  });
+  Items sorted;
+  sorted.reserve(items.size());
+  for (std::size_t i : order) sorted.push_back(std::move(items[i]));
+  items = std::move(sorted);
 }
 
 class SlotTable {
@@ -104,10 +122,8 @@ CompactPlan plan_compact(const Decomposition& d) {
   }
   for (auto* levels : {&plan.step_levels, &plan.output_levels})
     for (CompactPlan::Level& L : *levels) {
-      std::stable_sort(L.groups.begin(), L.groups.end(),
-                       [](const auto& x, const auto& y) { return x.guard < y.guard; });
-      std::stable_sort(L.selections.begin(), L.selections.end(),
-                       [](const auto& x, const auto& y) { return x.guard < y.guard; });
+      order_by_guard(L.groups);
+      order_by_guard(L.selections);
     }
   return plan;
 }
