@@ -73,14 +73,9 @@ bool in_lanes(const WindCase& wc, const CellPlan& c) {
 // and taem of (trajectory i, cell j) at i * cells + j, as fly_chunk's.
 // Returns per cell whether it is flown (a cell whose batch threw is not:
 // fly_chunk flies it one trajectory at a time).
-std::vector<char> fly_lane_cells(const WindCase& wc, std::int64_t first, std::int64_t count, std::vector<double>& cpu,
+std::vector<char> fly_lane_cells(const WindCase& wc, const std::vector<FlightSpec>& specs, std::vector<double>& cpu,
                                  std::vector<char>& terminal, std::vector<char>& taem) {
   const std::size_t cells = wc.plan.size();
-  std::vector<FlightSpec> specs;
-  for (std::int64_t i = 0; i < count; ++i) {
-    specs.push_back(wc.spherical->spec(first + i));
-    specs.back().track = false;
-  }
   std::vector<char> flown(cells, 0);
   tbb::parallel_for(std::size_t{0}, cells, [&](std::size_t j) {
     const CellPlan& c = wc.plan[j];
@@ -107,11 +102,17 @@ ChunkSums fly_chunk(const WindCase& wc, std::int64_t first, std::int64_t count, 
   std::vector<double> cpu(static_cast<std::size_t>(count) * cells, 0.0);
   std::vector<char> terminal(cpu.size(), 0), taem(cpu.size(), 0);
   arena.execute([&] {
-    std::vector<char> in_lanes_flown(cells, 0);
-    if (wc.spherical->batch_width() > 1) in_lanes_flown = fly_lane_cells(wc, first, count, cpu, terminal, taem);
+    // The chunk's trajectories (their winds drawn once, for every cell).
+    std::vector<FlightSpec> specs(static_cast<std::size_t>(count));
     tbb::parallel_for(std::int64_t{0}, count, [&](std::int64_t i) {
-      FlightSpec spherical = wc.spherical->spec(first + i);
-      spherical.track = false;  // the integrator alone, as the paper times it
+      FlightSpec& s = specs[static_cast<std::size_t>(i)];
+      s = wc.spherical->spec(first + i);
+      s.track = false;  // the integrator alone, as the paper times it
+    });
+    std::vector<char> in_lanes_flown(cells, 0);
+    if (wc.spherical->batch_width() > 1) in_lanes_flown = fly_lane_cells(wc, specs, cpu, terminal, taem);
+    tbb::parallel_for(std::int64_t{0}, count, [&](std::int64_t i) {
+      FlightSpec spherical = specs[static_cast<std::size_t>(i)];
       std::optional<FlightSpec> cartesian;
       if (wc.cartesian) {
         cartesian = wc.cartesian->spec(first + i);
