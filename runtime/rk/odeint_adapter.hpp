@@ -111,6 +111,7 @@
 // must outlive the integrator; one integrator per thread.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -166,6 +167,7 @@ class OdeintIntegrator {
     }
     g0_.assign(ne, T(0));
     sig_.assign(ne, 0);
+    stage_latch_.assign(ne, 0);
     firing_.assign(ne, discontinuity::Firing{});
     state_ = Vector<T>::Zero(n_);
     // odeint's temporaries, sized once.
@@ -360,7 +362,10 @@ class OdeintIntegrator {
     std::vector<T> g;
   };
 
-  void invalidate() { have_f_ = false; }
+  void invalidate() {
+    have_f_ = false;
+    std::fill(stage_latch_.begin(), stage_latch_.end(), 0);
+  }
   void sync_state() {
     for (int i = 0; i < n_; ++i) state_[i] = x_[static_cast<std::size_t>(i)];
   }
@@ -380,8 +385,13 @@ class OdeintIntegrator {
 
   // f at a stage of the current step: KernelRhs::eval_selected, with the
   // modes that hold at (t, x) (stage_modes).
+  // A crossing seen at a stage is latched for the attempt (stage_latch_).
   void eval(T t, const T* x, T* f, int order = 0) {
-    stage_modes_.eval(rhs_, t, x, f, order, [this](int j, T g) { return crossing(j, g) != 0; });
+    stage_modes_.eval(rhs_, t, x, f, order, [this](int j, T g) {
+      const int c = crossing(j, g);
+      if (c != 0) stage_latch_[static_cast<std::size_t>(j)] = c;
+      return c != 0;
+    });
   }
 
   // f, the event functions and their signs at the current point (an order-1
@@ -396,7 +406,9 @@ class OdeintIntegrator {
     for (int j = 0; j < n_ev_; ++j) {
       const std::size_t k = static_cast<std::size_t>(j);
       const T motion = rhs_.derivative(info().events[k].var) * T(direction_);
-      sig_[k] = g0_[k] != T(0) ? sign_of(g0_[k]) : sign_of(motion);
+      // An event just fired on a stage's crossing keeps the sign after it.
+      if (stage_latch_[k] == 0) sig_[k] = g0_[k] != T(0) ? sign_of(g0_[k]) : sign_of(motion);
+      stage_latch_[k] = 0;
     }
     have_f_ = true;
     return IntegratorStatus::Success;
@@ -421,6 +433,7 @@ class OdeintIntegrator {
   // there too); dt is odeint's next proposal afterwards.
   bool try_step(T& dt, Slot& end) {
     namespace ode = boost::numeric::odeint;
+    std::fill(stage_latch_.begin(), stage_latch_.end(), 0);
     T t = t_;
     const ode::controlled_step_result res = method_ == OdeintMethod::dopri5
                                                 ? dopri5_.try_step(System{this}, x_, f_, t, end.x, end.f, dt)
@@ -520,7 +533,7 @@ class OdeintIntegrator {
     };
     if (direction != direction_) {
       direction_ = direction;
-      have_f_ = false;
+      invalidate();
       dt_ = T(0);
     }
     if (!have_f_) {
@@ -572,16 +585,42 @@ class OdeintIntegrator {
     }
     // What fires at the cut: what has crossed there, and the located event
     // (its cut may be within rounding of the root on the near side).
+    // The stages' modes were their own: the point's are the step's until an
+    // event assigns them (f there afresh if it was evaluated with others).
+    if (stage_modes_.restore(rhs_)) have_f_ = false;
     n_firing_ = 0;
+    const bool at_end_cut = cut == &end;
+    bool end_motion = false;  // the order-1 evaluation at the end, once
     for (int j = 0; j < n_ev_; ++j) {
       const std::size_t k = static_cast<std::size_t>(j);
       int c = crossing(j, cut->g[k]);
       if (j == located && c == 0) c = discontinuity::Layer<T>::time_crossing(sig_[k], direction_);
+      // A mode-only event whose root a stage of the step crossed fires with
+      // the step even if the end is back on its side: its modes held at that
+      // stage (stage_modes), so they are latched. Without this, a reversal
+      // whose new bank pushes its function back (a sliding surface) is never
+      // fired, and dopri5's estimate, which sees the jump of f at every
+      // step, crawls along the surface (HORUS with wind at 1e-10: 10^6 steps
+      // of 5e-8 s after the root). Only while the function at the end, with
+      // the step's modes, still moves towards the crossing: a stage state is
+      // not on the solution (rkf78's stage 12, at the step start, can dip
+      // below a function on zero there) and one that alone is past a root the
+      // solution moves away from fires nothing. stage_latch_ keeps only the
+      // crossings fired this way.
+      bool latched = c == 0 && at_end_cut && stage_latch_[k] != 0;
+      if (latched) {
+        if (!end_motion) {
+          rhs_.eval_selected(t_new, end.x.data(), f1_.data(), 1);
+          last_evaluated_ = &end;
+          end_motion = true;
+        }
+        const T motion = rhs_.derivative(info().events[k].var);
+        latched = sign_of(motion) == stage_latch_[k];
+      }
+      if (latched) c = stage_latch_[k];
+      else stage_latch_[k] = 0;
       if (c != 0) firing_[static_cast<std::size_t>(n_firing_++)] = discontinuity::Firing{rhs_.n_switches() + j, c, 0};
     }
-    // The stages' modes were their own: the point's are the step's until an
-    // event assigns them (f there afresh if it was evaluated with others).
-    if (stage_modes_.restore(rhs_)) have_f_ = false;
     // Move to the cut; the signs from the values there (an exact zero after
     // a crossing takes the sign after it).
     const bool at_end = cut == &end;
@@ -593,8 +632,10 @@ class OdeintIntegrator {
     g0_.swap(cut->g);
     for (int j = 0; j < n_ev_; ++j) {
       const std::size_t k = static_cast<std::size_t>(j);
-      if (g0_[k] != T(0)) sig_[k] = sign_of(g0_[k]);
-      else sig_[k] = -sig_[k];
+      // Fired on a stage's crossing: the sign after it, whatever the end's
+      // value (else the end's later crossing would fire it a second time).
+      if (stage_latch_[k] != 0 || g0_[k] == T(0)) sig_[k] = -sig_[k];
+      else sig_[k] = sign_of(g0_[k]);
     }
     sync_state();
     out.h = cut->s;
@@ -691,6 +732,7 @@ class OdeintIntegrator {
 
   std::vector<T> g0_;                          // event functions at the current point
   std::vector<int> sig_;                       // their signs there (0: unknown)
+  std::vector<int> stage_latch_;               // per event: a crossing a stage of the attempt saw
   std::vector<discontinuity::Firing> firing_;  // what fires at the cut
   int n_firing_ = 0;
 

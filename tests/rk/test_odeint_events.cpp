@@ -245,6 +245,39 @@ TEST(OdeintEvents, StageModesSwitchTheEquationsAtTheRoot) {
   }
 }
 
+// A sliding surface: after `flip` the new mode drives x back below 1, so a
+// step whose stages pass x = 1 (and take m = -1 there) ends with x < 1 and
+// never shows the crossing at its end. The crossing a stage saw is latched
+// and fires with the step. Without the latch rkf78 here never fired `flip`
+// before t = 3 (x(3) off by 2.6), and on HORUS with wind at 1e-10 dopri5,
+// whose estimate sees the jump of f at every such step, crawled along the
+// surface (10^6 steps of 5e-8 s). Exact: x = t up to 1, then 2 - t.
+TEST(OdeintEvents, StageModesLatchACrossingTheStepEndDoesNotShow) {
+  const auto k =
+      rk_test::kernel_from("model slide\nstate x = 0\nmode m = 1\nder x = m\nevent flip: x - 1 up -> m = -1\n");
+  for (OdeintMethod m : kMethods) {
+    for (double tol : {1e-8, 1e-12}) {
+      OdeintOptions<double> o = odeint_tolerance(tol);
+      o.max_steps = 100000;
+      OdeintIntegrator<double> ode(*k, m, o);
+      const auto r = ode.propagate_until(3.0);
+      ASSERT_EQ(r.status, IntegratorStatus::Success) << to_string(m) << " " << tol;
+      ASSERT_EQ(ode.event_log().size(), 1u) << to_string(m) << " " << tol;
+      const auto& e = ode.event_log()[0];
+      EXPECT_EQ(ode.event_name(e), "flip");
+      EXPECT_EQ(ode.modes()[0], -1.0);
+      std::printf("  sliding surface %s tol %.0e: flip logged at t - 1 = %.2e, x(3) + 1 = %.2e (%lld steps)\n",
+                  to_string(m), tol, e.t - 1.0, ode.state()[0] + 1.0, static_cast<long long>(r.n_steps));
+      EXPECT_LT(r.n_steps, 1000);
+      // rkf78's estimate is blind to the jump (StageModesSwitchTheEquationsAtTheRoot): its step over the root is
+      // accepted whole, so only dopri5 is held to the tolerance.
+      const double bound = m == OdeintMethod::dopri5 ? 1e3 * tol : 0.1;
+      EXPECT_LT(std::abs(e.t - 1.0), bound);
+      EXPECT_NEAR(ode.state()[0], -1.0, bound);
+    }
+  }
+}
+
 // `swap` at the end of the step over t = 1 (t_e): x = v, v = x with both
 // values from the state before either assignment; from there x = x0 cos s
 // + v0 sin s, s = t - t_e, with x0 = -sin t_e, v0 = cos t_e.
