@@ -82,7 +82,7 @@ void run_optimize(OptimizeCli& c) {
     };
   const auto t0 = std::chrono::steady_clock::now();
   const OptimizeResult res =
-      gsim ? optimize_profile_gradient(*gsim, start, c.opt) : optimize_profile(sim, start, c.opt);
+      gsim ? optimize_profile_gradient(sim, *gsim, start, c.opt) : optimize_profile(sim, start, c.opt);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // The profile as shipped: 4 decimals; check it at several tolerances.
@@ -92,7 +92,13 @@ void run_optimize(OptimizeCli& c) {
   std::printf("optimize (%s, tol %g, margin %g): %d evaluations in %.2f s, %s; best %s\n", c.opt.algorithm.c_str(),
               c.opt.tol, c.opt.margin, res.evals, seconds, res.stop_reason.c_str(),
               res.feasible ? "feasible" : "NOT feasible");
-  if (gsim) std::printf("  gradients: HORUS with 12 node sensitivities, compiled in %.0f ms\n", compile_ms);
+  if (gsim)
+    std::printf(
+        "  gradients: %d COBYLA flights, then %d %s flights of HORUS with 12 node sensitivities (compiled in "
+        "%.0f ms)\n",
+        res.prephase_evals, res.evals - res.prephase_evals, c.opt.algorithm.c_str(), compile_ms);
+  if (!res.feasible)
+    std::printf("  NO feasible profile found: the profile below (the least violation met) is not an optimum\n");
   std::printf("  --alpha %s --sigma %s\n", nodes_text(shipped.alpha_deg).c_str(),
               nodes_text(shipped.sigma_deg).c_str());
   nlohmann::ordered_json checks = nlohmann::ordered_json::array();
@@ -134,6 +140,10 @@ void run_optimize(OptimizeCli& c) {
     j["tol"] = c.opt.tol;
     j["margin"] = c.opt.margin;
     j["evaluations"] = res.evals;
+    if (c.gradient) {
+      j["prephase_evaluations"] = res.prephase_evals;
+      j["gradient_evaluations"] = res.evals - res.prephase_evals;
+    }
     j["seconds"] = seconds;
     j["gradient"] = c.gradient;
     j["stop_reason"] = res.stop_reason;
@@ -193,6 +203,10 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_flag("--verbose", c->verbose, "progress every 50 evaluations (--gradient: every one) on stderr");
   cmd->add_flag("--gradient", c->gradient,
                 "gradient-based (SLSQP or MMA) on the exact derivatives with respect to the nodes");
+  cmd->add_option("--prephase", c->opt.prephase_evals,
+                  "--gradient: COBYLA flights first, the gradient run starting from their best (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cmd->callback([c] { run_optimize(*c); });
 }
 

@@ -1,9 +1,11 @@
 #include "apps/reentry/flight_gradient.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "apps/reentry/flight_taylor.hpp"
 #include "apps/reentry/kernels.hpp"
+#include "apps/reentry/step_maxima.hpp"
 
 namespace taylorc::reentry {
 
@@ -51,37 +53,57 @@ FlightGradient GradientSimulator::fly(const FlightSpec& spec) const {
   // At the best step maximum of each constraint: the augmented state and
   // modes; and when it is at the step's end on a switch (a kink of q, e.g.
   // an atmosphere layer: no critical point), q's slope there and the
-  // switch's dtau/dw.
-  struct AtMaximum {
+  // switch's dtau/dw. The same at every local peak (peaks).
+  struct AtPoint {
     double value = -1, t = 0, qdot = 0;
     std::vector<double> x, modes, dtau;
   };
   const auto n = static_cast<std::size_t>(info.n_states);
-  std::array<AtMaximum, 3> at;
+  std::array<AtPoint, 3> at;
+  std::array<std::vector<AtPoint>, 3> peaks;
+  std::array<double, 3> end_slope{};  // dq/dt at the end of the last step
   const auto switched_at = [&](double t) {
     const auto& log = ti.event_log();
     return !log.empty() && log.back().t == t && ti.events().last_jump().have_dtau;
   };
   double start_switch = -1;  // the current step starts on a switch at this time, with
   std::vector<double> start_dtau;
-  flight.on_maximum([&](int c, double v, double t0, double s, const double* modes) {
-    AtMaximum& a = at[static_cast<std::size_t>(c)];
-    if (!(v > a.value)) return;
+  const auto record = [&](AtPoint& a, double v, double t, const double* modes) {
     a.value = v;
-    a.t = t0 + s;
+    a.t = t;
     a.x.resize(n);
-    ti.dense().evaluate(a.t, a.x.data());
+    ti.dense().evaluate(t, a.x.data());
     a.modes.assign(modes, modes + info.default_modes.size());
+    a.qdot = 0;
     a.dtau.clear();
+  };
+  flight.on_maximum([&](int c, double v, double t0, double s, const double* modes) {
+    const auto k = static_cast<std::size_t>(c);
     // The step's row polynomial: its slope at the end (s = h) or at the
     // start (s = 0), next to the switch there.
     const double h = ti.time() - t0;
     const int K = ti.order();
     const double* coef = ti.tape() + flight.row(c) * (K + 1);
+    const detail::UnitPolynomial poly(coef, K, h);
+    // Peaks: a kink at the step's start (q rose before, falls after) or
+    // the flight's start, the interior maxima; the end after the flight.
+    const bool first = t0 == 0.0;
+    if (coef[1] < 0 && (first || end_slope[k] > 0)) {
+      AtPoint& a = peaks[k].emplace_back();
+      record(a, coef[0], t0, modes);
+      if (t0 == start_switch) {
+        a.qdot = coef[1];
+        a.dtau = start_dtau;
+      }
+    }
+    poly.for_each_interior_maximum(
+        [&](double pv, double u) { record(peaks[k].emplace_back(), pv, t0 + u * h, modes); });
+    end_slope[k] = poly.slope(1.0) / h;
+    AtPoint& a = at[k];
+    if (!(v > a.value)) return;
+    record(a, v, t0 + s, modes);
     if (s == h && switched_at(ti.time())) {
-      double d = K * coef[K];
-      for (int k = K - 1; k >= 1; --k) d = d * h + k * coef[k];
-      a.qdot = d;
+      a.qdot = end_slope[k];
       a.dtau = ti.events().last_jump().dtau;
     } else if (s == 0.0 && t0 == start_switch) {
       a.qdot = coef[1];
@@ -115,6 +137,13 @@ FlightGradient GradientSimulator::fly(const FlightSpec& spec) const {
   gradient_of(3, g.H);
   gradient_of(4, g.mach);
   gradient_of(5, g.d);
+  // The gradient of constraint c at a point a step recorded; at a kink:
+  // d q(x(tau), tau)/dw = D_w q(x-) + qdot- dtau/dw.
+  const auto gradient_at = [&](int c, const AtPoint& a, NodeGradient& out) {
+    ev.evaluate(a.t, a.x.data(), p, a.modes.data());
+    gradient_of(c, out);
+    for (std::size_t j = 0; j < a.dtau.size() && j < kNodes; ++j) out[j] += a.qdot * a.dtau[j] * kDeg;
+  };
   // The maxima: where the recorder found them (a step's interior, the
   // start or the end).
   const Maximum* maxima[3] = {&r.q_c, &r.n_g, &r.q_bar};
@@ -122,19 +151,33 @@ FlightGradient GradientSimulator::fly(const FlightSpec& spec) const {
     const auto k = static_cast<std::size_t>(c);
     if (maxima[c]->t == r.t) {
       ev.evaluate(r.t, xT.data(), p, ti.modes().data());
+      gradient_of(c, g.maxima[k]);
     } else if (maxima[c]->t == 0.0) {
       ev.evaluate(0.0, st.x0.data(), p, st.modes.data());
+      gradient_of(c, g.maxima[k]);
     } else {
-      const AtMaximum& a = at[k];
+      const AtPoint& a = at[k];
       if (a.x.empty() || a.t != maxima[c]->t)
         throw std::logic_error("gradient flight: the maximum of a constraint was not seen in a step");
-      ev.evaluate(a.t, a.x.data(), p, a.modes.data());
-      gradient_of(c, g.maxima[k]);
-      // At a kink: d q(x(tau), tau)/dw = D_w q(x-) + qdot- dtau/dw.
-      for (std::size_t j = 0; j < a.dtau.size() && j < kNodes; ++j) g.maxima[k][j] += a.qdot * a.dtau[j] * kDeg;
-      continue;
+      gradient_at(c, a, g.maxima[k]);
     }
-    gradient_of(c, g.maxima[k]);
+    // The peaks, largest first; at the end (q still rising) from the end
+    // state, where S is the total derivative.
+    for (const AtPoint& a : peaks[k]) {
+      Peak& pk = g.peaks[k].emplace_back();
+      pk.value = a.value;
+      pk.t = a.t;
+      gradient_at(c, a, pk.grad);
+    }
+    if (end_slope[k] > 0) {
+      Peak& pk = g.peaks[k].emplace_back();
+      ev.evaluate(r.t, xT.data(), p, ti.modes().data());
+      pk.value = ev.output(o_value_[k]);
+      pk.t = r.t;
+      gradient_of(c, pk.grad);
+    }
+    std::stable_sort(g.peaks[k].begin(), g.peaks[k].end(),
+                     [](const Peak& x, const Peak& y) { return x.value > y.value; });
   }
   return g;
 }

@@ -14,7 +14,9 @@
 // differentiates by the envelope theorem: at an interior maximum t* (dq/dt
 // = 0) d(max q)/dw = D_w q(t*) = q_x S(t*) + q_w, evaluated from the step's
 // dense output at t*; at the start or the end the same at that point (at
-// the end S is the total derivative, the stop's jump included).
+// the end S is the total derivative, the stop's jump included); at a kink
+// on a switch at tau, D_w q plus the one-sided slope times dtau/dw. The
+// same for every local peak (FlightGradient::peaks).
 #pragma once
 
 #include <array>
@@ -35,11 +37,24 @@ std::vector<std::string> node_wrt();
 // The outputs whose derivatives the gradient flight reads.
 std::vector<std::string> gradient_outputs();
 
+// A local maximum of q_c, n_g or q_bar over the flight (an interior
+// critical point, a kink on a switch, the start or the end) and its
+// gradient.
+struct Peak {
+  double value = 0, t = 0;
+  NodeGradient grad{};
+};
+
 struct FlightGradient {
   FlightResult flight;                // as Simulator::fly reports it (of the augmented flight)
   std::array<NodeGradient, 7> state;  // r, tau, delta, V, gamma, chi, Q at the end
   NodeGradient t{}, H{}, mach{}, d{};
   std::array<NodeGradient, 3> maxima;  // q_c, n_g, q_bar
+  // Every local maximum of q_c, n_g, q_bar, largest first (the first is the
+  // maximum above): constraints on each peak, not only on the largest,
+  // keep a gradient method's linearisation right where two peaks are
+  // active (optimize.cpp).
+  std::array<std::vector<Peak>, 3> peaks;
 };
 
 class GradientSimulator {

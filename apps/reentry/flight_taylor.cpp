@@ -5,63 +5,10 @@
 #include <utility>
 
 #include "apps/reentry/flight_taylor.hpp"
+#include "apps/reentry/step_maxima.hpp"
 #include "runtime/integrator/taylor_integrator.hpp"
 
 namespace taylorc::reentry::detail {
-
-namespace {
-
-// Maximum of p(s) = sum_k c_k s^k over s between 0 and h (h != 0): the ends
-// and the interior critical points (sign changes of p' on `n` sub-intervals,
-// then bisection). Returns {value, s}.
-std::pair<double, double> polynomial_max(const double* c, int order, double h) {
-  constexpr int n = 16;
-  // q_k = c_k h^k: p in the unit variable u = s / h.
-  double q[128];
-  const int K = std::min(order, 127);
-  double hk = 1.0;
-  for (int k = 0; k <= K; ++k) {
-    q[k] = c[k] * hk;
-    hk *= h;
-  }
-  const auto value = [&](double u) {
-    double s = q[K];
-    for (int k = K - 1; k >= 0; --k) s = s * u + q[k];
-    return s;
-  };
-  const auto slope = [&](double u) {
-    double s = K * q[K];
-    for (int k = K - 1; k >= 1; --k) s = s * u + k * q[k];
-    return s;
-  };
-  double best_u = 0.0, best = value(0.0);
-  const double end = value(1.0);
-  if (end > best) {
-    best = end;
-    best_u = 1.0;
-  }
-  double u0 = 0.0, d0 = slope(0.0);
-  for (int j = 1; j <= n; ++j) {
-    const double u1 = static_cast<double>(j) / n, d1 = slope(u1);
-    if (d0 > 0.0 && d1 <= 0.0) {  // a local maximum in [u0, u1]
-      double a = u0, b = u1;
-      for (int it = 0; it < 60 && b - a > 1e-16; ++it) {
-        const double m = 0.5 * (a + b);
-        (slope(m) > 0.0 ? a : b) = m;
-      }
-      const double um = 0.5 * (a + b), vm = value(um);
-      if (vm > best) {
-        best = vm;
-        best_u = um;
-      }
-    }
-    u0 = u1;
-    d0 = d1;
-  }
-  return {best, best_u * h};
-}
-
-}  // namespace
 
 TaylorOptions<double> taylor_options(const FlightSpec& spec) {
   TaylorOptions<double> opts;

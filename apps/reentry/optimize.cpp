@@ -118,14 +118,26 @@ double objective_with_gradient(unsigned n, const double* u, double* grad, void* 
   return q;
 }
 
+// The gradient runs constrain the next kPeakSlots largest peaks of q_c,
+// n_g and q_bar too (FlightGradient::peaks): at an optimum two peaks of n_g
+// are at the limit together, which one max constraint, whose gradient
+// jumps between them, does not describe to a linearisation.
+constexpr int kPeakSlots = 2;
+constexpr int kGradientConstraints = kConstraints + 3 * kPeakSlots;
+
 void constraints_with_gradient(unsigned m, double* result, unsigned n, const double* u, double* grad, void* data) {
-  constraints(m, result, n, u, nullptr, data);
-  if (!grad) return;
+  constraints(kConstraints, result, n, u, nullptr, data);
   auto* p = static_cast<Problem*>(data);
+  const auto peaks = secondary_peak_constraints(p->last_gradient, p->opts->margin, kPeakSlots);
+  for (unsigned i = kConstraints; i < m; ++i) result[i] = peaks[i - kConstraints].value;
+  if (!grad) return;
   const auto g = constraint_gradients(p->last_gradient, p->opts->margin, p->opts->h_end_min, p->opts->h_end_max,
                                       p->opts->mach_end_min);
   for (unsigned i = 0; i < m; ++i)
-    for (unsigned j = 0; j < n; ++j) grad[i * n + j] = g[i][j] * node_range(static_cast<int>(j));
+    for (unsigned j = 0; j < n; ++j) {
+      const double d = i < kConstraints ? g[i][j] : peaks[i - kConstraints].grad[j];
+      grad[i * n + j] = d * node_range(static_cast<int>(j));
+    }
 }
 
 const char* result_name(nlopt_result r) {
@@ -179,6 +191,33 @@ std::array<NodeGradient, kConstraints> constraint_gradients(const FlightGradient
   return d;
 }
 
+std::vector<Peak> secondary_peak_constraints(const FlightGradient& g, double m, int slots) {
+  const double limits[3] = {kHeatFluxLimit, kLoadLimit, kDynPressureLimit};
+  const Maximum* maxima[3] = {&g.flight.q_c, &g.flight.n_g, &g.flight.q_bar};
+  std::vector<Peak> out;
+  for (std::size_t c = 0; c < 3; ++c) {
+    // The peaks but the largest (the maximum's constraint), largest first.
+    const double t_max = maxima[c]->t;
+    bool skipped = false;
+    int filled = 0;
+    for (const Peak& pk : g.peaks[c]) {
+      if (filled == slots) break;
+      if (!skipped && std::abs(pk.t - t_max) <= 1e-9 * (1 + std::abs(t_max))) {
+        skipped = true;
+        continue;
+      }
+      Peak& o = out.emplace_back();
+      o.t = pk.t;
+      o.value = pk.value / (limits[c] * (1 - m)) - 1;
+      for (std::size_t j = 0; j < kNodes; ++j) o.grad[j] = pk.grad[j] / (limits[c] * (1 - m));
+      ++filled;
+    }
+    // Fewer peaks: a slot far from active (q = 0), no gradient.
+    for (; filled < slots; ++filled) out.emplace_back().value = -1.0;
+  }
+  return out;
+}
+
 bool nlopt_available() {
 #ifdef TAYLORC_HAS_NLOPT
   return true;
@@ -215,8 +254,8 @@ OptimizeResult run(Problem& prob, const Profile& start, const OptimizeOptions& o
   nlopt_set_xtol_rel(o, opts.xtol_rel);
   if (gradient) {
     nlopt_set_min_objective(o, objective_with_gradient, &prob);
-    std::vector<double> tol(kConstraints, 1e-9);
-    nlopt_add_inequality_mconstraint(o, kConstraints, constraints_with_gradient, &prob, tol.data());
+    std::vector<double> tol(kGradientConstraints, 1e-9);
+    nlopt_add_inequality_mconstraint(o, kGradientConstraints, constraints_with_gradient, &prob, tol.data());
   } else if (alg == NLOPT_LN_COBYLA) {
     nlopt_set_min_objective(o, objective, &prob);
     std::vector<double> tol(kConstraints, 1e-9);
@@ -267,9 +306,33 @@ OptimizeResult optimize_profile(const Simulator& sim, const Profile& start, cons
   return optimize(sim, nullptr, start, opts);
 }
 
-OptimizeResult optimize_profile_gradient(const GradientSimulator& sim, const Profile& start,
+OptimizeResult optimize_profile_gradient(const Simulator& plain, const GradientSimulator& sim, const Profile& start,
                                          const OptimizeOptions& opts) {
-  return optimize(sim.simulator(), &sim, start, opts);
+  // The pre-phase: COBYLA on plain flights from `start`, opts.prephase_evals
+  // of them; its best point (feasible, else the least violation) starts
+  // the gradient run. The progress counts on over both phases.
+  OptimizeResult pre;
+  Profile from = start;
+  if (opts.prephase_evals > 0) {
+    OptimizeOptions o = opts;
+    o.algorithm = "cobyla";
+    o.max_evals = opts.prephase_evals;
+    pre = optimize(plain, nullptr, start, o);
+    from = pre.best;
+  }
+  OptimizeOptions o = opts;
+  if (o.progress && pre.evals > 0)
+    o.progress = [&](int n, const Profile& p, const FlightResult& r, bool f) { opts.progress(pre.evals + n, p, r, f); };
+  OptimizeResult res = optimize(plain, &sim, from, o);
+  res.prephase_evals = pre.evals;
+  res.evals += pre.evals;
+  // The pre-phase's best stands if the gradient run found nothing better.
+  if (pre.feasible && (!res.feasible || pre.flight.state[6] < res.flight.state[6])) {
+    res.best = pre.best;
+    res.flight = pre.flight;
+    res.feasible = true;
+  }
+  return res;
 }
 
 }  // namespace taylorc::reentry

@@ -30,6 +30,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "apps/reentry/flight.hpp"
 #include "apps/reentry/flight_gradient.hpp"
@@ -41,6 +42,12 @@ struct OptimizeOptions {
   double margin = 0.02;              // relative margin on every constraint
   std::string algorithm = "cobyla";  // cobyla | sbplx | neldermead; with gradients slsqp | mma
   int max_evals = 3000;
+  // Gradient runs: derivative-free (COBYLA) flights before the gradient
+  // method, which starts from their best point (0: none). From the model's
+  // nodes SLSQP alone ends in the optimum or, from a start 1e-16 away,
+  // stalls infeasible at Q +0.3 % (docs/sensitivities.md); after 150
+  // COBYLA flights it reaches the optimum.
+  int prephase_evals = 150;
   double xtol_rel = 1e-7;
   double initial_step = 0.05;                       // in the scaled variables
   double penalty = 1e3;                             // sbplx / neldermead
@@ -54,10 +61,11 @@ struct OptimizeOptions {
 };
 
 struct OptimizeResult {
-  Profile best;           // the best feasible profile met (else the last one)
-  FlightResult flight;    // its flight
-  bool feasible = false;  // every constraint <= 0 with the margin
-  int evals = 0;
+  Profile best;            // the best feasible profile met (else the last one)
+  FlightResult flight;     // its flight
+  bool feasible = false;   // every constraint <= 0 with the margin
+  int evals = 0;           // flights in all
+  int prephase_evals = 0;  // of which the derivative-free pre-phase's (gradient runs)
   std::string stop_reason;
 };
 
@@ -72,12 +80,20 @@ std::array<NodeGradient, kConstraints> constraint_gradients(const FlightGradient
                                                             double h_lo = 22500.0, double h_hi = 27500.0,
                                                             double mach_min = 0.0);
 
+// The constraints of the peaks of q_c, n_g, q_bar after their largest
+// (FlightGradient::peaks; the largest is constraint_values'): `slots` per
+// quantity, q_c's first, each as constraint_values writes the maximum's
+// (value <= 0 feasible) with its gradient per degree; -1 where there are
+// fewer peaks.
+std::vector<Peak> secondary_peak_constraints(const FlightGradient& g, double margin, int slots);
+
 bool nlopt_available();
 // Throws std::runtime_error if NLopt is not available or fails to start.
 OptimizeResult optimize_profile(const Simulator& sim, const Profile& start, const OptimizeOptions& opts);
 // The same with gradients (opts.algorithm slsqp or mma; "cobyla", the
-// default, means slsqp here).
-OptimizeResult optimize_profile_gradient(const GradientSimulator& sim, const Profile& start,
+// default, means slsqp here) after opts.prephase_evals COBYLA flights on
+// `plain` (the kernel without sensitivities).
+OptimizeResult optimize_profile_gradient(const Simulator& plain, const GradientSimulator& sim, const Profile& start,
                                          const OptimizeOptions& opts);
 
 }  // namespace taylorc::reentry

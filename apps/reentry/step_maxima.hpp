@@ -1,0 +1,81 @@
+// Maxima of a step's Taylor polynomial p(s) = sum_k c_k s^k, s in [0, h]
+// (h != 0): the flight's maxima of q_c, n_g, q_bar (flight_taylor.cpp) and
+// the gradient flight's local peaks (flight_gradient.cpp).
+#pragma once
+
+#include <algorithm>
+#include <utility>
+
+namespace taylorc::reentry::detail {
+
+// p in the unit variable u = s / h: q_k = c_k h^k (order <= 127).
+class UnitPolynomial {
+ public:
+  UnitPolynomial(const double* c, int order, double h) : K_(std::min(order, 127)), h_(h) {
+    double hk = 1.0;
+    for (int k = 0; k <= K_; ++k) {
+      q_[k] = c[k] * hk;
+      hk *= h;
+    }
+  }
+  double value(double u) const {
+    double s = q_[K_];
+    for (int k = K_ - 1; k >= 0; --k) s = s * u + q_[k];
+    return s;
+  }
+  // dp/du (= h dp/ds).
+  double slope(double u) const {
+    double s = K_ * q_[K_];
+    for (int k = K_ - 1; k >= 1; --k) s = s * u + k * q_[k];
+    return s;
+  }
+  double h() const { return h_; }
+
+  // Calls f(value, u) at every interior local maximum: a sign change + to -
+  // of p' on `n` sub-intervals of [0, 1], then bisection.
+  template <class F>
+  void for_each_interior_maximum(F&& f) const {
+    constexpr int n = 16;
+    double u0 = 0.0, d0 = slope(0.0);
+    for (int j = 1; j <= n; ++j) {
+      const double u1 = static_cast<double>(j) / n, d1 = slope(u1);
+      if (d0 > 0.0 && d1 <= 0.0) {
+        double a = u0, b = u1;
+        for (int it = 0; it < 60 && b - a > 1e-16; ++it) {
+          const double m = 0.5 * (a + b);
+          (slope(m) > 0.0 ? a : b) = m;
+        }
+        const double um = 0.5 * (a + b);
+        f(value(um), um);
+      }
+      u0 = u1;
+      d0 = d1;
+    }
+  }
+
+ private:
+  int K_;
+  double h_;
+  double q_[128];
+};
+
+// The maximum of p over [0, h]: the ends and the interior maxima. Returns
+// {value, s}.
+inline std::pair<double, double> polynomial_max(const double* c, int order, double h) {
+  const UnitPolynomial p(c, order, h);
+  double best_u = 0.0, best = p.value(0.0);
+  const double end = p.value(1.0);
+  if (end > best) {
+    best = end;
+    best_u = 1.0;
+  }
+  p.for_each_interior_maximum([&](double v, double u) {
+    if (v > best) {
+      best = v;
+      best_u = u;
+    }
+  });
+  return {best, best_u * h};
+}
+
+}  // namespace taylorc::reentry::detail
