@@ -94,9 +94,9 @@ void run_optimize(OptimizeCli& c) {
               res.feasible ? "feasible" : "NOT feasible");
   if (gsim)
     std::printf(
-        "  gradients: %d COBYLA flights, then %d %s flights of HORUS with 12 node sensitivities (compiled in "
-        "%.0f ms)\n",
-        res.prephase_evals, res.evals - res.prephase_evals, c.opt.algorithm.c_str(), compile_ms);
+        "  gradients: %d COBYLA flights, then %d %s flights in %d runs of HORUS with 12 node sensitivities "
+        "(compiled in %.0f ms)\n",
+        res.prephase_evals, res.evals - res.prephase_evals, c.opt.algorithm.c_str(), res.gradient_runs, compile_ms);
   if (!res.feasible)
     std::printf("  NO feasible profile found: the profile below (the least violation met) is not an optimum\n");
   std::printf("  --alpha %s --sigma %s\n", nodes_text(shipped.alpha_deg).c_str(),
@@ -143,6 +143,7 @@ void run_optimize(OptimizeCli& c) {
     if (c.gradient) {
       j["prephase_evaluations"] = res.prephase_evals;
       j["gradient_evaluations"] = res.evals - res.prephase_evals;
+      j["gradient_runs"] = res.gradient_runs;
     }
     j["seconds"] = seconds;
     j["gradient"] = c.gradient;
@@ -205,6 +206,10 @@ void add_optimize_command(CLI::App& app) {
                 "gradient-based (SLSQP or MMA) on the exact derivatives with respect to the nodes");
   cmd->add_option("--prephase", c->opt.prephase_evals,
                   "--gradient: COBYLA flights first, the gradient run starting from their best (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--restarts", c->opt.restarts,
+                  "--gradient: restarts from the best point while they lower Q (fresh quasi-Newton matrix)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->callback([c] { run_optimize(*c); });

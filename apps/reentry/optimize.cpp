@@ -308,31 +308,47 @@ OptimizeResult optimize_profile(const Simulator& sim, const Profile& start, cons
 
 OptimizeResult optimize_profile_gradient(const Simulator& plain, const GradientSimulator& sim, const Profile& start,
                                          const OptimizeOptions& opts) {
-  // The pre-phase: COBYLA on plain flights from `start`, opts.prephase_evals
-  // of them; its best point (feasible, else the least violation) starts
-  // the gradient run. The progress counts on over both phases.
-  OptimizeResult pre;
+  // The pre-phase (optional): COBYLA on plain flights from `start`,
+  // opts.prephase_evals of them; its best point (feasible, else the least
+  // violation) starts the gradient run.
+  OptimizeResult out;
   Profile from = start;
   if (opts.prephase_evals > 0) {
     OptimizeOptions o = opts;
     o.algorithm = "cobyla";
     o.max_evals = opts.prephase_evals;
-    pre = optimize(plain, nullptr, start, o);
-    from = pre.best;
+    out = optimize(plain, nullptr, start, o);
+    out.prephase_evals = out.evals;
+    from = out.best;
   }
+  // The gradient runs, each from the best point of the one before: a fresh
+  // start resets SLSQP's quasi-Newton matrix, which the reach constraint
+  // spoils (Mach at taem falls off steeply towards low_mach: the steps
+  // there are cut back over and over, and the run stalls where it is,
+  // infeasible or not at a minimum). Until a run finds nothing better.
   OptimizeOptions o = opts;
-  if (o.progress && pre.evals > 0)
-    o.progress = [&](int n, const Profile& p, const FlightResult& r, bool f) { opts.progress(pre.evals + n, p, r, f); };
-  OptimizeResult res = optimize(plain, &sim, from, o);
-  res.prephase_evals = pre.evals;
-  res.evals += pre.evals;
-  // The pre-phase's best stands if the gradient run found nothing better.
-  if (pre.feasible && (!res.feasible || pre.flight.state[6] < res.flight.state[6])) {
-    res.best = pre.best;
-    res.flight = pre.flight;
-    res.feasible = true;
+  for (int run = 0; run <= opts.restarts; ++run) {
+    const int before = out.evals;
+    if (opts.progress)
+      o.progress = [&](int n, const Profile& p, const FlightResult& r, bool f) { opts.progress(before + n, p, r, f); };
+    const OptimizeResult res = optimize(plain, &sim, from, o);
+    const bool first = out.evals == out.prephase_evals && run == 0;
+    const double q_old = out.flight.state[6], q_new = res.flight.state[6];
+    const bool better = (first && out.prephase_evals == 0) || (res.feasible && !out.feasible) ||
+                        (res.feasible == out.feasible && q_new < q_old);
+    const bool progress = better && (!out.feasible || q_new < q_old * (1 - opts.restart_gain));
+    out.evals += res.evals;
+    out.stop_reason = res.stop_reason;
+    ++out.gradient_runs;
+    if (better) {
+      out.best = res.best;
+      out.flight = res.flight;
+      out.feasible = res.feasible;
+    }
+    if (!progress && out.feasible) break;
+    from = res.best;
   }
-  return res;
+  return out;
 }
 
 }  // namespace taylorc::reentry

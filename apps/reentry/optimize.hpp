@@ -43,11 +43,18 @@ struct OptimizeOptions {
   std::string algorithm = "cobyla";  // cobyla | sbplx | neldermead; with gradients slsqp | mma
   int max_evals = 3000;
   // Gradient runs: derivative-free (COBYLA) flights before the gradient
-  // method, which starts from their best point (0: none). From the model's
-  // nodes SLSQP alone ends in the optimum or, from a start 1e-16 away,
-  // stalls infeasible at Q +0.3 % (docs/sensitivities.md); after 150
-  // COBYLA flights it reaches the optimum.
+  // method, which starts from their best point (0: none). From 1 of 6
+  // starts near the model's nodes SLSQP with restarts alone ends in another
+  // point (Q +0.3 %, t 1200 s); after 150 COBYLA flights all 6 reach the
+  // optimum (docs/sensitivities.md).
   int prephase_evals = 150;
+  // Gradient runs: at most this many restarts from the best point met
+  // (fresh quasi-Newton matrix), until a run lowers Q by less than
+  // restart_gain (relative) with a feasible best. From the model's nodes
+  // SLSQP stalls infeasible at Q +0.3 % and its restart reaches the optimum
+  // (docs/sensitivities.md).
+  int restarts = 4;
+  double restart_gain = 1e-6;
   double xtol_rel = 1e-7;
   double initial_step = 0.05;                       // in the scaled variables
   double penalty = 1e3;                             // sbplx / neldermead
@@ -66,6 +73,7 @@ struct OptimizeResult {
   bool feasible = false;   // every constraint <= 0 with the margin
   int evals = 0;           // flights in all
   int prephase_evals = 0;  // of which the derivative-free pre-phase's (gradient runs)
+  int gradient_runs = 0;   // the gradient method's runs (restarts + 1)
   std::string stop_reason;
 };
 

@@ -91,6 +91,59 @@ TEST(GradientFlight, MatchesCentralDifferencesOfPlainFlights) {
   RecordProperty("worst_relative_error", sci(worst));
 }
 
+// At the gradient optimum two peaks of n_g are at the limit together (t ~
+// 920 s and ~1025 s): every local peak's gradient (FlightGradient::peaks,
+// the constraints of optimize --gradient) against central differences of
+// the same peak (the nearest in time) in the nudged gradient flights; and
+// the constraints optimize builds from them.
+TEST(GradientFlight, EveryPeakMatchesCentralDifferences) {
+  const GradientSimulator& gs = gradient_simulator();
+  FlightSpec spec;
+  spec.profile.alpha_deg = {40, 40, 40, 40, 40, 20.1648};
+  spec.profile.sigma_deg = {0, 0, 72.5487, 59.7877, 70.2336, 63.1673};
+  spec.tol = 1e-12;
+  const FlightGradient g = gs.fly(spec);
+  ASSERT_EQ(g.flight.outcome, "taem");
+  const std::vector<Peak>& ng = g.peaks[1];
+  ASSERT_GE(ng.size(), 2u);
+  EXPECT_NEAR(ng[0].value, g.flight.n_g.value, 1e-12);
+  EXPECT_NEAR(ng[1].value, ng[0].value, 1e-3 * ng[0].value) << "two n_g peaks at the limit";
+  EXPECT_GT(std::abs(ng[1].t - ng[0].t), 50.0);
+  const auto nearest = [](const std::vector<Peak>& ps, double t) {
+    const Peak* best = &ps.front();
+    for (const Peak& p : ps)
+      if (std::abs(p.t - t) < std::abs(best->t - t)) best = &p;
+    EXPECT_LT(std::abs(best->t - t), 5.0);
+    return best->value;
+  };
+  const double h = 1e-4;  // degrees
+  double worst = 0;
+  for (int j : {5, 11}) {  // alpha_6, sigma_6: inside their bounds
+    FlightSpec sp = spec, sm = spec;
+    sp.profile = nudged(spec.profile, j, h);
+    sm.profile = nudged(spec.profile, j, -h);
+    const FlightGradient gp = gs.fly(sp), gm = gs.fly(sm);
+    for (std::size_t c = 0; c < 3; ++c)
+      for (std::size_t i = 0; i < std::min<std::size_t>(2, g.peaks[c].size()); ++i) {
+        const Peak& pk = g.peaks[c][i];
+        const double fd = (nearest(gp.peaks[c], pk.t) - nearest(gm.peaks[c], pk.t)) / (2 * h);
+        const double err =
+            std::abs(pk.grad[static_cast<std::size_t>(j)] - fd) / std::max(std::abs(fd), 1e-2 * pk.value);
+        worst = std::max(worst, err);
+        EXPECT_LT(err, 1e-4) << "peak " << i << " of " << kNames[5 + c] << " at t = " << pk.t << " wrt node " << j
+                             << ": " << pk.grad[static_cast<std::size_t>(j)] << " vs " << fd;
+      }
+  }
+  RecordProperty("worst_relative_error", sci(worst));
+  // optimize's constraints: the second n_g peak in n_g's first slot
+  // (q_c's come first), relative to the limit with the margin.
+  const std::vector<Peak> cs = secondary_peak_constraints(g, 0.02, 2);
+  ASSERT_EQ(cs.size(), 6u);
+  EXPECT_NEAR(cs[2].value, ng[1].value / (kLoadLimit * 0.98) - 1, 1e-14);
+  EXPECT_NEAR(cs[2].grad[5], ng[1].grad[5] / (kLoadLimit * 0.98), 1e-14 * std::abs(ng[1].grad[5]));
+  EXPECT_LT(std::abs(cs[2].value), 1e-3);
+}
+
 }  // namespace
 
 #ifdef TAYLORC_HAS_NLOPT
