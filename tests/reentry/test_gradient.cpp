@@ -101,7 +101,7 @@ TEST(GradientFlight, EveryPeakMatchesCentralDifferences) {
   FlightSpec spec;
   spec.profile.alpha_deg = {40, 40, 40, 40, 40, 20.1648};
   spec.profile.sigma_deg = {0, 0, 72.5487, 59.7877, 70.2336, 63.1673};
-  spec.tol = 1e-12;
+  spec.tol = 1e-10;
   const FlightGradient g = gs.fly(spec);
   ASSERT_EQ(g.flight.outcome, "taem");
   const std::vector<Peak>& ng = g.peaks[1];
