@@ -31,6 +31,7 @@ add_library(compiler
   backend/interp/batch_interpreter.cpp
   backend/cpp/emit_cpp.cpp
   backend/cpp/straight_line.cpp
+  backend/cpp/batch_emit_cpp.cpp
 )
 target_include_directories(compiler PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:include/taylorc>)
 add_library(taylorc::compiler ALIAS compiler)

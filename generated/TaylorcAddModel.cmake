@@ -1,5 +1,6 @@
 # taylorc_add_model(<target> <model.ode> [DEPENDS <imported.ode>...] [UNROLL_ORDERS <K>...]
-#                   [FIXED_ORDERS <K>...] [JETS_OPT <O1|O2|O3>] [WRT <list>] [NATIVE])
+#                   [FIXED_ORDERS <K>...] [JETS_OPT <O1|O2|O3>] [WRT <list>] [BATCH <W>...]
+#                   [NATIVE])
 #
 # Generates the model's C++ kernel at build time with `taylorc emit-cpp` into
 # ${CMAKE_BINARY_DIR}/generated/<target>/<stem>.{hpp,cpp} (<stem> is the file
@@ -26,13 +27,19 @@
 # docs/benchmarks.md). Default: the library's -O3.
 # WRT "x,y,mu": the kernel of the model augmented with these first-order
 # sensitivities (taylorc emit-cpp --wrt; docs/sensitivities.md).
+# BATCH 4 (or 2 4 8): also the model's batch kernels of these lane widths
+# (1, 2, 4, 8; taylorc emit-cpp --batch, docs/batch.md) in <stem>_batch.cpp:
+# `#include "<target>/<stem>_batch.hpp"` and call
+# taylorc::generated::<model name>::make_batch_kernel(W). One loop-form
+# instantiation per width on GCC/Clang vector types (W = 8 is two AVX2 or
+# one AVX-512 register with NATIVE, else SSE2 pairs).
 # The same file serves this tree and installed packages (taylorcConfig.cmake
 # includes it): taylorc::taylorc and taylorc::runtime are aliases here and
 # imported targets there.
 option(TAYLORC_NATIVE_KERNELS "Build the generated model kernels with -march=native" OFF)
 
 function(taylorc_add_model target model)
-  cmake_parse_arguments(ARG "NATIVE" "WRT;JETS_OPT" "DEPENDS;UNROLL_ORDERS;FIXED_ORDERS" ${ARGN})
+  cmake_parse_arguments(ARG "NATIVE" "WRT;JETS_OPT" "DEPENDS;UNROLL_ORDERS;FIXED_ORDERS;BATCH" ${ARGN})
   set(unroll "")
   if(ARG_UNROLL_ORDERS)
     list(JOIN ARG_UNROLL_ORDERS "," unroll_list)
@@ -41,6 +48,10 @@ function(taylorc_add_model target model)
   if(ARG_FIXED_ORDERS)
     list(JOIN ARG_FIXED_ORDERS "," fixed_list)
     list(APPEND unroll --fixed-orders "${fixed_list}")
+  endif()
+  if(ARG_BATCH)
+    list(JOIN ARG_BATCH "," batch_list)
+    list(APPEND unroll --batch "${batch_list}")
   endif()
   set(wrt "")
   if(ARG_WRT)
@@ -57,6 +68,9 @@ function(taylorc_add_model target model)
   set(outputs "${out_dir}/${stem}.hpp" "${out_dir}/${stem}.cpp")
   if(ARG_UNROLL_ORDERS)
     list(APPEND outputs "${out_dir}/${stem}_jets.cpp")  # the straight-line jets
+  endif()
+  if(ARG_BATCH)
+    list(APPEND outputs "${out_dir}/${stem}_batch.hpp" "${out_dir}/${stem}_batch.cpp")
   endif()
   add_custom_command(
     OUTPUT ${outputs}

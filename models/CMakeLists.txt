@@ -12,7 +12,18 @@ foreach(m IN LISTS TAYLORC_SHIPPED_MODELS)
   if(m STREQUAL "kepler" OR m STREQUAL "example13")
     set(unroll 5 30)
   endif()
-  taylorc_add_model(model_${m} ${m}.ode UNROLL_ORDERS ${unroll})
+  # Batch kernels (docs/batch.md) of three small models for the tests
+  # (tests/batch/test_batch_cpp.cpp: the generated C++ against the batch
+  # interpreter); one loop-form instantiation per width, a few seconds each.
+  set(batch "")
+  if(m STREQUAL "kepler")
+    set(batch BATCH 2 4 8)
+  elseif(m STREQUAL "ball")
+    set(batch BATCH 4 8)
+  elseif(m STREQUAL "functions")
+    set(batch BATCH 4)
+  endif()
+  taylorc_add_model(model_${m} ${m}.ode UNROLL_ORDERS ${unroll} ${batch})
   target_link_libraries(models INTERFACE model_${m})
 endforeach()
 

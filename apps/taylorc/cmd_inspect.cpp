@@ -6,6 +6,7 @@
 
 #include "apps/taylorc/commands.hpp"
 #include "apps/taylorc/wrt_option.hpp"
+#include "compiler/backend/cpp/batch_emit_cpp.hpp"
 #include "compiler/backend/cpp/emit_cpp.hpp"
 #include "compiler/backend/llvm/jit_api.hpp"
 #include "compiler/check/load.hpp"
@@ -56,17 +57,28 @@ void add_emit_cpp_command(CLI::App& app) {
                   "orders at which the double kernel's loop form gets the order as a compile-time constant")
       ->delimiter(',')
       ->check(CLI::Range(1, 100));
+  auto batch = std::make_shared<std::vector<int>>();
+  cmd->add_option("--batch", *batch,
+                  "also write batch kernels of these lane widths (1, 2, 4, 8; e.g. 4 or 2,4,8) to "
+                  "<stem>_batch.{hpp,cpp}")
+      ->delimiter(',')
+      ->check(CLI::IsMember({1, 2, 4, 8}));
   cmd->add_option("-o,--output-dir", *dir, "directory for <stem>.hpp and <stem>.cpp");
   cmd->add_option("--stem", *stem, "file stem (default: the model name)");
-  cmd->callback([file, dir, stem, orders, fixed, wrt] {
+  cmd->callback([file, dir, stem, orders, fixed, wrt, batch] {
     const model::Model m = load_model_with_wrt(*file, *wrt);
     const LoweredModel lowered = decompose(m);
     const std::string name = stem->empty() ? cpp_identifier(m.name) : *stem;
     const CppSource src =
         emit_cpp(m, lowered, std::filesystem::path(*file).filename().string(), name + ".hpp", *orders, *fixed);
+    const BatchCppSource batch_src = batch->empty()
+                                         ? BatchCppSource{}
+                                         : emit_batch_cpp(m, lowered, std::filesystem::path(*file).filename().string(),
+                                                          name + ".hpp", name + "_batch.hpp", *batch);
     std::filesystem::create_directories(*dir);
     for (auto [ext, text] :
-         {std::pair{".hpp", &src.header}, std::pair{".cpp", &src.source}, std::pair{"_jets.cpp", &src.jets}}) {
+         {std::pair{".hpp", &src.header}, std::pair{".cpp", &src.source}, std::pair{"_jets.cpp", &src.jets},
+          std::pair{"_batch.hpp", &batch_src.header}, std::pair{"_batch.cpp", &batch_src.source}}) {
       if (text->empty()) continue;  // (no _jets.cpp without --unroll-orders)
       const auto path = std::filesystem::path(*dir) / (name + ext);
       std::ofstream out(path);
@@ -75,7 +87,8 @@ void add_emit_cpp_command(CLI::App& app) {
     }
     std::cout << "wrote " << (std::filesystem::path(*dir) / name).string()
               << (src.jets.empty() ? ".{hpp,cpp}" : ".{hpp,cpp} and _jets.cpp")
-              << " (namespace taylorc::generated::" << src.name << ")\n";
+              << (batch->empty() ? "" : ", _batch.{hpp,cpp}") << " (namespace taylorc::generated::" << src.name
+              << ")\n";
   });
 }
 

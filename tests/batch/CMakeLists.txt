@@ -14,3 +14,5 @@ taylorc_batch_test(batch_jit_tests test_batch_jit.cpp compiler_llvm runtime)
 taylorc_batch_test(batch_campaign_tests test_campaign_batch.cpp reentry_lib)
 # The batch kernels' memory and disk caches, in the JIT tests' executable.
 target_sources(batch_jit_tests PRIVATE test_batch_cache.cpp)
+# The generated C++ batch kernels (models/CMakeLists.txt: BATCH 2 4 8).
+taylorc_batch_test(batch_cpp_tests test_batch_cpp.cpp compiler runtime model_kepler model_ball model_functions)

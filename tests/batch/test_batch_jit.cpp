@@ -17,7 +17,8 @@
 #include "compiler/check/load.hpp"
 #include "runtime/batch/batch_integrator.hpp"
 #include "runtime/tables/table_builders.hpp"
-#include "tests/batch/batch_inputs.hpp"
+#include "tests/batch/ball_batch_check.hpp"
+#include "tests/batch/batch_tape_check.hpp"
 
 namespace taylorc {
 namespace {
@@ -34,28 +35,9 @@ std::vector<std::string> shipped_models() {
 
 void check_model(const std::string& file, int width) {
   const model::Model m = load_model_file(std::string(TAYLORC_MODELS_DIR) + "/" + file);
-  const auto jit = jit_compile_batch(m, width);
-  const auto interp = make_batch_interpreter<double>(m, jit->width());
-  const auto& scalar = dynamic_cast<const InterpretedKernel<double>&>(interp->scalar());
-  const Decomposition& d = scalar.lowered().dynamics;
-  const KernelInfo& info = interp->info();
-  const int w = jit->width();
   // The ball: any branch in any lane; the others: their arguments' branches.
-  const Branches mode = file == "ball.ode" ? Branches::Shifted : Branches::FromState;
-  for (const int order : {0, 5, 19}) {
-    SCOPED_TRACE(file + " W=" + std::to_string(w) + " order " + std::to_string(order));
-    batch_test::Batch a(scalar, w, order, 7 + static_cast<unsigned>(order), mode);
-    batch_test::Batch b(scalar, w, order, 7 + static_cast<unsigned>(order), mode);
-    jit->jet(a.tape.data(), order, a.in);
-    interp->jet(b.tape.data(), order, b.in);
-    batch_test::Comparison c;
-    for (int j = 0; j < w; ++j)
-      ASSERT_TRUE(c.lane(d, a.lanes[static_cast<std::size_t>(j)].branches, a.tape, order, w, j,
-                         [&](int v, int k) { return b.tape[batch_index(v, k, order, w, j)]; }));
-    const int compared = c.compared, nans = c.nans;
-    EXPECT_GE(2 * compared, w * info.n_vars * (order + 1));
-    EXPECT_LT(nans, compared / 10 + 1) << "the inputs make the test vacuous";
-  }
+  batch_test::expect_matches_batch_interpreter(*jit_compile_batch(m, width), m,
+                                               file == "ball.ode" ? Branches::Shifted : Branches::FromState);
 }
 
 class BatchJit : public ::testing::TestWithParam<int> {};
@@ -79,45 +61,8 @@ TEST(BatchJit, DefaultWidthIsTheHostsWidest) {
 // The ball on JIT kernels: the batch integrator gives the scalar JIT
 // integrator's event logs and final states, bit for bit.
 TEST(BatchJit, BallBatchIntegratorMatchesTheScalarJitIntegrator) {
-  const model::Model m = load_model_file(std::string(TAYLORC_MODELS_DIR) + "/ball.ode");
-  const auto kernel = jit_compile_batch(m);
-  TaylorOptions<double> opts;
-  opts.tol_abs = opts.tol_rel = 1e-13;
-  auto setup = [](int i, TaylorIntegrator<double>& ti) {
-    Eigen::VectorXd x(4), y(4);
-    x << 0.0, 2.5, 6.0, 12.0;
-    y << 0.1 * i, -0.2, 0.4, 0.0;
-    ti.set_table("wind", tables::natural_spline_table(x, y));
-    Vector<double> x0(2);
-    x0 << 10.0 - 0.5 * i, 0.0;
-    ti.set_state(x0);
-    return 12.0 + i;
-  };
-  const int n = 11;
-  std::vector<std::vector<EventRecord<double>>> logs(n);
-  std::vector<Vector<double>> states(n);
-  std::vector<std::string> outcomes(n);
-  BatchTaylorIntegrator<double> bi(*kernel, opts);
-  bi.run(n, setup, [&](int i, const TaylorIntegrator<double>& ti, const PropagateResult<double>& r) {
-    outcomes[static_cast<std::size_t>(i)] = ti.outcome(r);
-    logs[static_cast<std::size_t>(i)] = ti.event_log();
-    states[static_cast<std::size_t>(i)] = ti.state();
-  });
-  EXPECT_GT(bi.stats().lane_steps, 0);
-  for (int i = 0; i < n; ++i) {
-    TaylorIntegrator<double> ti(kernel->scalar(), opts);
-    EXPECT_EQ(outcomes[static_cast<std::size_t>(i)], ti.outcome(ti.propagate_until(setup(i, ti)))) << i;
-    const auto& want = ti.event_log();
-    const auto& got = logs[static_cast<std::size_t>(i)];
-    ASSERT_EQ(got.size(), want.size()) << i;
-    for (std::size_t e = 0; e < got.size(); ++e)
-      EXPECT_TRUE(std::bit_cast<std::uint64_t>(got[e].t) == std::bit_cast<std::uint64_t>(want[e].t) &&
-                  got[e].kind == want[e].kind && got[e].index == want[e].index)
-          << i << " entry " << e;
-    for (int k = 0; k < 2; ++k)
-      EXPECT_EQ(std::bit_cast<std::uint64_t>(states[static_cast<std::size_t>(i)][k]),
-                std::bit_cast<std::uint64_t>(ti.state()[k]));
-  }
+  const auto kernel = jit_compile_batch(load_model_file(std::string(TAYLORC_MODELS_DIR) + "/ball.ode"));
+  batch_test::expect_ball_batch_matches_scalar(*kernel);
 }
 
 }  // namespace

@@ -240,6 +240,9 @@ std::string cpp_identifier(const std::string& name) {
   return id;
 }
 
+std::string cpp_row_statement(const Decomposition& d, int v) { return BodyPrinter(d).statement(v); }
+std::string cpp_row_name(const Decomposition& d, int v) { return BodyPrinter(d).row_name(v); }
+
 CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std::string& origin,
                    const std::string& header_name, const std::vector<int>& unrolled_orders,
                    const std::vector<int>& fixed_orders) {

@@ -32,6 +32,14 @@ CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std
                    const std::string& header_name, const std::vector<int>& unrolled_orders = {},
                    const std::vector<int>& fixed_orders = {});
 
+// Row v of the loop form at order `k` (a variable in scope) as the scalar
+// kernel prints it (rec:: calls on the row pointers, inputs read as
+// in.t/in.params[i]/...; "" for the Cos/Cosh partner rows), and the name of
+// row v's coefficient pointer: the C++ batch emitter prints the same text
+// on vector lanes.
+std::string cpp_row_statement(const Decomposition& d, int v);
+std::string cpp_row_name(const Decomposition& d, int v);
+
 // A valid C++ identifier from a model name.
 std::string cpp_identifier(const std::string& name);
 
