@@ -12,8 +12,6 @@
 #include <type_traits>
 
 #include "runtime/kernel/scalar_math.hpp"
-// VecLanes<W>, the generated C++ batch kernels' lanes (their math:: overloads too).
-#include "runtime/kernel/simd_lanes.hpp"
 
 namespace taylorc {
 

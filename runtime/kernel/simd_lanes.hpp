@@ -8,8 +8,10 @@
 //
 // Layout: exactly W consecutive doubles with the alignment of a double, so
 // a batch tape (batch_kernel.hpp) is an array of VecLanes wherever it was
-// allocated. lanes.hpp includes this header so that the math:: overloads
-// are declared before the recurrences' templates.
+// allocated. Include it before runtime/kernel/recurrences.hpp (the
+// generated batch source does): the recurrences find math::sqrt and friends
+// for VecLanes only if declared before their templates (else the batch
+// code does not compile; it cannot pick a wrong overload).
 #pragma once
 
 #include <cmath>
