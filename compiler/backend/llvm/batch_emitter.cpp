@@ -1,5 +1,6 @@
 #include "compiler/backend/llvm/batch_emitter.hpp"
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -44,6 +45,129 @@ llvm::Function* lane_routine(llvm::Module& m, llvm::Type* vec, AuxOp op, bool ze
   rec.emit(op, {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3), f->getArg(4)});
   ir.CreateRetVoid();
   return f;
+}
+
+// R rows of one group computed together, on <R W x double>: lanes
+// rW..rW+W-1 are row r's trajectories. The sums of the recurrences are
+// chains of dependent additions (in the scalar order, for bit-identical
+// lanes), so a routine on one row waits on the adder's latency; R
+// independent rows in one wider vector run R chains at once (the HORUS
+// batch jet at W = 4: 2.4x the scalar jet's speed per trajectory with
+// one row per call, see docs/batch.md). Every lane still performs exactly
+// its scalar operations.
+constexpr unsigned kMaxRowsTogether = 4;
+
+struct RowSet {
+  std::array<llvm::Value*, kMaxRowsTogether> row{};
+};
+
+class RowSetPolicy : public CompactPolicy {
+ public:
+  using Row = RowSet;
+
+  RowSetPolicy(llvm::IRBuilder<>& ir, llvm::Value* k, bool zero, unsigned width, unsigned rows)
+      : CompactPolicy(ir, ScalarType::Double, k, zero, rows * width),
+        ir_(ir),
+        one_(llvm::FixedVectorType::get(ir.getDoubleTy(), width)),
+        width_(width),
+        rows_(rows) {}
+
+  llvm::Value* coef(const RowSet& r, llvm::Value* j) {
+    llvm::SmallVector<llvm::Value*, kMaxRowsTogether> parts;
+    for (unsigned i = 0; i < rows_; ++i)
+      parts.push_back(ir_.CreateAlignedLoad(one_, ir_.CreateInBoundsGEP(one_, r.row[i], j), kAlign));
+    return concat(ir_, parts);
+  }
+  void set(const RowSet& r, llvm::Value* v) {
+    for (unsigned i = 0; i < rows_; ++i)
+      ir_.CreateAlignedStore(ir_.CreateShuffleVector(v, v, lane_range(i * width_, width_)),
+                             ir_.CreateInBoundsGEP(one_, r.row[i], k()), kAlign);
+  }
+
+  static llvm::SmallVector<int, 32> lane_range(unsigned first, unsigned n) {
+    llvm::SmallVector<int, 32> m;
+    for (unsigned i = 0; i < n; ++i) m.push_back(static_cast<int>(first + i));
+    return m;
+  }
+  // Equal vectors side by side (a power-of-two count).
+  static llvm::Value* concat(llvm::IRBuilder<>& ir, llvm::ArrayRef<llvm::Value*> vectors) {
+    std::vector<llvm::Value*> parts(vectors.begin(), vectors.end());
+    while (parts.size() > 1) {
+      const unsigned n = llvm::cast<llvm::FixedVectorType>(parts[0]->getType())->getNumElements();
+      std::vector<llvm::Value*> next;
+      for (std::size_t i = 0; i + 1 < parts.size(); i += 2)
+        next.push_back(ir.CreateShuffleVector(parts[i], parts[i + 1], lane_range(0, 2 * n)));
+      parts = std::move(next);
+    }
+    return parts.front();
+  }
+
+ private:
+  llvm::IRBuilder<>& ir_;
+  llvm::Type* one_;
+  unsigned width_, rows_;
+};
+
+// Rows per routine call at lane width W: R W <= 16 doubles (four AVX2
+// registers per value), at most kMaxRowsTogether.
+unsigned rows_together(int width) {
+  unsigned r = kMaxRowsTogether;
+  while (r > 1 && r * static_cast<unsigned>(width) > 16) r /= 2;
+  return r;
+}
+
+// internal void @taylorc.lanes<R>.<op>.{k0,k}(ptr w_0, a_0, b_0, c_0, ...,
+//     w_{R-1}, a_{R-1}, b_{R-1}, c_{R-1}, <R W x double> s, i64 k)
+llvm::Function* row_set_routine(llvm::Module& m, unsigned width, unsigned rows, AuxOp op, bool zero) {
+  const std::string name =
+      "taylorc.lanes" + std::to_string(rows) + "." + std::to_string(static_cast<int>(op)) + (zero ? ".k0" : ".k");
+  if (llvm::Function* f = m.getFunction(name)) return f;
+  llvm::LLVMContext& ctx = m.getContext();
+  llvm::Type* ptr = llvm::PointerType::getUnqual(ctx);
+  llvm::SmallVector<llvm::Type*, 20> params(4 * rows, ptr);
+  params.push_back(llvm::FixedVectorType::get(llvm::Type::getDoubleTy(ctx), rows * width));
+  params.push_back(llvm::Type::getInt64Ty(ctx));
+  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx), params, false);
+  auto* f = llvm::Function::Create(type, llvm::Function::InternalLinkage, name, m);
+  f->setDoesNotThrow();
+  f->addFnAttr(llvm::Attribute::NoInline);  // shared by every row of the operation
+  llvm::IRBuilder<> ir(llvm::BasicBlock::Create(ctx, "entry", f));
+  llvm::Value* k = zero ? static_cast<llvm::Value*>(ir.getInt64(0)) : f->getArg(4 * rows + 1);
+  RowSetPolicy p(ir, k, zero, width, rows);
+  RecurrenceEmitter<RowSetPolicy> rec(p);
+  RowOperands<RowSet> o;
+  for (unsigned i = 0; i < rows; ++i) {
+    o.w.row[i] = f->getArg(4 * i);
+    o.a.row[i] = f->getArg(4 * i + 1);
+    o.b.row[i] = f->getArg(4 * i + 2);
+    o.c.row[i] = f->getArg(4 * i + 3);
+  }
+  o.scalar = f->getArg(4 * rows);
+  rec.emit(op, o);
+  ir.CreateRetVoid();
+  return f;
+}
+
+// Operations whose coefficient is a vector instruction or two at every
+// order (no convolution, no library call): emitted inline, where a call of
+// the shared routine would cost more than the operation (the profile of a
+// HORUS campaign: about half of its rows are of these kinds).
+bool inline_op(AuxOp op, bool zero) {
+  switch (op) {
+    case AuxOp::Time:
+    case AuxOp::FromScalar:
+    case AuxOp::Add:
+    case AuxOp::AddScalar:
+    case AuxOp::Sub:
+    case AuxOp::SubScalar:
+    case AuxOp::ScalarSub:
+    case AuxOp::Neg:
+    case AuxOp::Scale:
+    case AuxOp::MulScalar:
+    case AuxOp::DivScalar: return true;
+    case AuxOp::AngleWrap: return !zero;  // order 0 calls atan2, sin and cos
+    default: return false;
+  }
 }
 
 class BatchDriver {
@@ -182,10 +306,34 @@ class BatchDriver {
     for (const auto& level : levels) {
       for (const auto& g : level.groups) {
         set_guard(guards_[static_cast<std::size_t>(g.entries.front().w)]);
-        llvm::Function* fn = lane_routine(m_, vec_, g.op, zero);
-        for (const auto& e : g.entries)
-          ir_.CreateCall(fn, {row_ptr(e.w), row_ptr(e.a), row_ptr(e.b), row_ptr(e.c),
-                              slots_[static_cast<std::size_t>(e.slot)], k});
+        if (inline_op(g.op, zero)) {
+          // One or two vector instructions: in place, not a call per row.
+          CompactPolicy p(ir_, ScalarType::Double, k, zero, static_cast<unsigned>(width_));
+          RecurrenceEmitter<CompactPolicy> rec(p);
+          for (const auto& e : g.entries)
+            rec.emit(g.op, {row_ptr(e.w), row_ptr(e.a), row_ptr(e.b), row_ptr(e.c),
+                            slots_[static_cast<std::size_t>(e.slot)]});
+          continue;
+        }
+        // Rows R at a time (RowSetPolicy), the last ones fewer at a time.
+        const std::size_t n = g.entries.size();
+        for (std::size_t i = 0; i < n;) {
+          unsigned r = rows_together(width_);
+          while (r > 1 && i + r > n) r /= 2;
+          llvm::SmallVector<llvm::Value*, 20> args;
+          llvm::SmallVector<llvm::Value*, kMaxRowsTogether> slots;
+          for (std::size_t e = i; e < i + r; ++e) {
+            const auto& x = g.entries[e];
+            for (int row : {x.w, x.a, x.b, x.c}) args.push_back(row_ptr(row));
+            slots.push_back(slots_[static_cast<std::size_t>(x.slot)]);
+          }
+          args.push_back(RowSetPolicy::concat(ir_, slots));
+          args.push_back(k);
+          ir_.CreateCall(r == 1 ? lane_routine(m_, vec_, g.op, zero)
+                                : row_set_routine(m_, static_cast<unsigned>(width_), r, g.op, zero),
+                         args);
+          i += r;
+        }
       }
       for (const auto& s : level.selections) {
         set_guard(guards_[static_cast<std::size_t>(s.row)]);

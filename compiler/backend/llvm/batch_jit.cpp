@@ -66,9 +66,10 @@ class JitBatchKernel final : public BatchKernel<double> {
 CacheKey batch_cache_key(const LoweredModel& lowered, int width, const InputCounts& counts) {
   const std::string text = "taylorc jit batch code v" + std::to_string(kCodeFormatVersion) + "\n" +
                            host_target().description() + "\nwidth " + std::to_string(width) +
-                           " shape compact order any exact\ninputs " + std::to_string(counts.n_params) + " " +
-                           std::to_string(counts.n_modes) + " " + std::to_string(counts.n_tables) + " " +
-                           std::to_string(counts.n_piecewise) + "\n[dynamics]\n" + canonical_text(lowered.dynamics);
+                           " shape compact (cheap rows inline, up to 4 rows per call) order any exact\ninputs " +
+                           std::to_string(counts.n_params) + " " + std::to_string(counts.n_modes) + " " +
+                           std::to_string(counts.n_tables) + " " + std::to_string(counts.n_piecewise) +
+                           "\n[dynamics]\n" + canonical_text(lowered.dynamics);
   CacheKey key;
   key.digest =
       llvm::SHA256::hash(llvm::ArrayRef<std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
