@@ -56,6 +56,9 @@ llvm::Function* lane_routine(llvm::Module& m, llvm::Type* vec, AuxOp op, bool ze
 // one row per call, see docs/batch.md). Every lane still performs exactly
 // its scalar operations.
 constexpr unsigned kMaxRowsTogether = 4;
+// At most 16 doubles (four AVX2 registers) per value: Kepler's jets at 8
+// (two registers) were no faster, within the noise (docs/batch.md).
+constexpr unsigned kMaxDoublesTogether = 16;
 
 struct RowSet {
   std::array<llvm::Value*, kMaxRowsTogether> row{};
@@ -108,11 +111,11 @@ class RowSetPolicy : public CompactPolicy {
   unsigned width_, rows_;
 };
 
-// Rows per routine call at lane width W: R W <= 16 doubles (four AVX2
-// registers per value), at most kMaxRowsTogether.
+// Rows per routine call at lane width W: R W <= kMaxDoublesTogether, at
+// most kMaxRowsTogether.
 unsigned rows_together(int width) {
   unsigned r = kMaxRowsTogether;
-  while (r > 1 && r * static_cast<unsigned>(width) > 16) r /= 2;
+  while (r > 1 && r * static_cast<unsigned>(width) > kMaxDoublesTogether) r /= 2;
   return r;
 }
 
@@ -156,15 +159,15 @@ bool inline_op(AuxOp op, bool zero) {
   switch (op) {
     case AuxOp::Time:
     case AuxOp::FromScalar:
+    case AuxOp::Neg:
     case AuxOp::Add:
-    case AuxOp::AddScalar:
     case AuxOp::Sub:
+    case AuxOp::Scale:  // rows with another row
+    case AuxOp::AddScalar:
     case AuxOp::SubScalar:
     case AuxOp::ScalarSub:
-    case AuxOp::Neg:
-    case AuxOp::Scale:
     case AuxOp::MulScalar:
-    case AuxOp::DivScalar: return true;
+    case AuxOp::DivScalar: return true;   // rows with a scalar
     case AuxOp::AngleWrap: return !zero;  // order 0 calls atan2, sin and cos
     default: return false;
   }
