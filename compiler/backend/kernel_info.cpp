@@ -66,6 +66,7 @@ KernelInfo make_kernel_info(const model::Model& m, const Decomposition& d) {
     ev.direction = direction(e.direction);
     ev.has_finder = e.finder != model::RootFinder::Default;
     ev.finder = finder(e.finder);
+    ev.scale_vars = event_scale_vars(d, ev.var);
     for (const auto& a : e.actions) ev.actions.push_back({action_kind(a.kind), a.target, a.value ? value++ : -1});
     info.events.push_back(std::move(ev));
   }

@@ -263,4 +263,17 @@ LoweredModel decompose(const model::Model& m) {
   return out;
 }
 
+std::vector<int> event_scale_vars(const Decomposition& d, int event_var) {
+  if (event_var < d.n_states || event_var >= d.n_vars()) return {};
+  const AuxVar& a = d.var(event_var);
+  switch (a.op) {
+    case AuxOp::Add:
+    case AuxOp::Sub: return {a.args[0], a.args[1]};
+    case AuxOp::AddScalar:
+    case AuxOp::SubScalar:
+    case AuxOp::ScalarSub: return {a.args[0]};
+    default: return {};
+  }
+}
+
 }  // namespace taylorc

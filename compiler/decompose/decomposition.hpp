@@ -134,6 +134,11 @@ void verify(const Decomposition& d);
 // (AuxVar::guard), so that backends compute only the active branch.
 void assign_branch_guards(Decomposition& d);
 
+// The rows of the terms of an event function (EventInfo::scale_vars): the
+// operands of a top-level sum or difference of two rows or of a row and a
+// scalar; empty for any other operation.
+std::vector<int> event_scale_vars(const Decomposition& d, int event_var);
+
 // One line per auxiliary variable, e.g. "u7 = u5 * u6    # x^2 * r".
 std::string to_string(const Decomposition& d);
 

@@ -35,7 +35,10 @@ class LaneKernel final : public Kernel<T> {
     segments_.resize(info.tables.size() * kTableSegmentStride);
     std::vector<int> rows;
     for (int i = 0; i < info.n_states; ++i) rows.push_back(i);
-    for (const EventInfo& e : info.events) rows.push_back(e.var);
+    for (const EventInfo& e : info.events) {
+      rows.push_back(e.var);
+      rows.insert(rows.end(), e.scale_vars.begin(), e.scale_vars.end());
+    }
     for (const PiecewiseInfo& p : info.piecewise) rows.push_back(p.arg_var);
     for (const TableInfo& t : info.tables) rows.push_back(t.arg_var);
     read_rows(rows);

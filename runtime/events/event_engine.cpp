@@ -107,6 +107,11 @@ void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptio
     const EventInfo& ev = info.events[static_cast<std::size_t>(j)];
     Event x;
     x.var = ev.var;
+    require(ev.scale_vars.size() <= x.terms.size(), "event " + ev.name + " has more than two terms");
+    for (std::size_t t = 0; t < ev.scale_vars.size(); ++t) {
+      require(ev.scale_vars[t] >= 0 && ev.scale_vars[t] < info.n_vars, "event " + ev.name + ": term row out of range");
+      x.terms[t] = ev.scale_vars[t];
+    }
     x.direction = ev.direction;
     x.finder = ev.has_finder && !options.force_finder ? ev.finder : options.default_finder;
     x.assigns = layer_.event(j).assigns;
@@ -219,11 +224,13 @@ events::RootResult<T> EventEngine<T>::search(events::FinderKind kind, std::span<
 }
 
 template <class T>
-T EventEngine<T>::convergence_limit(const T* row, int order, T H) const {
+T EventEngine<T>::convergence_limit(const T* row, int order, T H, T scale) const {
   // The step over which the function's polynomial is accurate to the
   // integrator's tolerance in its own units, from its last two
-  // coefficients (as Eq. 25 for the states): (eps_g / |c_j|)^(1/j).
-  const T scale = std::max(math::fabs(row[0]), math::fabs(row[1]) * H);
+  // coefficients (as Eq. 25 for the states): (eps_g / |c_j|)^(1/j), eps_g
+  // relative to the function's size, its change over the step or the size
+  // of its terms (`scale`), whichever is largest.
+  scale = std::max(scale, std::max(math::fabs(row[0]), math::fabs(row[1]) * H));
   const T eps_g = std::max(tolerance_ * scale, math::min_normal<T>());
   T limit = math::infinity<T>();
   for (int j = order - 1; j <= order; ++j) {
@@ -233,6 +240,14 @@ T EventEngine<T>::convergence_limit(const T* row, int order, T H) const {
     if (hj < limit) limit = hj;
   }
   return limit;
+}
+
+template <class T>
+T EventEngine<T>::terms_scale(const Event& e, const T* tape, int stride) const {
+  T s = T(0);
+  for (int v : e.terms)
+    if (v >= 0) s = std::max(s, math::fabs(tape[static_cast<std::ptrdiff_t>(v) * stride]));
+  return s;
 }
 
 template <class T>
@@ -253,9 +268,9 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
   // live, and their polynomials must be accurate over the step searched.
   int n_live = 0;
   T limit = H;
-  auto live = [&](int source, int side, const T* row) {
+  auto live = [&](int source, int side, const T* row, T scale) {
     live_[static_cast<std::size_t>(n_live++)] = Live{source, side};
-    if (options_.control_functions) limit = std::min(limit, convergence_limit(row, order, H));
+    if (options_.control_functions) limit = std::min(limit, convergence_limit(row, order, H, scale));
   };
   if (gstop_) {
     for (int i = 0; i < n_sw; ++i) {
@@ -264,10 +279,10 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
       const T* row = row_of(sw.arg_var);
       const T tail = abs_tail(row, powers, order);  // shared by both points
       if (sw.region > 0 && !excluded(row[0] - sw.points[static_cast<std::size_t>(sw.region - 1)], tail, order))
-        live(i, -1, row);
+        live(i, -1, row, T(0));
       if (sw.region < static_cast<int>(sw.points.size()) &&
           !excluded(row[0] - sw.points[static_cast<std::size_t>(sw.region)], tail, order))
-        live(i, +1, row);
+        live(i, +1, row, T(0));
     }
   }
   for (std::size_t i = 0; i < events_.size(); ++i) {
@@ -284,7 +299,7 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
       e.just_fired = false;
     }
     if (e.cool_left >= H || excluded(row[0], abs_tail(row, powers, order), order)) continue;
-    live(n_sw + static_cast<int>(i), 0, row);
+    live(n_sw + static_cast<int>(i), 0, row, terms_scale(e, tape, stride));
   }
   if (n_live == 0) return {};
 

@@ -192,6 +192,7 @@ class EventEngine {
   using Switch = discontinuity::Switch<T>;
   struct Event {
     int var = 0;
+    std::array<int, 2> terms{-1, -1};  // EventInfo::scale_vars (-1: none)
     events::Direction direction = events::Direction::any;
     events::FinderKind finder = events::FinderKind::polynomial;
     bool assigns = false;
@@ -212,7 +213,8 @@ class EventEngine {
     int crossing;
   };
 
-  T convergence_limit(const T* row, int order, T H) const;
+  T convergence_limit(const T* row, int order, T H, T scale) const;
+  T terms_scale(const Event& e, const T* tape, int stride) const;
   events::RootResult<T> search(events::FinderKind kind, std::span<const T> g, T h, events::Direction direction,
                                T window);
   T cooldown_at(const T* row, int order, T s);

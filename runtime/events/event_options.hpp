@@ -35,7 +35,10 @@ struct EventOptions {
   // Shorten a step over which a function near a root (one the fast
   // exclusion test does not rule out) has a polynomial less accurate than
   // the integrator's tolerance in its own units: its last two coefficients
-  // bound the step as Eq. 25 does for the states. A switching function can
+  // bound the step as Eq. 25 does for the states. The units: the larger of
+  // |g|, its change over the step and its terms (a switch's argument x, not
+  // x - b; an event's q_c, not q_c - 5.3e5: EventInfo::scale_vars), the
+  // scale to which the states determine g. A switching function can
   // converge more slowly than the states (HORUS: Mach through the elliptic
   // US76 layer); without this its polynomial gives false or missed roots.
   bool control_functions = true;

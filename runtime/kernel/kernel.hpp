@@ -10,8 +10,9 @@
 // coefficients (the current state) before the call and the kernel fills
 // the rest. Outputs and event functions are rows too (see KernelInfo).
 // What a kernel promises are the rows of the states, their derivatives, the
-// outputs, the event functions and the arguments of piecewise definitions
-// and tables: a caller reads only those. The other rows are the kernel's
+// outputs, the event functions (with their terms, EventInfo::scale_vars)
+// and the arguments of piecewise definitions and tables: a caller reads
+// only those. The other rows are the kernel's
 // scratch (the interpreter and the JIT write them; the generated
 // straight-line C++ keeps most of them in locals and leaves them unwritten).
 // Order 0 is the plain right-hand side: afterwards the derivative of state i
@@ -85,6 +86,11 @@ struct EventInfo {
   bool has_finder = false;  // `using ...` given; else the runtime's default
   events::FinderKind finder = events::FinderKind::polynomial;
   std::vector<ActionInfo> actions;
+  // The rows of g's terms when g is a sum or difference (g = a - b, a - c
+  // with c constant over a step): their size, not |g|, is the scale to which
+  // the states determine g (a limit q_c - 5.3e5 near its root is as accurate
+  // as q_c, not as its distance to the limit). Empty: g's own row.
+  std::vector<int> scale_vars;
 };
 
 // Everything a runtime needs to know about a kernel, independent of how the

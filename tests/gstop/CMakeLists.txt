@@ -3,6 +3,7 @@
 add_executable(gstop_tests
   test_ball.cpp
   test_piecewise.cpp
+  test_function_control.cpp
   test_tables.cpp
   test_pathological.cpp
   test_finders.cpp

@@ -45,19 +45,22 @@ KernelInfo layer_info() {
                            events::Direction::up,
                            false,
                            events::FinderKind::polynomial,
-                           {ActionInfo{K::AssignState, 1, 0}, ActionInfo{K::AssignMode, 0, 1}}},
+                           {ActionInfo{K::AssignState, 1, 0}, ActionInfo{K::AssignMode, 0, 1}},
+                           {}},
                  EventInfo{"first_stop",
                            1,
                            events::Direction::down,
                            false,
                            events::FinderKind::polynomial,
-                           {ActionInfo{K::Record, -1, -1}, ActionInfo{K::Stop, -1, -1}}},
+                           {ActionInfo{K::Record, -1, -1}, ActionInfo{K::Stop, -1, -1}},
+                           {}},
                  EventInfo{"second_stop",
                            1,
                            events::Direction::any,
                            false,
                            events::FinderKind::polynomial,
-                           {ActionInfo{K::Stop, -1, -1}}}};
+                           {ActionInfo{K::Stop, -1, -1}},
+                           {}}};
   info.n_action_values = 2;
   return info;
 }

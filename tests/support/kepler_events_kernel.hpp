@@ -29,7 +29,7 @@ class KeplerEvents final : public Kernel<double> {
  public:
   explicit KeplerEvents(const KeplerEventsSpec& spec = {}) : info_(kepler_.info()) {
     const auto event = [](std::string name, int var, events::Direction d, std::vector<ActionInfo> actions) {
-      return EventInfo{std::move(name), var, d, false, events::FinderKind::polynomial, std::move(actions)};
+      return EventInfo{std::move(name), var, d, false, events::FinderKind::polynomial, std::move(actions), {}};
     };
     for (int i = 0; i < spec.far; ++i)
       info_.events.push_back(

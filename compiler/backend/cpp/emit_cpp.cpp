@@ -348,7 +348,8 @@ CppSource emit_cpp(const model::Model& m, const LoweredModel& lowered, const std
     c << "    {\n      EventInfo e;\n      e.name = " << quoted(e.name) << ";\n      e.var = " << e.var << ";\n"
       << "      e.direction = events::Direction::" << direction_name(e.direction) << ";\n"
       << "      e.has_finder = " << (e.has_finder ? "true" : "false") << ";\n"
-      << "      e.finder = events::FinderKind::" << events::to_string(e.finder) << ";\n";
+      << "      e.finder = events::FinderKind::" << events::to_string(e.finder) << ";\n"
+      << "      e.scale_vars = " << list(e.scale_vars, int_text) << ";\n";
     for (const auto& a : e.actions)
       c << "      e.actions.push_back({ActionInfo::Kind::" << action_name(a.kind) << ", " << a.target << ", " << a.value
         << "});\n";

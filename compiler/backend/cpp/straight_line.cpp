@@ -64,7 +64,8 @@ bool reads_itself(AuxOp op) {
 }
 
 // The rows whose coefficients must be stored to the tape: those the runtime
-// reads (states, derivatives, outputs, event and switching functions) and
+// reads (states, derivatives, outputs, event functions and their terms,
+// switching functions) and
 // those a later statement reads back from it (an earlier order in the split
 // form, a local of a closed guard block, the output rows' functions). The
 // other rows live in locals only; their tape cells are left unspecified.
@@ -77,6 +78,8 @@ std::vector<bool> stored_rows(const Decomposition& d, bool split) {
   for (int v = 0; v < d.n_states; ++v) mark(v);
   for (const auto* rows : {&d.der_var, &d.output_var, &d.event_var, &d.piecewise_arg_var, &d.table_arg_var})
     for (int v : *rows) mark(v);
+  for (int v : d.event_var)
+    for (int u : event_scale_vars(d, v)) mark(u);
   // Guard blocks as print_rows opens them: a new block at every change of guard.
   std::vector<int> block(static_cast<std::size_t>(n), -1);
   int current = -1, last_guard = -1, last_branch = -1;
