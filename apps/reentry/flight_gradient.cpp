@@ -55,6 +55,7 @@ FlightGradient GradientSimulator::fly(const FlightSpec& spec) const {
   struct AtMaximum {
     double value = -1, t = 0, qdot = 0;
     std::vector<double> x, modes, dtau;
+    double t_eval = 0;  // where D_w q is evaluated (a.t, or a hair inside the step at a kink)
   };
   const auto n = static_cast<std::size_t>(info.n_states);
   std::array<AtMaximum, 3> at;
@@ -78,6 +79,7 @@ FlightGradient GradientSimulator::fly(const FlightSpec& spec) const {
     const double h = ti.time() - t0;
     const int K = ti.order();
     const double* coef = ti.tape() + flight.row(c) * (K + 1);
+    a.t_eval = a.t;
     if (s == h && switched_at(ti.time())) {
       double d = K * coef[K];
       for (int k = K - 1; k >= 1; --k) d = d * h + k * coef[k];
@@ -86,6 +88,14 @@ FlightGradient GradientSimulator::fly(const FlightSpec& spec) const {
     } else if (s == 0.0 && t0 == start_switch) {
       a.qdot = coef[1];
       a.dtau = start_dtau;
+    }
+    if (!a.dtau.empty()) {
+      // At the kink the state is on the switch within rounding, and the
+      // evaluator, which chooses the branches from the values, could take
+      // the other side's: evaluate D_w q 1e-7 h inside this step, on the
+      // side of qdot (an error of order 1e-7 h q'_w).
+      a.t_eval = t0 + (s == 0.0 ? 1e-7 : 1.0 - 1e-7) * h;
+      ti.dense().evaluate(a.t_eval, a.x.data());
     }
   });
   while (flight.step()) {
@@ -128,7 +138,7 @@ FlightGradient GradientSimulator::fly(const FlightSpec& spec) const {
       const AtMaximum& a = at[k];
       if (a.x.empty() || a.t != maxima[c]->t)
         throw std::logic_error("gradient flight: the maximum of a constraint was not seen in a step");
-      ev.evaluate(a.t, a.x.data(), p, a.modes.data());
+      ev.evaluate(a.t_eval, a.x.data(), p, a.modes.data());
       gradient_of(c, g.maxima[k]);
       // At a kink: d q(x(tau), tau)/dw = D_w q(x-) + qdot- dtau/dw.
       for (std::size_t j = 0; j < a.dtau.size() && j < kNodes; ++j) g.maxima[k][j] += a.qdot * a.dtau[j] * kDeg;
