@@ -57,6 +57,7 @@ FlightGradient GradientSimulator::fly(const FlightSpec& spec) const {
   struct AtPoint {
     double value = -1, t = 0, qdot = 0;
     std::vector<double> x, modes, dtau;
+    double t_eval = 0;  // where D_w q is evaluated (t, or a hair inside the step at a kink)
   };
   const auto n = static_cast<std::size_t>(info.n_states);
   std::array<AtPoint, 3> at;
@@ -70,12 +71,21 @@ FlightGradient GradientSimulator::fly(const FlightSpec& spec) const {
   std::vector<double> start_dtau;
   const auto record = [&](AtPoint& a, double v, double t, const double* modes) {
     a.value = v;
-    a.t = t;
+    a.t = a.t_eval = t;
     a.x.resize(n);
     ti.dense().evaluate(t, a.x.data());
     a.modes.assign(modes, modes + info.default_modes.size());
     a.qdot = 0;
     a.dtau.clear();
+  };
+  // At a kink the state is on the switch within rounding, and the output
+  // evaluator, which chooses the branches from the values, could take the
+  // other side's: D_w q is evaluated 1e-7 h inside the step (u = 1e-7 at
+  // its start, 1 - 1e-7 at its end), on the side of qdot (an error of order
+  // 1e-7 h q'_w).
+  const auto inside_kink = [&](AtPoint& a, double t0, double h, double u) {
+    a.t_eval = t0 + u * h;
+    ti.dense().evaluate(a.t_eval, a.x.data());
   };
   flight.on_maximum([&](int c, double v, double t0, double s, const double* modes) {
     const auto k = static_cast<std::size_t>(c);
@@ -94,6 +104,7 @@ FlightGradient GradientSimulator::fly(const FlightSpec& spec) const {
       if (t0 == start_switch) {
         a.qdot = coef[1];
         a.dtau = start_dtau;
+        inside_kink(a, t0, h, 1e-7);
       }
     }
     poly.for_each_interior_maximum(
@@ -105,9 +116,11 @@ FlightGradient GradientSimulator::fly(const FlightSpec& spec) const {
     if (s == h && switched_at(ti.time())) {
       a.qdot = end_slope[k];
       a.dtau = ti.events().last_jump().dtau;
+      inside_kink(a, t0, h, 1.0 - 1e-7);
     } else if (s == 0.0 && t0 == start_switch) {
       a.qdot = coef[1];
       a.dtau = start_dtau;
+      inside_kink(a, t0, h, 1e-7);
     }
   });
   while (flight.step()) {
@@ -140,7 +153,7 @@ FlightGradient GradientSimulator::fly(const FlightSpec& spec) const {
   // The gradient of constraint c at a point a step recorded; at a kink:
   // d q(x(tau), tau)/dw = D_w q(x-) + qdot- dtau/dw.
   const auto gradient_at = [&](int c, const AtPoint& a, NodeGradient& out) {
-    ev.evaluate(a.t, a.x.data(), p, a.modes.data());
+    ev.evaluate(a.t_eval, a.x.data(), p, a.modes.data());
     gradient_of(c, out);
     for (std::size_t j = 0; j < a.dtau.size() && j < kNodes; ++j) out[j] += a.qdot * a.dtau[j] * kDeg;
   };
