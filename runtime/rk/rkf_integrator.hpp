@@ -258,6 +258,10 @@ class RkfIntegrator {
   std::vector<int> cand_side_;
   // Without G-stop: mode-assigning events applied per stage (stage_modes).
   StageModes<T> stage_modes_;
+  // Per event: a stage of the current attempt saw it cross (stage_modes);
+  // after a step, set only for those fired on that alone (do_step).
+  std::vector<char> stage_latch_;
+  Vector<T> f_end_;  // scratch: f at a step end, for the latched events' motion
   int direction_ = 1;
 
   // Firing list of the current cut (the layer's: function, crossing, a

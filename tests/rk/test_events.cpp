@@ -366,5 +366,31 @@ event ground: h down -> stop
   }
 }
 
+// A sliding surface (as OdeintEvents.StageModesLatchACrossingTheStepEndDoesNotShow): after `flip` the new mode
+// drives x back below 1, so a step whose stages pass x = 1 ends with x < 1. The stage's crossing is latched and
+// fires with the step; before, RKF5(6) without G-stop fired it late (x(3) = +1.137 instead of -1 at both
+// tolerances). Exact: x = t up to 1, then 2 - t.
+TEST(RkfEvents, StageModesLatchACrossingTheStepEndDoesNotShow) {
+  const auto k =
+      rk_test::kernel_from("model slide\nstate x = 0\nmode m = 1\nder x = m\nevent flip: x - 1 up -> m = -1\n");
+  for (double tol : {1e-8, 1e-12}) {
+    RkOptions<double> o = rk_test::tolerance(tol);
+    o.gstop = false;
+    RkfIntegrator<double> rkf(*k, o);
+    const auto r = rkf.propagate_until(3.0);
+    ASSERT_EQ(r.status, IntegratorStatus::Success) << tol;
+    ASSERT_EQ(rkf.event_log().size(), 1u) << tol;
+    EXPECT_EQ(rkf.modes()[0], -1.0);
+    const double t_flip = rkf.event_log()[0].t;
+    std::printf("  sliding surface rkf56 tol %.0e: flip logged at t - 1 = %.2e, x(3) + 1 = %.2e (%lld steps)\n", tol,
+                t_flip - 1.0, rkf.state()[0] + 1.0, static_cast<long long>(r.n_steps));
+    // RKF5(6)'s estimate is blind to the jump, and its steps grow 5x over a piecewise-constant f: the flip fires
+    // at the end of the step over the root (t = 1.95), x(3) within a unit of -1 (before: +1.137).
+    EXPECT_GT(t_flip, 1.0);
+    EXPECT_LT(t_flip, 2.0);
+    EXPECT_NEAR(rkf.state()[0], -1.0, 1.0);
+  }
+}
+
 }  // namespace
 }  // namespace taylorc::rk
