@@ -22,7 +22,7 @@ struct TablesArgs {
   std::string tols = "1e-5,1e-6,1e-7,1e-8,1e-10,1e-12,1e-14", orders = "5-25", winds = "none,random";
   bool no_extras = false, resume = false, no_flights = false;
   int threads = 0;
-  std::string batch = "1";
+  std::string batch = "1", jit_shape = "auto";
   std::int64_t chunk = 50;
   std::string json, markdown, checkpoint, progress = "auto";
 };
@@ -36,6 +36,7 @@ TablesOptions tables_options(const TablesArgs& a) {
   o.extras = !a.no_extras;
   o.chunk = a.chunk;
   o.batch = parse_batch_option(a.batch);
+  o.jit_shape = a.jit_shape;
   require_at_least("--threads", a.threads, 0);
   require_at_least("--chunk", static_cast<double>(a.chunk), 1);
   if (a.resume && a.checkpoint.empty()) throw std::invalid_argument("--resume needs --checkpoint FILE");
@@ -75,8 +76,11 @@ void add_tables_command(CLI::App& app) {
   cmd->add_option("--tols", a->tols, "tolerances")->capture_default_str();
   cmd->add_option("--orders", a->orders, "fixed Taylor orders of Table 2, lo-hi")->capture_default_str();
   cmd->add_option("--winds", a->winds, "none, random (one random wind profile per trajectory)")->capture_default_str();
-  cmd->add_option("--backend", a->backend,
-                  "jit (the LLVM JIT, compact code: one kernel for every order) or cpp (the generated C++)")
+  cmd->add_option("--backend", a->backend, "jit (the LLVM JIT, compiled at run time) or cpp (the generated C++)")
+      ->capture_default_str();
+  cmd->add_option("--jit-shape", a->jit_shape,
+                  "JIT code shape of the Taylor cells: auto (one kernel per order, unrolled where its compile "
+                  "fits the JIT's budget), unrolled or compact (one kernel for every order); same flights")
       ->capture_default_str();
   cmd->add_flag("--no-extras", a->no_extras, "skip TSI with automatic order, dopri5 and rkf78");
   cmd->add_option("--threads", a->threads, "threads (0: all cores); cpu_s is summed over them")->capture_default_str();

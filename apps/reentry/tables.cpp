@@ -13,6 +13,7 @@
 #include "apps/reentry/campaign_runner.hpp"
 #include "apps/reentry/tables_checkpoint.hpp"
 #include "apps/reentry/tables_lanes.hpp"
+#include "runtime/integrator/step_control.hpp"
 
 namespace taylorc::reentry {
 
@@ -47,8 +48,48 @@ std::vector<CellPlan> plan_cells(const TablesOptions& o, bool wind) {
 struct WindCase {
   bool wind = false;
   std::unique_ptr<Campaign> spherical, cartesian;
+  // The Taylor cells' kernels by order when the JIT's shape is not compact;
+  // empty: the spherical campaign's kernel flies every order.
+  std::map<int, std::unique_ptr<Simulator>> by_order;
   std::vector<CellPlan> plan;
+
+  const Simulator& simulator(const CellPlan& c) const {
+    if (c.cartesian) return cartesian->simulator();
+    if (c.integrator == Integrator::tsi && !by_order.empty())
+      return *by_order.at(c.order > 0 ? c.order : automatic_order(c.eps));
+    return spherical->simulator();
+  }
 };
+
+// The Taylor orders the plan flies (the automatic order of a cell with order 0).
+std::vector<int> taylor_orders(const std::vector<CellPlan>& plan) {
+  std::vector<int> orders;
+  for (const CellPlan& c : plan)
+    if (c.integrator == Integrator::tsi) orders.push_back(c.order > 0 ? c.order : automatic_order(c.eps));
+  std::sort(orders.begin(), orders.end());
+  orders.erase(std::unique(orders.begin(), orders.end()), orders.end());
+  return orders;
+}
+
+// One JIT kernel per Taylor order of the plan (compiled in parallel; the
+// disk cache keeps them for the next run).
+void load_order_kernels(const TablesOptions& o, WindCase& wc, tbb::task_arena& arena) {
+  if (o.backend != Backend::jit || o.jit_shape == "compact") return;
+  const std::vector<int> orders = taylor_orders(wc.plan);
+  std::vector<std::unique_ptr<Simulator>> sims(orders.size());
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, orders.size(), [&](std::size_t i) {
+      KernelRequest req;
+      req.backend = Backend::jit;
+      req.wind = wc.wind;
+      req.order = orders[i];
+      req.models_dir = o.draw.models_dir;
+      req.jit_shape = o.jit_shape;
+      sims[i] = std::make_unique<Simulator>(load_horus_kernel(req).kernel);
+    });
+  });
+  for (std::size_t i = 0; i < orders.size(); ++i) wc.by_order[orders[i]] = std::move(sims[i]);
+}
 
 std::unique_ptr<Campaign> make_campaign(const TablesOptions& o, bool wind, bool cartesian) {
   CampaignOptions c = o.draw;
@@ -125,7 +166,7 @@ ChunkSums fly_chunk(const WindCase& wc, std::int64_t first, std::int64_t count, 
         s.integrator = c.integrator;
         s.tol = c.eps;
         s.order = c.order;
-        const Simulator& sim = (c.cartesian ? wc.cartesian : wc.spherical)->simulator();
+        const Simulator& sim = wc.simulator(c);
         const double c0 = thread_cpu_seconds();
         FlightResult res;
         try {
@@ -243,8 +284,10 @@ nlohmann::ordered_json tables_identity(const TablesOptions& o) {
                                {"backend", to_string(o.backend)},
                                {"extras", o.extras},
                                {"chunk", o.chunk}};
-  // Written only when not 1, so that checkpoints from before --batch resume.
+  // Written only when not 1 / compact, so that checkpoints from before
+  // --batch and --jit-shape resume (with --jit-shape compact).
   if (o.batch != 1) id["batch"] = o.batch;
+  if (o.backend == Backend::jit && o.jit_shape != "compact") id["jit_shape"] = o.jit_shape;
   return id;
 }
 
@@ -254,6 +297,9 @@ TablesResult compute_tables(const TablesOptions& o, const TablesRun& run) {
     throw std::invalid_argument("--orders: a range lo-hi with 1 <= lo <= hi <= 60");
   if (o.tols.empty() || o.winds.empty()) throw std::invalid_argument("--tols and --winds need at least one value");
   if (o.chunk < 1) throw std::invalid_argument("--chunk must be >= 1");
+  if (o.jit_shape != "auto" && o.jit_shape != "unrolled" && o.jit_shape != "compact")
+    throw std::invalid_argument("--jit-shape: '" + o.jit_shape + "' (auto, unrolled or compact)");
+  tbb::task_arena arena(resolve_threads(o.threads));
 
   std::vector<WindCase> cases;
   for (bool wind : o.winds) {
@@ -262,6 +308,7 @@ TablesResult compute_tables(const TablesOptions& o, const TablesRun& run) {
     wc.spherical = make_campaign(o, wind, false);
     if (!wind) wc.cartesian = make_campaign(o, false, true);
     wc.plan = plan_cells(o, wind);
+    load_order_kernels(o, wc, arena);
     cases.push_back(std::move(wc));
   }
 
@@ -278,7 +325,6 @@ TablesResult compute_tables(const TablesOptions& o, const TablesRun& run) {
   const int per_case = static_cast<int>((n + o.chunk - 1) / o.chunk);
   const int total = per_case * static_cast<int>(cases.size());
   int done = 0;
-  tbb::task_arena arena(resolve_threads(o.threads));
   // Chunk-major, so that a stopped run has every wind case to about the same N.
   for (std::int64_t first = 0; first < n; first += o.chunk) {
     for (const WindCase& wc : cases) {
@@ -334,6 +380,7 @@ nlohmann::ordered_json tables_json(const TablesOptions& o, const TablesResult& r
   j["seed"] = o.draw.seed;
   j["controls"] = to_string(o.draw.controls);
   j["backend"] = to_string(o.backend);
+  if (o.backend == Backend::jit) j["jit_shape"] = o.jit_shape;
   j["batch"] = r.batch_width;
   j["cpu_s"] = "CPU time of the whole batch, summed over threads (one core's time)";
   for (const auto& [key, cells] : {std::pair{"table2", &r.table2}, std::pair{"table2_sweep", &r.sweep}}) {

@@ -34,9 +34,13 @@ struct TablesOptions {
   std::vector<double> tols{1e-5, 1e-6, 1e-7, 1e-8, 1e-10, 1e-12, 1e-14};
   int order_min = 5, order_max = 25;
   std::vector<bool> winds{false, true};
-  // The JIT's compact kernel: one for every order (the unrolled shape is
-  // compiled for one order).
   Backend backend = Backend::jit;
+  // The JIT's shape for the Taylor cells (auto | unrolled | compact). An
+  // unrolled kernel is compiled for one order, so auto and unrolled compile
+  // one kernel per order of the sweep (auto: unrolled where its cold compile
+  // fits the JIT's budget or the disk cache has it, else compact); compact
+  // is one kernel for every order. The Runge-Kutta cells fly compact code.
+  std::string jit_shape = "auto";
   bool extras = true;  // TSI automatic order, dopri5, rkf78
   int threads = 0;
   std::int64_t chunk = 50;  // trajectories per chunk (the unit of interleaving and of the checkpoint)

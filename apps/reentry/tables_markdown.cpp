@@ -34,7 +34,8 @@ std::string tables_markdown(const TablesOptions& o, const TablesResult& r) {
   const double scale = r.n > 0 ? static_cast<double>(kPaperBatchSize) / static_cast<double>(r.n) : 0.0;
   std::ostringstream out;
   out << "# reentry tables: N = " << r.n << " trajectories per batch (seed " << o.draw.seed << ", controls "
-      << to_string(o.draw.controls) << ", backend " << to_string(o.backend) << ")\n\n";
+      << to_string(o.draw.controls) << ", backend " << to_string(o.backend)
+      << (o.backend == Backend::jit ? ", shape " + o.jit_shape : std::string()) << ")\n\n";
   if (!r.complete)
     out << "Stopped before the end: these tables are of the first " << r.n << " of the " << o.draw.n
         << " trajectories asked for (the same draws; `--checkpoint FILE --resume` goes on).\n\n";

@@ -210,13 +210,15 @@ TEST(MonteCarlo, BadOptionsAreOneLineErrors) {
   expect_one_line_error("tables --n 2 --orders 9-3", "--orders");
   expect_one_line_error("tables --n 2 --tols 1e-6,abc", "--tols");
   expect_one_line_error("tables --n 2 --winds none,gusty", "--winds");
+  expect_one_line_error("tables --n 2 --jit-shape rolled", "--jit-shape");
   expect_one_line_error("workprecision --n 2 --methods tsi-cpp,euler", "--methods");
 }
 
 TEST(Tables, TheOptimalOrderIsTheSweepsFastest) {
   const std::string js = temp_path("tables.json"), md = temp_path("tables.md");
-  const auto r = run_reentry("tables --n 3 --tols 1e-6,1e-9 --orders 6-9 --winds none,random --threads 2 --json " + js +
-                             " --markdown " + md + " --progress off");
+  const auto r = run_reentry(
+      "tables --n 3 --tols 1e-6,1e-9 --orders 6-9 --winds none,random --threads 2 --jit-shape compact --json " + js +
+      " --markdown " + md + " --progress off");
   ASSERT_EQ(r.rc, 0) << r.err;
   const auto j = nlohmann::json::parse(read_text(js));
   EXPECT_EQ(j["n"], 3);
@@ -274,7 +276,8 @@ std::vector<std::string> lines_of(const std::string& text) {
 
 TEST(Tables, ACheckpointCutMidLineResumesToTheSameTables) {
   const std::string grid =
-      "tables --n 4 --chunk 2 --tols 1e-6 --orders 7-8 --winds none,random --threads 2 --progress off";
+      "tables --n 4 --chunk 2 --tols 1e-6 --orders 7-8 --winds none,random --threads 2 --progress off "
+      "--jit-shape compact";
   const std::string full = temp_path("tables_full.json"), ck = temp_path("tables.ck");
   std::filesystem::remove(ck);
   auto r = run_reentry(grid + " --checkpoint " + ck + " --json " + full);
@@ -313,7 +316,8 @@ TEST(Tables, ACheckpointCutMidLineResumesToTheSameTables) {
   EXPECT_EQ(cell_outcomes(a), cell_outcomes(b));
 
   // Other options than the checkpoint's: refused, naming them.
-  r = run_reentry("tables --n 4 --chunk 2 --tols 1e-7 --orders 7-8 --progress off --checkpoint " + ck + " --resume");
+  r = run_reentry("tables --n 4 --chunk 2 --tols 1e-7 --orders 7-8 --progress off --jit-shape compact --checkpoint " +
+                  ck + " --resume");
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("other options"), std::string::npos) << r.err;
   r = run_reentry("tables --n 4 --resume --progress off");
@@ -321,11 +325,28 @@ TEST(Tables, ACheckpointCutMidLineResumesToTheSameTables) {
   EXPECT_NE(r.err.find("--checkpoint"), std::string::npos) << r.err;
 }
 
+// --jit-shape auto: a kernel per order (unrolled at order 7); every flight
+// ends as with the compact kernel for every order (the shapes agree bit for bit).
+TEST(Tables, AKernelPerOrderFliesTheFlightsOfTheCompactKernel) {
+  const std::string grid = "tables --n 3 --tols 1e-6 --orders 7-7 --winds none --no-extras --threads 2 --progress off";
+  const std::string compact = temp_path("tables_compact.json"), per_order = temp_path("tables_auto.json");
+  auto r = run_reentry(grid + " --jit-shape compact --json " + compact);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  r = run_reentry(grid + " --json " + per_order);
+  ASSERT_EQ(r.rc, 0) << r.err;
+  const auto a = nlohmann::json::parse(read_text(compact)), b = nlohmann::json::parse(read_text(per_order));
+  EXPECT_EQ(a["jit_shape"], "compact");
+  EXPECT_EQ(b["jit_shape"], "auto");
+  EXPECT_EQ(cell_outcomes(a), cell_outcomes(b));
+  for (const auto& c : b["table2_sweep"]) EXPECT_EQ(c["terminal"].get<int>(), 3);
+}
+
 // --batch 4: the Taylor cells in the lanes of a batch kernel; every flight
 // ends as it does one at a time (the lanes are the scalar kernel bit for bit).
 TEST(Tables, TaylorCellsInLanesEndAsOneAtATime) {
   const std::string grid =
-      "tables --n 6 --chunk 3 --tols 1e-6 --orders 7-8 --winds none,random --threads 2 --progress off";
+      "tables --n 6 --chunk 3 --tols 1e-6 --orders 7-8 --winds none,random --threads 2 --progress off "
+      "--jit-shape compact";
   const std::string one = temp_path("tables_b1.json"), four = temp_path("tables_b4.json");
   auto r = run_reentry(grid + " --json " + one);
   ASSERT_EQ(r.rc, 0) << r.err;
