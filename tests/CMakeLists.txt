@@ -1,4 +1,13 @@
 include(GoogleTest)
+# Precompiled headers per suite (the headers most of its files include):
+# parsing them was ~40 % of a test file's compile (rk_tests: 126 -> 78 s of
+# CPU), and the build is the largest part of CI's time budget.
+option(TAYLORC_TEST_PCH "Precompile each test suite's common headers" ON)
+function(taylorc_test_pch target)
+  if(TAYLORC_TEST_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 # One folder per area; each adds its own test executables.
 add_subdirectory(frontend)
 add_subdirectory(runtime)

@@ -8,4 +8,5 @@ add_executable(compiler_tests
 target_link_libraries(compiler_tests PRIVATE compiler models GTest::gtest_main)
 target_compile_definitions(compiler_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 taylorc_warnings(compiler_tests)
+taylorc_test_pch(compiler_tests <gtest/gtest.h> <cmath> ${PROJECT_SOURCE_DIR}/compiler/check/load.hpp)
 gtest_discover_tests(compiler_tests DISCOVERY_TIMEOUT 60)

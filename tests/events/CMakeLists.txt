@@ -6,4 +6,5 @@ add_executable(test_events
 )
 target_link_libraries(test_events PRIVATE runtime GTest::gtest_main)
 taylorc_warnings(test_events)
+taylorc_test_pch(test_events <gtest/gtest.h> <cmath> <vector> polynomial_builders.hpp)
 gtest_discover_tests(test_events)

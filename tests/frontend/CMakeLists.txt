@@ -14,4 +14,5 @@ target_compile_definitions(frontend_tests PRIVATE
   TAYLORC_FRONTEND_ERRORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/errors"
   TAYLORC_FRONTEND_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 taylorc_warnings(frontend_tests)
+taylorc_test_pch(frontend_tests <gtest/gtest.h> ${PROJECT_SOURCE_DIR}/compiler/check/load.hpp expr_text.hpp)
 gtest_discover_tests(frontend_tests)

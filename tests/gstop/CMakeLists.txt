@@ -11,6 +11,7 @@ add_executable(gstop_tests
 )
 target_link_libraries(gstop_tests PRIVATE compiler runtime GTest::gtest_main)
 taylorc_warnings(gstop_tests)
+taylorc_test_pch(gstop_tests <gtest/gtest.h> <cmath> gstop_support.hpp)
 gtest_discover_tests(gstop_tests DISCOVERY_TIMEOUT 60)
 
 # The CLI: --spline/--pchip/--table, --no-gstop, the JSON report.

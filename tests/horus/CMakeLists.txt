@@ -17,4 +17,5 @@ add_executable(horus_tests
 target_link_libraries(horus_tests PRIVATE compiler runtime model_horus_cartesian model_horus model_horus_wind GTest::gtest_main)
 target_compile_definitions(horus_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 taylorc_warnings(horus_tests)
+taylorc_test_pch(horus_tests <gtest/gtest.h> <cmath> horus_eval.hpp)
 gtest_discover_tests(horus_tests DISCOVERY_TIMEOUT 60)

@@ -18,4 +18,5 @@ target_compile_definitions(llvm_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOUR
                                                TAYLORC_EXE="$<TARGET_FILE:taylorc>")
 add_dependencies(llvm_tests taylorc)  # the cache tests run several taylorc processes at once
 taylorc_warnings(llvm_tests)
+taylorc_test_pch(llvm_tests <gtest/gtest.h> jit_test_support.hpp ${PROJECT_SOURCE_DIR}/compiler/check/load.hpp ${PROJECT_SOURCE_DIR}/compiler/backend/interp/interpreter.hpp)
 gtest_discover_tests(llvm_tests DISCOVERY_TIMEOUT 60)

@@ -16,6 +16,7 @@ target_compile_definitions(reentry_tests PRIVATE
   REENTRY_EXE="$<TARGET_FILE:reentry>")
 add_dependencies(reentry_tests reentry)
 taylorc_warnings(reentry_tests)
+taylorc_test_pch(reentry_tests <gtest/gtest.h> <cmath> <cstdio> <fstream>)
 gtest_discover_tests(reentry_tests TEST_PREFIX "reentry." DISCOVERY_TIMEOUT 60)
 if(TAYLORC_WITH_MPI)
   # test_resume.cpp runs campaigns under mpirun -np 2 --oversubscribe.

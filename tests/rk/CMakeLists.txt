@@ -17,4 +17,5 @@ add_executable(rk_tests
 target_link_libraries(rk_tests PRIVATE compiler runtime models Boost::boost GTest::gtest_main)
 target_compile_definitions(rk_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 taylorc_warnings(rk_tests)
+taylorc_test_pch(rk_tests <gtest/gtest.h> <cmath> <cstdio> rk_support.hpp ${PROJECT_SOURCE_DIR}/runtime/rk/rkf_integrator.hpp)
 gtest_discover_tests(rk_tests DISCOVERY_TIMEOUT 60)

@@ -519,7 +519,7 @@ TEST(OdeintEvents, HorusWithStageModesFliesToTaemWithTheTaylorReversals) {
         EXPECT_EQ(f.names[i], reversals[i].first) << i;
         const double lag = f.reversals[i].t - reversals[i].second;
         worst_lag = std::max(worst_lag, std::abs(lag));
-        lags += " " + std::to_string(lag);
+        lags.append(" ").append(std::to_string(lag));  // not " " + s: GCC 12's -Wstringop-overflow false positive
       }
       diff[stage_modes] = rk_test::max_relative_difference(f.state, ti.state());
       std::printf(

@@ -9,4 +9,5 @@ add_executable(runtime_tests
 )
 target_link_libraries(runtime_tests PRIVATE runtime GTest::gtest_main)
 taylorc_warnings(runtime_tests)
+taylorc_test_pch(runtime_tests <gtest/gtest.h> <cmath> ${PROJECT_SOURCE_DIR}/tests/support/integrator_fixtures.hpp ${PROJECT_SOURCE_DIR}/runtime/integrator/taylor_integrator.hpp)
 gtest_discover_tests(runtime_tests DISCOVERY_TIMEOUT 30)

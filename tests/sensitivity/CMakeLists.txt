@@ -16,6 +16,7 @@ target_link_libraries(sensitivity_tests PRIVATE compiler compiler_llvm sens_mode
                                                 GTest::gtest_main)
 target_compile_definitions(sensitivity_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
 taylorc_warnings(sensitivity_tests)
+taylorc_test_pch(sensitivity_tests <gtest/gtest.h> sensitivity_support.hpp)
 gtest_discover_tests(sensitivity_tests DISCOVERY_TIMEOUT 60)
 
 # The CLI: taylorc run --wrt --json, and its errors.
