@@ -167,7 +167,6 @@ class OdeintIntegrator {
     }
     g0_.assign(ne, T(0));
     sig_.assign(ne, 0);
-    stage_latch_.assign(ne, 0);
     firing_.assign(ne, discontinuity::Firing{});
     state_ = Vector<T>::Zero(n_);
     // odeint's temporaries, sized once.
@@ -364,7 +363,7 @@ class OdeintIntegrator {
 
   void invalidate() {
     have_f_ = false;
-    std::fill(stage_latch_.begin(), stage_latch_.end(), 0);
+    stage_modes_.begin_attempt();
   }
   void sync_state() {
     for (int i = 0; i < n_; ++i) state_[i] = x_[static_cast<std::size_t>(i)];
@@ -385,13 +384,10 @@ class OdeintIntegrator {
 
   // f at a stage of the current step: KernelRhs::eval_selected, with the
   // modes that hold at (t, x) (stage_modes).
-  // A crossing seen at a stage is latched for the attempt (stage_latch_).
+  // A crossing seen at a stage is latched for the attempt
+  // (StageModes::crossed_in_attempt).
   void eval(T t, const T* x, T* f, int order = 0) {
-    stage_modes_.eval(rhs_, t, x, f, order, [this](int j, T g) {
-      const int c = crossing(j, g);
-      if (c != 0) stage_latch_[static_cast<std::size_t>(j)] = c;
-      return c != 0;
-    });
+    stage_modes_.eval(rhs_, t, x, f, order, [this](int j, T g) { return crossing(j, g); });
   }
 
   // f, the event functions and their signs at the current point (an order-1
@@ -407,9 +403,9 @@ class OdeintIntegrator {
       const std::size_t k = static_cast<std::size_t>(j);
       const T motion = rhs_.derivative(info().events[k].var) * T(direction_);
       // An event just fired on a stage's crossing keeps the sign after it.
-      if (stage_latch_[k] == 0) sig_[k] = g0_[k] != T(0) ? sign_of(g0_[k]) : sign_of(motion);
-      stage_latch_[k] = 0;
+      if (stage_modes_.crossed_in_attempt(j) == 0) sig_[k] = g0_[k] != T(0) ? sign_of(g0_[k]) : sign_of(motion);
     }
+    stage_modes_.begin_attempt();
     have_f_ = true;
     return IntegratorStatus::Success;
   }
@@ -433,7 +429,7 @@ class OdeintIntegrator {
   // there too); dt is odeint's next proposal afterwards.
   bool try_step(T& dt, Slot& end) {
     namespace ode = boost::numeric::odeint;
-    std::fill(stage_latch_.begin(), stage_latch_.end(), 0);
+    stage_modes_.begin_attempt();
     T t = t_;
     const ode::controlled_step_result res = method_ == OdeintMethod::dopri5
                                                 ? dopri5_.try_step(System{this}, x_, f_, t, end.x, end.f, dt)
@@ -605,9 +601,10 @@ class OdeintIntegrator {
       // the step's modes, still moves towards the crossing: a stage state is
       // not on the solution (rkf78's stage 12, at the step start, can dip
       // below a function on zero there) and one that alone is past a root the
-      // solution moves away from fires nothing. stage_latch_ keeps only the
+      // solution moves away from fires nothing. The record keeps only the
       // crossings fired this way.
-      bool latched = c == 0 && at_end_cut && stage_latch_[k] != 0;
+      const int stage_crossing = stage_modes_.crossed_in_attempt(j);
+      bool latched = c == 0 && at_end_cut && stage_crossing != 0;
       if (latched) {
         if (!end_motion) {
           rhs_.eval_selected(t_new, end.x.data(), f1_.data(), 1);
@@ -615,10 +612,10 @@ class OdeintIntegrator {
           end_motion = true;
         }
         const T motion = rhs_.derivative(info().events[k].var);
-        latched = sign_of(motion) == stage_latch_[k];
+        latched = sign_of(motion) == stage_crossing;
       }
-      if (latched) c = stage_latch_[k];
-      else stage_latch_[k] = 0;
+      if (latched) c = stage_crossing;
+      else stage_modes_.forget_crossing(j);
       if (c != 0) firing_[static_cast<std::size_t>(n_firing_++)] = discontinuity::Firing{rhs_.n_switches() + j, c, 0};
     }
     // Move to the cut; the signs from the values there (an exact zero after
@@ -634,7 +631,7 @@ class OdeintIntegrator {
       const std::size_t k = static_cast<std::size_t>(j);
       // Fired on a stage's crossing: the sign after it, whatever the end's
       // value (else the end's later crossing would fire it a second time).
-      if (stage_latch_[k] != 0 || g0_[k] == T(0)) sig_[k] = -sig_[k];
+      if (stage_modes_.crossed_in_attempt(j) != 0 || g0_[k] == T(0)) sig_[k] = -sig_[k];
       else sig_[k] = sign_of(g0_[k]);
     }
     sync_state();
@@ -732,7 +729,6 @@ class OdeintIntegrator {
 
   std::vector<T> g0_;                          // event functions at the current point
   std::vector<int> sig_;                       // their signs there (0: unknown)
-  std::vector<int> stage_latch_;               // per event: a crossing a stage of the attempt saw
   std::vector<discontinuity::Firing> firing_;  // what fires at the cut
   int n_firing_ = 0;
 

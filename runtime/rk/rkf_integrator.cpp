@@ -87,7 +87,6 @@ RkfIntegrator<T>::RkfIntegrator(const Kernel<T>& kernel, RkOptions<T> options)
   // Without G-stop, an event that only assigns modes (and records) sets
   // them at every stage whose state has crossed (stage_modes).
   stage_modes_ = StageModes<T>(info, !options_.gstop && options_.stage_modes && !options_.locate_events);
-  stage_latch_.assign(static_cast<std::size_t>(n_ev_), 0);
   f_end_ = Vector<T>::Zero(n_);
   keep_hermite_ = options_.grid == GridMode::hermite;
   if (keep_hermite_) {
@@ -110,7 +109,7 @@ void RkfIntegrator<T>::invalidate() {
   for (char& c : just_fired_) c = 0;
   for (char& c : hair_held_) c = 0;
   for (char& c : sw_held_) c = 0;
-  for (char& c : stage_latch_) c = 0;
+  stage_modes_.begin_attempt();
 }
 
 template <class T>
@@ -195,11 +194,7 @@ void RkfIntegrator<T>::eval(T t, const T* x, T* f, int order) {
   }
   // The modes that hold at this stage: those at the step start, changed by
   // the mode-assigning events whose functions have crossed here.
-  stage_modes_.eval(rhs_, t, x, f, order, [this](int j, T g) {
-    const bool c = event_crosses(j, g, direction_);
-    if (c) stage_latch_[static_cast<std::size_t>(j)] = 1;
-    return c;
-  });
+  stage_modes_.eval(rhs_, t, x, f, order, [this](int j, T g) { return event_crosses(j, g, direction_) ? 1 : 0; });
 }
 
 template <class T>
@@ -268,14 +263,14 @@ IntegratorStatus RkfIntegrator<T>::start_point(int direction, bool after_event) 
       held = 1;
     } else if (held && abs_value(g) <= hair_[static_cast<std::size_t>(fn)]) {
       // Still on the root it fired on earlier (another event fired here).
-    } else if (after_event && stage_latch_[static_cast<std::size_t>(j)]) {
+    } else if (after_event && stage_modes_.crossed_in_attempt(j)) {
       // Fired on a stage's crossing (do_step): keeps the sign after it.
     } else {
       sig = g != T(0) ? sign_of(g) : motion;
       held = 0;
     }
   }
-  for (char& c : stage_latch_) c = 0;
+  stage_modes_.begin_attempt();
   have_k1_ = true;
   return IntegratorStatus::Success;
 }
@@ -289,7 +284,7 @@ T RkfIntegrator<T>::initial_step(int direction, T bound) {
 
 template <class T>
 T RkfIntegrator<T>::attempt(T h, Slot& slot) {
-  for (char& c : stage_latch_) c = 0;
+  stage_modes_.begin_attempt();
   auto f = [this](T t, const T* y, T* k) { eval(t, y, k); };
   rkf56_stages(n_, time_, state_.data(), k1_.data(), k_.data(), y_.data(), h, true, f);
   const T err = rkf56_error(n_, k1_.data(), k_.data(), h, scale_.data(), err_.data());
@@ -523,7 +518,7 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
       // function back (a sliding surface) fires late or never
       // (tests/rk/test_events.cpp; OdeintIntegrator does the same).
       const int j = fn - n_sw_;
-      char& latch = stage_latch_[static_cast<std::size_t>(j)];
+      bool latch = stage_modes_.crossed_in_attempt(j) != 0;
       if (!c && latch) {
         if (!end_motion) {
           ExtendedTime<T> t_end = time_;
@@ -531,10 +526,11 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
           rhs_.eval_selected(t_end.value(), end->x.data(), f_end_.data(), 1);
           end_motion = true;
         }
-        latch = sign_of(rhs_.derivative(fn_var(fn)) * T(direction)) == -sig_[static_cast<std::size_t>(j)] ? 1 : 0;
+        latch = sign_of(rhs_.derivative(fn_var(fn)) * T(direction)) == -sig_[static_cast<std::size_t>(j)];
       } else {
-        latch = 0;
+        latch = false;
       }
+      if (!latch) stage_modes_.forget_crossing(j);
       c = c || latch;
     }
     candidate_[static_cast<std::size_t>(fn)] = c ? 1 : 0;
@@ -563,7 +559,7 @@ StepResult<T> RkfIntegrator<T>::do_step(int direction, T bound, bool& lands, con
       // it); fired on a stage's crossing alone, the end is still on the
       // side before it: that sign, and the one after it from now on.
       int& sig = sig_[static_cast<std::size_t>(j)];
-      if (stage_latch_[static_cast<std::size_t>(j)]) sig = -sig;
+      if (stage_modes_.crossed_in_attempt(j)) sig = -sig;
       firing_[static_cast<std::size_t>(n_firing_++)] = discontinuity::Firing{fn, sig * direction, 0};
     }
     return after_firing(out, direction, false);

@@ -256,11 +256,9 @@ class RkfIntegrator {
   std::vector<char> just_fired_;            // fired at the current point
   std::vector<char> at_bound_, candidate_;  // per step
   std::vector<int> cand_side_;
-  // Without G-stop: mode-assigning events applied per stage (stage_modes).
+  // Without G-stop: mode-assigning events applied per stage (stage_modes),
+  // and the crossings a stage of the current attempt saw (latched).
   StageModes<T> stage_modes_;
-  // Per event: a stage of the current attempt saw it cross (stage_modes);
-  // after a step, set only for those fired on that alone (do_step).
-  std::vector<char> stage_latch_;
   Vector<T> f_end_;  // scratch: f at a step end, for the latched events' motion
   int direction_ = 1;
 

@@ -20,8 +20,14 @@
 //
 //     StageModes<T> sm(info, enabled);           // the events, once
 //     sm.begin_step(rhs);                        // at every step start
-//     sm.eval(rhs, t, x, f, 0, [&](int j, T g) { return crossed(j, g); });
+//     sm.begin_attempt();                        // at every try of a step
+//     sm.eval(rhs, t, x, f, 0, [&](int j, T g) { return crossing(j, g); });
+//     sm.crossed_in_attempt(j);                  // a stage of the try crossed
 //     sm.restore(rhs);                           // the step's modes back
+//
+// The record of the crossings a stage saw (crossed_in_attempt) is what both
+// integrators latch: a mode-only event whose root a stage crossed fires with
+// the step even when the step end is back on its side (a sliding surface).
 //
 // The modes live in the KernelRhs (modes_data()): between begin_step and
 // restore they are the last stage's. No allocation after construction.
@@ -45,6 +51,7 @@ class StageModes {
     for (std::size_t j = 0; enabled && j < info.events.size(); ++j)
       if (applies_to(info.events[j])) events_.push_back(static_cast<int>(j));
     crossed_.assign(info.events.size(), 0);
+    latch_.assign(info.events.size(), 0);
     values_.assign(static_cast<std::size_t>(info.n_action_values), T(0));
     const int n_modes = static_cast<int>(info.mode_names.size());
     base_ = Vector<T>::Zero(n_modes);
@@ -72,11 +79,23 @@ class StageModes {
     for (Eigen::Index m = 0; m < base_.size(); ++m) base_[m] = rhs.modes()[m];
   }
 
+  // At the start of every try of a step (and wherever the record of the
+  // stages' crossings is void): no crossing seen.
+  void begin_attempt() {
+    for (int& c : latch_) c = 0;
+  }
+  // The crossing (its direction, nonzero) a stage of the current try saw
+  // for event j (a kernel event index), 0 if none (or forgotten since).
+  int crossed_in_attempt(int j) const { return latch_[static_cast<std::size_t>(j)]; }
+  // Event j's record dropped (the step end decided it does not fire).
+  void forget_crossing(int j) { latch_[static_cast<std::size_t>(j)] = 0; }
+
   // f(t, x) (order 0 or 1, as KernelRhs::eval_selected) with the modes
-  // that hold at x: crossed(j, g) says whether event j's function, value g
-  // here, has crossed since the step start.
-  template <class Crossed>
-  void eval(KernelRhs<T>& rhs, T t, const T* x, T* f, int order, Crossed&& crossed) {
+  // that hold at x: crossing(j, g) is event j's crossing (nonzero: its
+  // direction) from the step start to its function's value g here; a
+  // nonzero one is recorded for the try (crossed_in_attempt).
+  template <class Crossing>
+  void eval(KernelRhs<T>& rhs, T t, const T* x, T* f, int order, Crossing&& crossing) {
     rhs.eval_selected(t, x, f, order);
     if (events_.empty()) return;
     const Eigen::Index nm = base_.size();
@@ -84,8 +103,10 @@ class StageModes {
     for (Eigen::Index m = 0; m < nm; ++m) called_[m] = modes[m];
     bool any = false;
     for (int j : events_) {
-      const bool c = crossed(j, rhs.value(info_->events[static_cast<std::size_t>(j)].var));
+      const int dir = crossing(j, rhs.value(info_->events[static_cast<std::size_t>(j)].var));
+      const bool c = dir != 0;
       crossed_[static_cast<std::size_t>(j)] = c ? 1 : 0;
+      if (c) latch_[static_cast<std::size_t>(j)] = dir;
       any = any || c;
     }
     for (Eigen::Index m = 0; m < nm; ++m) desired_[m] = base_[m];
@@ -125,6 +146,7 @@ class StageModes {
   const KernelInfo* info_ = nullptr;
   std::vector<int> events_;
   std::vector<char> crossed_;  // per event of the kernel, at the current stage
+  std::vector<int> latch_;     // per event: the crossing a stage of the try saw
   std::vector<T> values_;      // Kernel::action_values' output
   Vector<T> base_;             // the step's modes
   Vector<T> desired_;          // the current stage's
