@@ -120,6 +120,7 @@ FlightSpec Campaign::spec(std::int64_t index) const {
   spec.tol = o_.tol;
   spec.order = o_.order;
   spec.t_max = o_.t_max;
+  spec.log_gstops = false;  // a row has the counts only
   if (d.wind_seed) spec.wind = generate_wind(*wind_stats_, *d.wind_seed).smoothed;
   return spec;
 }

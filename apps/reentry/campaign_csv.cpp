@@ -1,6 +1,7 @@
 #include "apps/reentry/campaign_csv.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -52,14 +53,16 @@ std::string format_campaign_row(const CampaignRow& row) {
   std::string s;
   s.reserve(640);
   char buf[64];
-  const auto num = [&](double v) {
-    std::snprintf(buf, sizeof buf, "%.17g,", v);
-    s += buf;
+  // std::to_chars with general format and precision 17 writes what
+  // printf's %.17g does (the C++ standard defines it so), several times
+  // faster than snprintf; the row still reads back as the same doubles.
+  const auto put = [&](auto v, char end, auto... format) {
+    char* p = std::to_chars(buf, buf + sizeof buf - 1, v, format...).ptr;
+    *p++ = end;
+    s.append(buf, p);
   };
-  const auto integer = [&](std::int64_t v) {
-    std::snprintf(buf, sizeof buf, "%lld,", static_cast<long long>(v));
-    s += buf;
-  };
+  const auto num = [&](double v) { put(v, ',', std::chars_format::general, 17); };
+  const auto integer = [&](std::int64_t v) { put(static_cast<long long>(v), ','); };
   integer(row.index);
   for (double a : row.alpha_deg) num(a);
   for (double a : row.sigma_deg) num(a);
@@ -72,8 +75,7 @@ std::string format_campaign_row(const CampaignRow& row) {
   integer(row.violations);
   integer(row.steps);
   integer(row.gstops);
-  std::snprintf(buf, sizeof buf, "%.17g\n", row.cpu_us);
-  s += buf;
+  put(row.cpu_us, '\n', std::chars_format::general, 17);
   return s;
 }
 

@@ -223,6 +223,11 @@ FlightRecorder::FlightRecorder(const Simulator& sim, const FlightSpec& spec, con
   o_sigma_ = ev_.output_index("sigma");
 }
 
+double FlightRecorder::maximum(int c) const {
+  const Maximum* m[3] = {&out_->q_c, &out_->n_g, &out_->q_bar};
+  return m[c]->value;
+}
+
 void FlightRecorder::update_maximum(int c, double value, double t) {
   Maximum* m[3] = {&out_->q_c, &out_->n_g, &out_->q_bar};
   if (value > m[c]->value) {

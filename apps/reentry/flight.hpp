@@ -102,6 +102,10 @@ struct FlightSpec {
   // plain propagate_until (Taylor) or step loop without the per-step
   // maxima (Runge-Kutta), for timing the integrator alone.
   bool track = true;
+  // false: FlightResult::gstops stays empty (the counts are kept): a
+  // campaign needs only the counts, and describing every G-stop costs a
+  // string per switch.
+  bool log_gstops = true;
 };
 
 struct Maximum {

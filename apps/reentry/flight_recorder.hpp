@@ -25,6 +25,8 @@ class FlightRecorder {
   void begin();
   // The maxima with one value of constraint c (0 q_c, 1 n_g, 2 q_bar).
   void update_maximum(int c, double value, double t);
+  // The maximum of constraint c so far.
+  double maximum(int c) const;
   // The maxima with the outputs at (t, x) under `modes`.
   void update_maxima(double t, const double* x, const double* modes);
 
@@ -97,7 +99,8 @@ class FlightRecorder {
     for (const auto& e : integ.event_log()) {
       if (e.kind == EventKind::user)
         out_->events.push_back({integ.event_name(e), static_cast<double>(e.t), e.crossing});
-      else out_->gstops.push_back({static_cast<double>(e.t), describe_gstop(e.kind, e.index, e.from, e.to)});
+      else if (spec_->log_gstops)
+        out_->gstops.push_back({static_cast<double>(e.t), describe_gstop(e.kind, e.index, e.from, e.to)});
     }
     finish_at(t, x, modes);
   }

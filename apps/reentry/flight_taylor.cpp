@@ -56,7 +56,11 @@ bool TaylorFlight::step() {
     const int K = ti.order(), stride = K + 1;
     if (rows_ok_) {
       for (int c = 0; c < 3; ++c) {
-        const auto [v, s] = polynomial_max(ti.tape() + rows_[static_cast<std::size_t>(c)] * stride, K, r.h);
+        const UnitPolynomial p(ti.tape() + rows_[static_cast<std::size_t>(c)] * stride, K, r.h);
+        // A step that certainly stays below the maximum so far changes
+        // nothing (unless the hook wants every step's maximum).
+        if (!on_maximum_ && p.upper_bound() < rec_.maximum(c)) continue;
+        const auto [v, s] = polynomial_max(p);
         rec_.update_maximum(c, v, t0 + s);
         if (on_maximum_) on_maximum_(c, v, t0, s, rec_.modes_before());
       }

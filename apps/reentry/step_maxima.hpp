@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 namespace taylorc::reentry::detail {
@@ -11,7 +12,7 @@ namespace taylorc::reentry::detail {
 // p in the unit variable u = s / h: q_k = c_k h^k (order <= 127).
 class UnitPolynomial {
  public:
-  UnitPolynomial(const double* c, int order, double h) : K_(std::min(order, 127)), h_(h) {
+  UnitPolynomial(const double* c, int order, double h) : K_(std::clamp(order, 0, 127)), h_(h) {
     double hk = 1.0;
     for (int k = 0; k <= K_; ++k) {
       q_[k] = c[k] * hk;
@@ -31,10 +32,33 @@ class UnitPolynomial {
   }
   double h() const { return h_; }
 
+  // An upper bound on p over [0, 1] that value() cannot exceed:
+  // q_0 + sum_{k>=1} max(q_k, 0), plus a margin for its own rounding and
+  // Horner's (4 K eps sum |q_k| at most; 1e-12 of it covers K <= 127).
+  double upper_bound() const {
+    double b = q_[0], a = std::abs(q_[0]);
+    for (int k = 1; k <= K_; ++k) {
+      b += std::max(q_[k], 0.0);
+      a += std::abs(q_[k]);
+    }
+    return b + 1e-12 * a;
+  }
+  // Whether p' certainly keeps its sign on [0, 1] (then p has no interior
+  // extremum and slope() no sign change at any sample):
+  // |q_1| > sum_{k>=2} k |q_k| by more than the rounding of slope().
+  bool monotone() const {
+    double tail = 0.0;
+    for (int k = 2; k <= K_; ++k) tail += k * std::abs(q_[k]);
+    const double lead = std::abs(q_[1]);
+    return lead - tail > 1e-12 * (lead + tail);
+  }
+
   // Calls f(value, u) at every interior local maximum: a sign change + to -
-  // of p' on `n` sub-intervals of [0, 1], then bisection.
+  // of p' on `n` sub-intervals of [0, 1], then bisection. None without
+  // sampling when p is monotone() (most steps).
   template <class F>
   void for_each_interior_maximum(F&& f) const {
+    if (monotone()) return;
     constexpr int n = 16;
     double u0 = 0.0, d0 = slope(0.0);
     for (int j = 1; j <= n; ++j) {
@@ -61,8 +85,7 @@ class UnitPolynomial {
 
 // The maximum of p over [0, h]: the ends and the interior maxima. Returns
 // {value, s}.
-inline std::pair<double, double> polynomial_max(const double* c, int order, double h) {
-  const UnitPolynomial p(c, order, h);
+inline std::pair<double, double> polynomial_max(const UnitPolynomial& p) {
   double best_u = 0.0, best = p.value(0.0);
   const double end = p.value(1.0);
   if (end > best) {
@@ -75,7 +98,10 @@ inline std::pair<double, double> polynomial_max(const double* c, int order, doub
       best_u = u;
     }
   });
-  return {best, best_u * h};
+  return {best, best_u * p.h()};
+}
+inline std::pair<double, double> polynomial_max(const double* c, int order, double h) {
+  return polynomial_max(UnitPolynomial(c, order, h));
 }
 
 }  // namespace taylorc::reentry::detail

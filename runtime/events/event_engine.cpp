@@ -45,6 +45,29 @@ bool excluded(T g0, T tail, int order) {
   return a > tail * margin && a <= math::max_value<T>();
 }
 
+// g(s) = sum_k g_k s^k (powers[k] = H^k, H = |h|) certainly has no zero on
+// the step: g' keeps its sign there (|g_1| H > sum_{k>=2} k |g_k| H^k) and
+// g has the same sign at both ends, each beyond the rounding of Horner's
+// g(h) (a margin of 1e-9 of sum_k |g_k| H^k). Then g is farther from zero
+// inside than at the ends, and every root finder finds nothing: the cheap
+// check before the root isolation of a live function that cannot cross
+// (a table knot ahead that the step does not reach). NaN fails it.
+template <class T>
+bool monotone_without_root(const T* g, const T* powers, int order, T h) {
+  T lead = math::fabs(g[1]) * powers[1], slope_tail = T(0), size = math::fabs(g[0]) + lead;
+  for (int k = 2; k <= order; ++k) {
+    const T a = math::fabs(g[k]) * powers[k];
+    slope_tail += T(k) * a;
+    size += a;
+  }
+  if (!(lead - slope_tail > T(1e-9) * (lead + slope_tail))) return false;
+  T end = g[order];
+  for (int k = order - 1; k >= 0; --k) end = end * h + g[k];
+  const T margin = T(1e-9) * size;
+  return math::fabs(g[0]) > margin && math::fabs(end) > margin && (g[0] > T(0)) == (end > T(0)) &&
+         size <= math::max_value<T>();
+}
+
 // Exit directions, in time, of the lower and upper point of a region.
 events::Direction lower_exit(bool forward) { return forward ? events::Direction::down : events::Direction::up; }
 events::Direction upper_exit(bool forward) { return forward ? events::Direction::up : events::Direction::down; }
@@ -322,6 +345,7 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
       const T* row = row_of(sw.arg_var);
       std::copy(row, row + order + 1, g_.begin());
       g_[0] = row[0] - sw.points[static_cast<std::size_t>(x.side < 0 ? sw.region - 1 : sw.region)];
+      if (monotone_without_root(g_.data(), powers, order, h)) continue;
       const events::Direction exit = x.side < 0 ? lower_exit(forward) : upper_exit(forward);
       const events::RootResult<T> r =
           search(options_.gstop_finder, std::span<const T>(g_.data(), g_.size()), h, exit, T(0));
@@ -329,6 +353,7 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
     } else {
       Event& e = events_[static_cast<std::size_t>(x.source - n_sw)];
       if (e.cool_left >= H_search) continue;
+      if (!(e.cool_left > T(0)) && monotone_without_root(row_of(e.var), powers, order, h)) continue;
       const std::span<const T> g(row_of(e.var), static_cast<std::size_t>(order) + 1);
       const events::RootResult<T> r = search(e.finder, g, h, e.direction, e.cool_left);
       if (r.found) add_candidate(r.s, x.source, 0, r.crossing);
