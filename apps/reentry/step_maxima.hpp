@@ -58,7 +58,16 @@ class UnitPolynomial {
   // sampling when p is monotone() (most steps).
   template <class F>
   void for_each_interior_maximum(F&& f) const {
-    if (monotone()) return;
+    if (K_ < 1 || monotone()) return;
+    // p''s coefficients once (k q_k, the products slope() forms), for the
+    // 17 samples and the bisection.
+    double dq[128];
+    for (int k = 1; k <= K_; ++k) dq[k - 1] = k * q_[k];
+    const auto slope = [&](double u) {
+      double s = dq[K_ - 1];
+      for (int k = K_ - 2; k >= 0; --k) s = s * u + dq[k];
+      return s;
+    };
     constexpr int n = 16;
     double u0 = 0.0, d0 = slope(0.0);
     for (int j = 1; j <= n; ++j) {

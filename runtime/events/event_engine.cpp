@@ -54,17 +54,18 @@ bool excluded(T g0, T tail, int order) {
 // (a table knot ahead that the step does not reach). NaN fails it.
 template <class T>
 bool monotone_without_root(const T* g, const T* powers, int order, T h) {
+  // The end's sign first: a function that crosses goes to its finder at once.
+  T end = g[order];
+  for (int k = order - 1; k >= 0; --k) end = end * h + g[k];
+  if ((g[0] > T(0)) != (end > T(0))) return false;
   T lead = math::fabs(g[1]) * powers[1], slope_tail = T(0), size = math::fabs(g[0]) + lead;
   for (int k = 2; k <= order; ++k) {
     const T a = math::fabs(g[k]) * powers[k];
     slope_tail += T(k) * a;
     size += a;
   }
-  if (!(lead - slope_tail > T(1e-9) * (lead + slope_tail))) return false;
-  T end = g[order];
-  for (int k = order - 1; k >= 0; --k) end = end * h + g[k];
   const T margin = T(1e-9) * size;
-  return math::fabs(g[0]) > margin && math::fabs(end) > margin && (g[0] > T(0)) == (end > T(0)) &&
+  return lead - slope_tail > T(1e-9) * (lead + slope_tail) && math::fabs(g[0]) > margin && math::fabs(end) > margin &&
          size <= math::max_value<T>();
 }
 
