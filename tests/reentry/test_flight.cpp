@@ -6,12 +6,14 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <random>
 
 #include "apps/reentry/commands.hpp"
 #include "apps/reentry/flight.hpp"
 #include "apps/reentry/kernels.hpp"
 #include "apps/reentry/optimize.hpp"
 #include "apps/reentry/report.hpp"
+#include "apps/reentry/step_maxima.hpp"
 #include "tests/reentry/reentry_support.hpp"
 
 namespace taylorc::reentry {
@@ -169,6 +171,43 @@ TEST(Maxima, StepPolynomialMaximaBoundDenseSamples) {
   EXPECT_NEAR(r.q_c.value, qc, 1e-5 * qc);
   EXPECT_NEAR(r.n_g.value, ng, 1e-5 * ng);
   EXPECT_NEAR(r.q_bar.value, qb, 1e-5 * qb);
+}
+
+// The recorder's shortcuts (step_maxima.hpp) on random step polynomials,
+// against a fine grid: upper_bound() is above every value, and monotone()
+// only where p' has one sign at every grid point; a hump is no monotone
+// polynomial, and its maximum is found.
+TEST(Maxima, StepPolynomialShortcutsHoldOnAGrid) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> coefficient(-1.0, 1.0);
+  constexpr int K = 12;
+  int monotone = 0;
+  for (int trial = 0; trial < 1000; ++trial) {
+    double c[K + 1];
+    const double decay = 0.1 + 0.08 * (trial % 10);
+    for (int k = 0; k <= K; ++k) c[k] = coefficient(rng) * std::pow(decay, k);
+    const detail::UnitPolynomial p(c, K, 0.5 + 0.25 * (trial % 7));
+    const double bound = p.upper_bound();
+    bool rises = false, falls = false;
+    for (int i = 0; i <= 200; ++i) {
+      const double u = i / 200.0;
+      EXPECT_LE(p.value(u), bound);
+      rises = rises || p.slope(u) > 0.0;
+      falls = falls || p.slope(u) < 0.0;
+    }
+    EXPECT_LE(detail::polynomial_max(p).first, bound);
+    if (!p.monotone()) continue;
+    ++monotone;
+    EXPECT_FALSE(rises && falls) << "trial " << trial;
+  }
+  EXPECT_GT(monotone, 100);                 // the shortcut is taken
+  EXPECT_LT(monotone, 900);                 // and not always
+  const double hump[3] = {0.0, 1.0, -1.0};  // u (1 - u): 1/4 at u = 1/2
+  const detail::UnitPolynomial q(hump, 2, 1.0);
+  EXPECT_FALSE(q.monotone());
+  const auto [v, s] = detail::polynomial_max(q);
+  EXPECT_NEAR(s, 0.5, 1e-12);
+  EXPECT_NEAR(v, 0.25, 1e-15);
 }
 
 // A profile that breaks the limits: every violation interval from the
