@@ -8,7 +8,9 @@
 # `#include "<target>/<stem>.hpp"` and call
 # taylorc::generated::<model name>::make_kernel<T>(). UNROLL_ORDERS: orders
 # for which the double kernel is printed as straight-line code (fast; the
-# code grows with rows x order^2, so for small models). FIXED_ORDERS: orders
+# code grows with rows x order^2, so for small models; a model of 100 rows or
+# more gets one function per order, and where rows x (order+1)^2 > 80,000
+# its long sums are loops with constant bounds). FIXED_ORDERS: orders
 # for which the double kernel's loop form is compiled with the order as a
 # compile-time constant (constant row offsets; one more instantiation of the
 # loop form each, so for the usual orders of big models).
@@ -19,7 +21,8 @@
 # stays bit-identical to the interpreter and the JIT, and (GCC)
 # -fno-tree-slp-vectorize. No -ffast-math. NATIVE
 # (or the cache option TAYLORC_NATIVE_KERNELS for every model) adds
-# -march=native: only for programs that run on the machine that builds them.
+# -march=native: only for programs that run on the machine that builds them
+# (this tree's own models/ use it unless TAYLORC_PORTABLE_KERNELS=ON).
 # JETS_OPT O1: the optimisation level of the straight-line jets (the
 # translation unit <stem>_jets.cpp, compiled apart from the loop forms):
 # straight-line code needs no loop optimisation, and at -O1 GCC compiles a big

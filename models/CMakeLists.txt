@@ -1,5 +1,20 @@
 # Generated C++ kernels of the shipped models: target model_<stem> for each,
 # and `models` linking them all.
+# Built for the host CPU (-march=native, as the JIT and heyoka compile theirs:
+# AVX's three-operand forms, -16 % instructions in HORUS's order-7 jet; still
+# bit-identical, -ffp-contract=off): the reentry app and the tests run where
+# they were built. TAYLORC_PORTABLE_KERNELS=ON for binaries (an installed
+# `reentry`, a package) that must run on any machine of the architecture.
+# (A consumer's taylorc_add_model keeps its default: portable unless NATIVE.)
+option(TAYLORC_PORTABLE_KERNELS "Build the shipped models' kernels for any CPU of the architecture, not -march=native" OFF)
+set(TAYLORC_SHIPPED_NATIVE "")
+if(NOT TAYLORC_PORTABLE_KERNELS)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native TAYLORC_HAS_MARCH_NATIVE)
+  if(TAYLORC_HAS_MARCH_NATIVE)
+    set(TAYLORC_SHIPPED_NATIVE NATIVE)
+  endif()
+endif()
 set(TAYLORC_SHIPPED_MODELS example13 kepler pendulum lotka_volterra functions ball)
 add_library(models INTERFACE)
 foreach(m IN LISTS TAYLORC_SHIPPED_MODELS)
@@ -23,22 +38,23 @@ foreach(m IN LISTS TAYLORC_SHIPPED_MODELS)
   elseif(m STREQUAL "functions")
     set(batch BATCH 4)
   endif()
-  taylorc_add_model(model_${m} ${m}.ode UNROLL_ORDERS ${unroll} ${batch})
+  taylorc_add_model(model_${m} ${m}.ode UNROLL_ORDERS ${unroll} ${batch} ${TAYLORC_SHIPPED_NATIVE})
   target_link_libraries(models INTERFACE model_${m})
 endforeach()
 
 # The HORUS reentry models (the reentry application's `--backend cpp`).
 file(GLOB TAYLORC_HORUS_PARTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/horus/*.ode)
-# The double kernels at the reentry app's automatic orders for 1e-5, 1e-8 and
-# simulate's default 1e-10 (runtime/integrator/step_control.hpp) straight-line
-# (split by order, in <stem>_jets.cpp at -O1: a fraction of -O3's compile time
-# for ~2 % more instructions); the loop form at other orders. (Straight-line
-# orders 15 and 18 halve the instructions but are 470 and 660 KiB of code per
-# jet, more than this CPU's L2, and ran 2x slower in wall time; FIXED_ORDERS
-# likewise: docs/benchmarks.md.)
-set(TAYLORC_HORUS_ORDERS UNROLL_ORDERS 7 11 13 JETS_OPT O1)
-taylorc_add_model(model_horus horus.ode DEPENDS ${TAYLORC_HORUS_PARTS} ${TAYLORC_HORUS_ORDERS})
-taylorc_add_model(model_horus_wind horus_wind.ode DEPENDS ${TAYLORC_HORUS_PARTS} ${TAYLORC_HORUS_ORDERS})
+# The double kernels at the reentry app's automatic orders for 1e-5, 1e-8,
+# simulate's default 1e-10, 1e-12 and 1e-14 (runtime/integrator/step_control.hpp)
+# straight-line, split by order, in <stem>_jets.cpp at -O1 (a fraction of
+# -O3's compile time for ~2 % more instructions); the loop form at other
+# orders. At 15 and 18 the sums print as loops with constant bounds
+# (emit_cpp's kLoopSumsCells): fully expanded these orders were 470 and 660
+# KiB of code per jet, more than this CPU's L2, and ran 2x slower in wall
+# time (docs/benchmarks.md, "kcpp").
+set(TAYLORC_HORUS_ORDERS UNROLL_ORDERS 7 11 13 15 18 JETS_OPT O1)
+taylorc_add_model(model_horus horus.ode DEPENDS ${TAYLORC_HORUS_PARTS} ${TAYLORC_HORUS_ORDERS} ${TAYLORC_SHIPPED_NATIVE})
+taylorc_add_model(model_horus_wind horus_wind.ode DEPENDS ${TAYLORC_HORUS_PARTS} ${TAYLORC_HORUS_ORDERS} ${TAYLORC_SHIPPED_NATIVE})
 # The same no-wind physics in Earth-fixed Cartesian states (the paper's RKF
 # states without wind).
-taylorc_add_model(model_horus_cartesian horus_cartesian.ode DEPENDS ${TAYLORC_HORUS_PARTS})
+taylorc_add_model(model_horus_cartesian horus_cartesian.ode DEPENDS ${TAYLORC_HORUS_PARTS} ${TAYLORC_SHIPPED_NATIVE})

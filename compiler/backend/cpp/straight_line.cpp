@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <functional>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -119,14 +120,15 @@ std::vector<bool> stored_rows(const Decomposition& d, bool split) {
 class StraightLinePrinter {
  public:
   StraightLinePrinter(std::ostream& o, const Decomposition& d, int order, const GenericRowText& g,
-                      const std::string& indent, bool split)
+                      const std::string& indent, bool split, int loop_terms = 0)
       : o_(o),
         d_(d),
         order_(order),
         g_(g),
         indent_(indent),
         local_(static_cast<std::size_t>(d.n_vars()) * static_cast<std::size_t>(order + 1), false),
-        stored_(stored_rows(d, split)) {}
+        stored_(stored_rows(d, split)),
+        loop_terms_(loop_terms) {}
 
   // One function per order (and per order of the output-only rows), each
   // reading the earlier orders back from the tape, then `prefix` calling
@@ -332,27 +334,55 @@ class StraightLinePrinter {
   }
 
   // sum_{j=lo..k} a_j b_{k-j}
-  std::string convolution(int a, int b, int lo) const {
-    std::string s = "T(0)";
-    for (int j = lo; j <= k_; ++j) s += " + " + cell(a, j) + " * " + cell(b, k_ - j);
-    return "(" + s + ")";
+  std::string convolution(int a, int b, int lo) {
+    return sum(
+        lo, k_, a, b, [&](int j) { return cell(a, j) + " * " + cell(b, k_ - j); }, "");
   }
   // sum_{j=1..hi} T(j) a_j b_{k-j}
-  std::string weighted(int a, int b, int hi) const {
-    std::string s = "T(0)";
-    for (int j = 1; j <= hi; ++j) s += " + " + fp(j) + " * " + cell(a, j) + " * " + cell(b, k_ - j);
-    return "(" + s + ")";
+  std::string weighted(int a, int b, int hi) {
+    return sum(
+        1, hi, a, b, [&](int j) { return fp(j) + " * " + cell(a, j) + " * " + cell(b, k_ - j); }, "kOrders[j] * ");
   }
   // s = sum_{j=lo..(k+1)/2-1} a_j a_{k-j}; s += s; k even: s += a_{k/2}^2
   // (a temporary, so that s is computed once).
   std::string symmetric_sum(int v, int a, int lo) {
-    std::string s = "T(0)";
-    for (int j = lo; j < (k_ + 1) / 2; ++j) s += " + " + cell(a, j) + " * " + cell(a, k_ - j);
+    const std::string s = sum(
+        lo, (k_ + 1) / 2 - 1, a, a, [&](int j) { return cell(a, j) + " * " + cell(a, k_ - j); }, "");
     const std::string tmp = "s" + std::to_string(v) + "_" + std::to_string(k_);
     line("const T " + tmp + " = " + s + ";");
     std::string r = tmp + " + " + tmp;
     if (k_ % 2 == 0) r += " + " + cell(a, k_ / 2) + " * " + cell(a, k_ / 2);
     return "(" + r + ")";
+  }
+
+  // (T(0) + term(lo) + ... + term(hi)), left to right. Expanded, or (with
+  // loop_terms_ > 0, from that many terms on) the run of terms whose cells
+  // a_j, b_{k-j} are on the tape as a loop with constant bounds that the
+  // compiler must not unroll (`factor` a_j b_{k-j} its body), the terms at
+  // either end that read this order's locals expanded around it, into a
+  // temporary: the same additions in the same order, so the same bits.
+  std::string sum(int lo, int hi, int a, int b, const std::function<std::string(int)>& term,
+                  const std::string& factor) {
+    auto on_tape = [&](int j) { return !local_[index(a, j)] && !local_[index(b, k_ - j)]; };
+    int first = lo, last = hi;  // the loop's run: [first, last]
+    while (first <= hi && !on_tape(first)) ++first;
+    last = first;
+    while (last + 1 <= hi && on_tape(last + 1)) ++last;
+    if (loop_terms_ <= 0 || first > hi || last - first + 1 < loop_terms_) {
+      std::string s = "T(0)";
+      for (int j = lo; j <= hi; ++j) s += " + " + term(j);
+      return "(" + s + ")";
+    }
+    for (int j = first; j <= last; ++j) (void)term(j);  // (cell() checks that they are stored)
+    const std::string tmp = "t" + std::to_string(temps_++);
+    std::string head = "T(0)";
+    for (int j = lo; j < first; ++j) head += " + " + term(j);
+    line("T " + tmp + " = " + head + ";");
+    line("TAYLORC_NO_UNROLL for (int j = " + std::to_string(first) + "; j <= " + std::to_string(last) + "; ++j) " +
+         tmp + " += " + factor + "tape[" + std::to_string(index(a, 0)) + " + j] * tape[" +
+         std::to_string(index(b, k_)) + " - j];");
+    for (int j = last + 1; j <= hi; ++j) line(tmp + " += " + term(j) + ";");
+    return tmp;
   }
 
   // (v)_k = expr, a local and its tape cell.
@@ -395,6 +425,8 @@ class StraightLinePrinter {
   int k_ = 0;
   std::vector<bool> local_;   // per tape cell: a local of that name is in scope
   std::vector<bool> stored_;  // per row: stored to the tape (stored_rows)
+  int loop_terms_ = 0;        // sums of this many tape terms or more as loops (0: never)
+  int temps_ = 0;             // the sums' temporaries printed so far
   int guard_ = -1, guard_branch_ = -1;
   std::vector<std::size_t> scoped_;             // cells declared inside the open guard block
   std::map<std::string, std::string> scalars_;  // the loop form's text -> the local holding it
@@ -408,8 +440,8 @@ void print_straight_line_jet(std::ostream& o, const Decomposition& d, int order,
 }
 
 void print_straight_line_functions(std::ostream& o, const Decomposition& d, int order, const GenericRowText& generic,
-                                   const std::string& prefix) {
-  StraightLinePrinter(o, d, order, generic, "", true).print_functions(prefix);
+                                   const std::string& prefix, int loop_terms) {
+  StraightLinePrinter(o, d, order, generic, "", true, loop_terms).print_functions(prefix);
 }
 
 }  // namespace taylorc

@@ -44,8 +44,12 @@ void print_straight_line_jet(std::ostream& o, const Decomposition& d, int order,
 // The same jet as file-local functions, one per order (each reads the
 // earlier orders from the tape; for big models, whose one function takes GCC
 // minutes): prints `static void <prefix>(double* __restrict tape, const
-// StepInputs<double>& in)` and the functions it calls.
+// StepInputs<double>& in)` and the functions it calls. loop_terms > 0: the
+// sums of that many terms or more that read only earlier orders print as
+// loops with constant bounds, unrolled by 4 at most (TAYLORC_NO_UNROLL, a macro the
+// file defines): code that grows with rows x order, not rows x order^2, for
+// high orders of big models; the same operations in the same order.
 void print_straight_line_functions(std::ostream& o, const Decomposition& d, int order, const GenericRowText& generic,
-                                   const std::string& prefix);
+                                   const std::string& prefix, int loop_terms = 0);
 
 }  // namespace taylorc
