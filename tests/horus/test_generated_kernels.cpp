@@ -23,7 +23,8 @@ using kernel_tapes::tape_of;
 using Factory = std::function<std::unique_ptr<Kernel<double>>()>;
 
 // HORUS at the orders of its straight-line double kernels (models/CMakeLists.txt:
-// 7, 11, 13) and runtime orders around them: the split straight-line form of big models.
+// 7, 11, 13 expanded, 15, 18 with their sums as loops) and runtime orders around
+// them: the split straight-line forms of big models.
 TEST(HorusGeneratedKernel, AgreesBitwiseWithInterpreter) {
   const std::vector<std::pair<std::string, Factory>> models = {
       {"horus", [] { return generated::horus::make_kernel<double>(); }},
@@ -41,7 +42,7 @@ TEST(HorusGeneratedKernel, AgreesBitwiseWithInterpreter) {
         ASSERT_EQ(ta.size(), tb.size());
         // The straight-line orders keep rows nothing reads back in locals
         // only: the cells the kernel promises there, every cell elsewhere.
-        const bool straight = order == 7 || order == 11 || order == 13;
+        const bool straight = order == 7 || order == 11 || order == 13 || order == 15 || order == 18;
         if (straight) EXPECT_EQ(mismatches(ta, tb, promised_cells(compiled->info(), order)), 0u) << "order " << order;
         else EXPECT_EQ(mismatches(ta, tb), 0u) << "order " << order;
         // Not a comparison of NaNs only (rows of branches that do not fit
