@@ -98,7 +98,7 @@ function(taylorc_add_model target model)
     if(ARG_NATIVE OR TAYLORC_NATIVE_KERNELS)
       target_compile_options(${target} PRIVATE -march=native)
       if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-        # GCC 12 with AVX-512 warns "iteration 2147483647 invokes undefined
+        # GCC 12 with -march=native (AVX2 here) warns "iteration 2147483647 invokes undefined
         # behavior" on the loop form's rec::weighted_convolution (HORUS's
         # sin_cos rows), whose trip count is the order: a false positive.
         target_compile_options(${target} PRIVATE -Wno-aggressive-loop-optimizations)
