@@ -69,17 +69,14 @@ void jet_loop(benchmark::State& state, const taylorc::Kernel<double>& k, int ord
 }
 
 // ns per jet at order range(0); backend: 0 the interpreter, 1 Unrolled JIT,
-// 2 Compact, 3 Unrolled without quick_codegen, 4 Looped.
+// 2 Compact, 3 Unrolled without quick_codegen.
 void jet(benchmark::State& state, const std::string& stem, int backend) {
   const int order = static_cast<int>(state.range(0));
   std::shared_ptr<const taylorc::Kernel<double>> k;
   if (backend == 0) k = taylorc::make_interpreter<double>(model(stem));
   else
     k = taylorc::JitCompiler::global().get<double>(
-        model(stem), options(backend == 2   ? JitShape::Compact
-                             : backend >= 4 ? JitShape::Looped
-                                            : JitShape::Unrolled,
-                             order, "", backend != 3 && backend != 5));
+        model(stem), options(backend == 2 ? JitShape::Compact : JitShape::Unrolled, order, "", backend != 3));
   jet_loop(state, *k, order);
 }
 
@@ -129,10 +126,7 @@ BENCHMARK_CAPTURE(jet, functions_interp, "functions", 0)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, functions_unrolled, "functions", 1)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, functions_compact, "functions", 2)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, horus_interp, "horus", 0)->Arg(11)->Arg(19);
-BENCHMARK_CAPTURE(jet, horus_compact, "horus", 2)->Arg(7)->Arg(11)->Arg(18)->Arg(19);
-BENCHMARK_CAPTURE(jet, horus_unrolled, "horus", 1)->Arg(7)->Arg(11)->Arg(18);
-BENCHMARK_CAPTURE(jet, horus_looped, "horus", 4)->Arg(7)->Arg(11)->Arg(18);
-BENCHMARK_CAPTURE(jet, horus_looped_o3, "horus", 5)->Arg(7)->Arg(11)->Arg(18);
+BENCHMARK_CAPTURE(jet, horus_compact, "horus", 2)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, horus_wind_compact, "horus_wind", 2)->Arg(13);
 BENCHMARK_CAPTURE(jet, horus_wind_unrolled, "horus_wind", 1)->Arg(13);
 BENCHMARK_CAPTURE(jet, horus_wind_unrolled_o3, "horus_wind", 3)->Arg(13);

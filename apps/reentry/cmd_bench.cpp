@@ -85,7 +85,6 @@ struct KernelChoice {
 
 KernelChoice parse_kernel_choice(const std::string& name, const std::string& jit_shape) {
   if (name == "jit-unrolled") return {name, Backend::jit, "unrolled", true};
-  if (name == "jit-looped") return {name, Backend::jit, "looped", true};
   if (name == "jit-compact") return {name, Backend::jit, "compact", false};
   const Backend b = parse_backend(name);  // throws for anything else
   return {name, b, b == Backend::jit ? jit_shape : "auto", false};
@@ -234,8 +233,8 @@ void add_bench_command(CLI::App& app) {
       "bench", "time the reference trajectory per backend, integrator, wind case and tolerance (RK/TSI ratios)");
   auto o = std::make_shared<BenchOptions>();
   cmd->add_option("--backends", o->backends,
-                  "comma-separated: cpp, jit (its shape: --jit-shape), jit-unrolled, jit-looped, jit-compact, "
-                  "interp; jit-unrolled and jit-looped time TSI only")
+                  "comma-separated: cpp, jit (its shape: --jit-shape), jit-unrolled, jit-compact, interp; "
+                  "jit-unrolled times TSI only")
       ->capture_default_str();
   cmd->add_option("--integrators", o->integrators, "comma-separated: tsi, rkf56, rkf56-gstop, dopri5, rkf78")
       ->capture_default_str();
@@ -255,7 +254,7 @@ void add_bench_command(CLI::App& app) {
   cmd->add_option("--jit-shape", o->jit_shape,
                   "JIT code shape of the Taylor kernels (auto: unrolled when its cold compile fits a 1 s budget or it "
                   "is in the disk cache)")
-      ->check(CLI::IsMember({"auto", "unrolled", "compact", "looped"}))
+      ->check(CLI::IsMember({"auto", "unrolled", "compact"}))
       ->capture_default_str();
   cmd->add_option("--models", o->models_dir, "folder with horus.ode, horus_wind.ode and data/");
   cmd->callback([o] { run_bench(*o); });

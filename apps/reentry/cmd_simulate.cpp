@@ -151,7 +151,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_flag("--timing", o->timing, "add kernel and flight times to the report (no longer deterministic)");
   cmd->add_option("--jit-shape", o->run.jit_shape,
                   "JIT code shape (auto: unrolled when its cold compile fits a 1 s budget or it is in the disk cache)")
-      ->check(CLI::IsMember({"auto", "unrolled", "compact", "looped"}))
+      ->check(CLI::IsMember({"auto", "unrolled", "compact"}))
       ->capture_default_str();
   cmd->add_option("--models", o->run.models_dir, "folder with horus.ode, horus_wind.ode and data/ (jit, interp)");
   cmd->add_option("--t-max", o->run.t_max, "safety bound on the flight time [s]")

@@ -60,8 +60,9 @@ namespace {
 JitOptions jit_options(const KernelRequest& req) {
   JitOptions opts;
   opts.order = req.order;
-  if (!parse_jit_shape(req.jit_shape, opts.shape))
-    throw std::invalid_argument("unknown JIT shape '" + req.jit_shape + "'");
+  if (req.jit_shape == "unrolled") opts.shape = JitShape::Unrolled;
+  else if (req.jit_shape == "compact") opts.shape = JitShape::Compact;
+  else if (req.jit_shape != "auto") throw std::invalid_argument("unknown JIT shape '" + req.jit_shape + "'");
   return opts;
 }
 

@@ -15,7 +15,7 @@ void add_backend_options(CLI::App& cmd, BackendChoice& choice) {
       ->check(CLI::IsMember({"jit", "interp"}))
       ->capture_default_str();
   cmd.add_option("--shape", choice.shape, "JIT code shape")
-      ->check(CLI::IsMember({"auto", "unrolled", "compact", "looped"}))
+      ->check(CLI::IsMember({"auto", "unrolled", "compact"}))
       ->capture_default_str();
   cmd.add_flag("--verbose", choice.verbose, "print compile time and cache use on stderr");
 }
@@ -34,7 +34,9 @@ std::shared_ptr<const Kernel<double>> load_kernel(const std::string& file, const
   }
   JitOptions opts;
   opts.order = order;
-  parse_jit_shape(choice.shape, opts.shape);  // checked by the option
+  opts.shape = choice.shape == "unrolled"  ? JitShape::Unrolled
+               : choice.shape == "compact" ? JitShape::Compact
+                                           : JitShape::Auto;
   opts.verbose = choice.verbose;
   return jit_compile(m, opts);
 }

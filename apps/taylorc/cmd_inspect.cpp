@@ -104,13 +104,15 @@ void add_emit_llvm_command(CLI::App& app) {
   cmd->add_option("FILE", o->file, "model file (.ode)")->required();
   cmd->add_option("--order", o->order, "Taylor order to specialise on (unrolled shape)")->check(CLI::Range(0, 200));
   cmd->add_option("--shape", o->shape, "code shape")
-      ->check(CLI::IsMember({"auto", "unrolled", "compact", "looped"}))
+      ->check(CLI::IsMember({"auto", "unrolled", "compact"}))
       ->capture_default_str();
   cmd->add_flag("--unoptimised", o->unoptimised, "print the IR before the O3 pipeline");
   cmd->callback([o] {
     JitOptions opts;
     opts.order = o->order;
-    parse_jit_shape(o->shape, opts.shape);  // checked by the option
+    opts.shape = o->shape == "unrolled"  ? JitShape::Unrolled
+                 : o->shape == "compact" ? JitShape::Compact
+                                         : JitShape::Auto;
     std::cout << emit_llvm_ir(load_model_file(o->file), opts, !o->unoptimised);
   });
 }

@@ -32,34 +32,27 @@ ModuleSpec resolve_spec(const Decomposition& dynamics, const JitOptions& opts, S
   spec.counts = counts;
   spec.compact_fallback = opts.compact_fallback;
 
-  const bool known_order = opts.order > 0;
-  const double cost = known_order ? unrolled_cost(dynamics, opts.order) : 0.0;
-  const double looped_cost = known_order ? unrolled_cost(dynamics, opts.order, kLoopedSumMinTerms) : 0.0;
-  auto fits = [&](double c) {
-    return known_order && unrolled_compile_seconds(c, opts.quick_codegen) <= opts.auto_compile_budget_s;
-  };
-  auto fixed_order = [&](JitShape shape, double c) {
-    const char* name = to_string(shape);
-    if (!known_order)
-      bad_option(std::string("the ") + name + " shape needs JitOptions::order (the order the kernel will be called with)");
-    if (c > kUnrolledMaxCost)
-      bad_option(std::string(name) + " code of model '" + dynamics.model_name + "' at order " +
-                 std::to_string(opts.order) + " would emit ~" + std::to_string(static_cast<long long>(c)) +
-                 " operations; use the Compact shape");
-    return shape;
-  };
+  const double cost = opts.order > 0 ? unrolled_cost(dynamics, opts.order) : 0.0;
   switch (opts.shape) {
     case JitShape::Auto:
-      spec.shape = fits(cost) ? JitShape::Unrolled : fits(looped_cost) ? JitShape::Looped : JitShape::Compact;
+      spec.shape = opts.order > 0 && unrolled_compile_seconds(cost, opts.quick_codegen) <= opts.auto_compile_budget_s
+                       ? JitShape::Unrolled
+                       : JitShape::Compact;
       break;
-    case JitShape::Unrolled: spec.shape = fixed_order(JitShape::Unrolled, cost); break;
-    case JitShape::Looped: spec.shape = fixed_order(JitShape::Looped, looped_cost); break;
+    case JitShape::Unrolled:
+      if (opts.order < 1)
+        bad_option("the Unrolled shape needs JitOptions::order (the order the kernel will be called with)");
+      if (cost > kUnrolledMaxCost)
+        bad_option("unrolling model '" + dynamics.model_name + "' at order " + std::to_string(opts.order) +
+                   " would emit ~" + std::to_string(static_cast<long long>(cost)) +
+                   " operations; use the Compact shape");
+      spec.shape = JitShape::Unrolled;
+      break;
     case JitShape::Compact: spec.shape = JitShape::Compact; break;
   }
-  if (spec.shape != JitShape::Compact) {
+  if (spec.shape == JitShape::Unrolled) {
     spec.order = opts.order;
-    const double c = spec.shape == JitShape::Looped ? looped_cost : cost;
-    spec.quick_codegen = opts.quick_codegen && c >= kQuickCodegenMinCost;
+    spec.quick_codegen = opts.quick_codegen && cost >= kQuickCodegenMinCost;
   } else {
     spec.compact_fallback = false;
   }
@@ -82,9 +75,8 @@ std::unique_ptr<llvm::Module> emit_module(llvm::LLVMContext& ctx, const LoweredM
   const Decomposition& d = lowered.dynamics;
   // An unrolled kernel's compact fallback is a module of its own, compiled
   // when first needed (LazyCode in jit_kernel.hpp).
-  if (spec.shape != JitShape::Compact) {
-    emit_unrolled_jet(*m, d, spec.config, spec.counts, spec.order, kJetSymbol,
-                      spec.shape == JitShape::Looped ? kLoopedSumMinTerms : 0);
+  if (spec.shape == JitShape::Unrolled) {
+    emit_unrolled_jet(*m, d, spec.config, spec.counts, spec.order, kJetSymbol);
     emit_unrolled_jet(*m, d, spec.config, spec.counts, 0, kJetOrderZeroSymbol);
   } else {
     emit_compact_jet(*m, d, spec.config, spec.counts, kJetSymbol);

@@ -33,19 +33,18 @@ inline constexpr const char* kActionValuesSymbol = "taylorc_action_values";
 // Options resolved against one model: what is compiled.
 struct ModuleSpec {
   JitShape shape = JitShape::Compact;  // never Auto
-  int order = -1;                      // Unrolled, Looped: the compiled order
-  bool compact_fallback = true;        // Unrolled, Looped: other orders run Compact code compiled on demand
-  bool quick_codegen = false;          // Unrolled, Looped: JitOptions::quick_codegen applies
+  int order = -1;                      // Unrolled: the compiled order
+  bool compact_fallback = true;        // Unrolled: other orders run Compact code compiled on demand
+  bool quick_codegen = false;          // Unrolled: JitOptions::quick_codegen applies
   EmitConfig config;
   InputCounts counts;
 };
 
 // Auto picks Unrolled when an order is known and the estimated cold
 // compile time (unrolled_cost, in sum terms, over the rate of the code
-// generation that applies) fits JitOptions::auto_compile_budget_s, else
-// Looped if its estimate (unrolled_cost with looped sums) fits, else
-// Compact. Explicit Unrolled or Looped is refused beyond a hard limit,
-// where compile time and memory would explode. Rates measured on the 2.1 GHz EPYC of docs/benchmarks.md:
+// generation that applies) fits JitOptions::auto_compile_budget_s. Explicit
+// Unrolled is refused beyond a hard limit, where compile time and memory
+// would explode. Rates measured on the 2.1 GHz EPYC of docs/benchmarks.md:
 // O3 ~0.1 s per 1000 terms (kepler at order 19 is ~1600 terms); quick code
 // generation ~1 s per 27000 (horus_wind at order 13: 25800 terms).
 inline constexpr double kO3TermsPerSecond = 10000.0;

@@ -7,18 +7,8 @@ const char* to_string(JitShape s) {
     case JitShape::Auto: return "auto";
     case JitShape::Unrolled: return "unrolled";
     case JitShape::Compact: return "compact";
-    case JitShape::Looped: return "looped";
   }
   return "?";
-}
-
-bool parse_jit_shape(const std::string& name, JitShape& out) {
-  for (JitShape s : {JitShape::Auto, JitShape::Unrolled, JitShape::Compact, JitShape::Looped})
-    if (name == to_string(s)) {
-      out = s;
-      return true;
-    }
-  return false;
 }
 
 const char* to_string(JitCacheHit c) {

@@ -21,12 +21,6 @@ enum class JitShape {
   // by all rows: code size independent of the model size and of the order,
   // which is a runtime argument.
   Compact,
-  // Between the two: for one order K, every row at every order is code of
-  // its own with the order a constant (as Unrolled), but convolution sums
-  // are loops with constant trip counts, kept rolled: code grows with
-  // rows x order instead of rows x order^2, no operand tables. Other orders
-  // as Unrolled.
-  Looped,
 };
 
 struct JitOptions {
@@ -80,9 +74,6 @@ struct JitStats {
 };
 
 const char* to_string(JitShape s);
-// "auto", "unrolled", "compact", "looped" (to_string's names); false for
-// anything else.
-bool parse_jit_shape(const std::string& name, JitShape& out);
 const char* to_string(JitCacheHit c);
 
 }  // namespace taylorc

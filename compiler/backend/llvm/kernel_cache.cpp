@@ -58,7 +58,7 @@ CodePtr link_code(const DiskEntry& entry, const LoweredModel& lowered, const Mod
   code.object = LinkedObject::link(entry.object, name);
   auto fn = [&](const char* symbol) { return reinterpret_cast<void*>(code.object->address(symbol)); };
   code.jet = fn(kJetSymbol);
-  if (spec.shape != JitShape::Compact) {
+  if (spec.shape == JitShape::Unrolled) {
     code.jet_order0 = fn(kJetOrderZeroSymbol);
     if (spec.compact_fallback) code.fallback = lazy_fallback(lowered, spec, opts);
   }
@@ -77,7 +77,7 @@ CodePtr link_code(const DiskEntry& entry, const LoweredModel& lowered, const Mod
 // compiled it), loading it costs milliseconds and the faster shape wins.
 ModuleSpec prefer_cached_unrolled(const LoweredModel& lowered, const ModuleSpec& spec, const JitOptions& opts,
                                   ScalarType scalar, const InputCounts& counts) {
-  if (opts.shape != JitShape::Auto || spec.shape == JitShape::Unrolled || opts.order < 1) return spec;
+  if (opts.shape != JitShape::Auto || spec.shape != JitShape::Compact || opts.order < 1) return spec;
   // Only a trusted, usable cache counts (open() checks it, warning once).
   const std::optional<DiskCache> disk = DiskCache::open(opts);
   if (!disk) return spec;
@@ -126,7 +126,7 @@ CodePtr build(const LoweredModel& lowered, const ModuleSpec& spec, const CacheKe
 
 void report(const std::string& model, const JitStats& s) {
   const std::string shape =
-      std::string(to_string(s.shape)) + (s.shape != JitShape::Compact ? " order " + std::to_string(s.order) : "");
+      std::string(to_string(s.shape)) + (s.shape == JitShape::Unrolled ? " order " + std::to_string(s.order) : "");
   std::fprintf(stderr,
                "taylorc: jit %s: %s, %zu IR instructions, %zu-byte object, %.2f ms (cache: %s; emit %.2f, "
                "optimise %.2f, codegen %.2f, link %.2f ms)\n",

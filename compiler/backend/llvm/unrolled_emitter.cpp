@@ -12,23 +12,19 @@ namespace taylorc::llvm_backend {
 
 namespace {
 
-// Rows are row numbers, orders are constant i64 values known while emitting
-// (and the loop counter inside a looped sum). Coefficients computed in the
-// current function are SSA values; others are loaded from the tape (once per
-// function). Sums of `loop_from` terms or more (0: none) are loops with a
-// constant trip count that LLVM is told not to unroll or vectorise (the
-// Looped shape); shorter sums are expanded.
+// Rows are row numbers, orders are ints known while emitting. Coefficients
+// computed in the current function are SSA values; others are loaded from
+// the tape (once per function).
 class UnrolledPolicy {
  public:
   using Row = int;
-  using Index = llvm::Value*;
+  using Index = int;
 
-  UnrolledPolicy(llvm::IRBuilder<>& ir, ScalarType s, int n_vars, int n_states, int order_k, int loop_from = 0)
+  UnrolledPolicy(llvm::IRBuilder<>& ir, ScalarType s, int n_vars, int n_states, int order_k)
       : ir_(ir),
         scalar_(s),
         real_(scalar_llvm_type(ir.getContext(), s)),
         stride_(order_k + 1),
-        loop_from_(loop_from),
         values_(cells(n_vars, order_k), nullptr),
         generation_(cells(n_vars, order_k), 0),
         computed_(cells(n_vars, order_k), false) {
@@ -60,32 +56,20 @@ class UnrolledPolicy {
 
   void set_order(int k) { k_ = k; }
   bool order_zero() const { return k_ == 0; }
-  int order() const { return k_; }
-  llvm::Value* k() { return index(k_); }
-  llvm::Value* index(int i) { return ir_.getInt64(static_cast<std::uint64_t>(static_cast<std::int64_t>(i))); }
-  // Constant operands fold (IRBuilder's constant folder).
-  llvm::Value* add(llvm::Value* a, int b) { return ir_.CreateAdd(a, index(b)); }
-  llvm::Value* sub(llvm::Value* a, llvm::Value* b) { return ir_.CreateSub(a, b); }
-  llvm::Value* half(llvm::Value* a) { return index(static_cast<int>(known(a) / 2)); }
-  llvm::Value* fp(llvm::Value* j) {
-    if (auto* c = llvm::dyn_cast<llvm::ConstantInt>(j))
-      return llvm::ConstantFP::get(real_, static_cast<double>(c->getSExtValue()));
-    return ir_.CreateSIToFP(j, real_);
-  }
+  int k() const { return k_; }
+  int index(int i) const { return i; }
+  int add(int a, int b) const { return a + b; }
+  int sub(int a, int b) const { return a - b; }
+  int half(int a) const { return a / 2; }
+  llvm::Value* fp(int j) const { return llvm::ConstantFP::get(real_, static_cast<double>(j)); }
 
-  llvm::Value* coef(int r, llvm::Value* j) {
-    auto* cj = llvm::dyn_cast<llvm::ConstantInt>(j);
-    if (!cj) {  // inside a looped sum
-      llvm::Value* at = ir_.CreateAdd(index(r * stride_), j);
-      return ir_.CreateLoad(real_, ir_.CreateInBoundsGEP(real_, tape_, at));
-    }
-    const std::size_t c = cell(r, static_cast<int>(cj->getSExtValue()));
+  llvm::Value* coef(int r, int j) {
+    const std::size_t c = cell(r, j);
     if (generation_[c] == current_) return values_[c];
     if (!computed_[c] || !tape_)
-      throw std::logic_error("unrolled emitter: u" + std::to_string(r) + " order " +
-                             std::to_string(cj->getSExtValue()) + " read before it is computed");
-    llvm::Value* v = ir_.CreateLoad(real_, address(c));
-    return in_loop_ ? v : remember(c, v);  // a loop body does not dominate what follows the loop
+      throw std::logic_error("unrolled emitter: u" + std::to_string(r) + " order " + std::to_string(j) +
+                             " read before it is computed");
+    return remember(c, ir_.CreateLoad(real_, address(r, j)));
   }
   // A coefficient given by the function's inputs (e.g. a state argument).
   void provide(int r, int j, llvm::Value* v) {
@@ -97,40 +81,14 @@ class UnrolledPolicy {
     const std::size_t c = cell(r, k_);
     computed_[c] = true;
     remember(c, v);
-    if (tape_) ir_.CreateStore(v, address(c));
+    if (tape_) ir_.CreateStore(v, address(r, k_));
   }
 
   template <class F>
-  llvm::Value* sum(llvm::Value* lo, llvm::Value* hi, F&& term) {
-    const std::int64_t l = known(lo), h = known(hi);
+  llvm::Value* sum(int lo, int hi, F&& term) {
     llvm::Value* s = llvm::ConstantFP::get(real_, 0.0);
-    if (loop_from_ <= 0 || h - l + 1 < loop_from_ || !tape_) {
-      for (std::int64_t j = l; j <= h; ++j) s = ir_.CreateFAdd(s, term(index(static_cast<int>(j))));
-      return s;
-    }
-    // s = +0.0; for (j = l; j <= h; ++j) s = s + term(j), h >= l.
-    llvm::LLVMContext& ctx = ir_.getContext();
-    llvm::Function* f = ir_.GetInsertBlock()->getParent();
-    llvm::BasicBlock* pre = ir_.GetInsertBlock();
-    llvm::BasicBlock* body = llvm::BasicBlock::Create(ctx, "sum", f);
-    llvm::BasicBlock* exit = llvm::BasicBlock::Create(ctx, "sum.end", f);
-    ir_.CreateBr(body);
-    ir_.SetInsertPoint(body);
-    llvm::PHINode* j = ir_.CreatePHI(ir_.getInt64Ty(), 2, "j");
-    llvm::PHINode* acc = ir_.CreatePHI(real_, 2, "acc");
-    j->addIncoming(lo, pre);
-    acc->addIncoming(s, pre);
-    in_loop_ = true;
-    llvm::Value* next_acc = ir_.CreateFAdd(acc, term(j));
-    in_loop_ = false;
-    llvm::Value* next_j = ir_.CreateAdd(j, ir_.getInt64(1), "", true, true);
-    llvm::BasicBlock* latch = ir_.GetInsertBlock();
-    j->addIncoming(next_j, latch);
-    acc->addIncoming(next_acc, latch);
-    llvm::Instruction* br = ir_.CreateCondBr(ir_.CreateICmpSLE(next_j, hi), body, exit);
-    br->setMetadata(llvm::LLVMContext::MD_loop, loop_metadata());
-    ir_.SetInsertPoint(exit);
-    return next_acc;
+    for (int j = lo; j <= hi; ++j) s = ir_.CreateFAdd(s, term(j));
+    return s;
   }
   template <class F>
   llvm::Value* if_even_k(F&& then, llvm::Value* otherwise) {
@@ -142,33 +100,18 @@ class UnrolledPolicy {
   static std::size_t cells(int n_vars, int order_k) {
     return static_cast<std::size_t>(n_vars) * static_cast<std::size_t>(order_k + 1);
   }
-  static std::int64_t known(llvm::Value* v) {
-    auto* c = llvm::dyn_cast<llvm::ConstantInt>(v);
-    if (!c) throw std::logic_error("unrolled emitter: a sum bound or order is not a constant");
-    return c->getSExtValue();
-  }
   std::size_t cell(int r, int j) const {
     if (r < 0 || j < 0 || j >= stride_) throw std::logic_error("unrolled emitter: coefficient out of range");
     return static_cast<std::size_t>(r) * static_cast<std::size_t>(stride_) + static_cast<std::size_t>(j);
   }
-  llvm::Value* address(std::size_t c) { return ir_.CreateConstInBoundsGEP1_64(real_, tape_, c); }
+  llvm::Value* address(int r, int j) {
+    return ir_.CreateConstInBoundsGEP1_64(real_, tape_, static_cast<std::uint64_t>(cell(r, j)));
+  }
   llvm::Value* remember(std::size_t c, llvm::Value* v) {
     if (conditional_) scoped_.push_back(c);
     values_[c] = v;
     generation_[c] = current_;
     return v;
-  }
-  // Each loop keeps its own (distinct) loop ID: no unrolling, no
-  // vectorisation (it would not apply to an ordered FP sum anyway).
-  llvm::MDNode* loop_metadata() {
-    llvm::LLVMContext& ctx = ir_.getContext();
-    llvm::Metadata* no_unroll = llvm::MDNode::get(ctx, llvm::MDString::get(ctx, "llvm.loop.unroll.disable"));
-    llvm::Metadata* no_vector = llvm::MDNode::get(
-        ctx, {llvm::MDString::get(ctx, "llvm.loop.vectorize.enable"),
-              llvm::ConstantAsMetadata::get(llvm::ConstantInt::getFalse(ctx))});
-    llvm::MDNode* id = llvm::MDNode::getDistinct(ctx, {nullptr, no_unroll, no_vector});
-    id->replaceOperandWith(0, id);
-    return id;
   }
 
   llvm::IRBuilder<>& ir_;
@@ -176,14 +119,12 @@ class UnrolledPolicy {
   llvm::Type* real_;
   llvm::Value* tape_ = nullptr;
   int stride_;
-  int loop_from_;
   int k_ = 0;
   std::vector<llvm::Value*> values_;
   std::vector<unsigned> generation_;  // values_[c] is valid iff == current_
   std::vector<bool> computed_;
   unsigned current_ = 0;  // generation 0 is never current
   bool conditional_ = false;
-  bool in_loop_ = false;
   std::vector<std::size_t> scoped_;  // cells remembered since begin_conditional()
 };
 
@@ -228,19 +169,18 @@ bool computed_by_partner(AuxOp op) { return op == AuxOp::Cos || op == AuxOp::Cos
 class SegmentedJet {
  public:
   SegmentedJet(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg, const InputCounts& counts, int order_k,
-               int loop_from, llvm::Function* jet)
+               llvm::Function* jet)
       : m_(m),
         d_(d),
         cfg_(cfg),
         counts_(counts),
         order_k_(order_k),
-        loop_from_(loop_from),
         jet_(jet),
         guards_(row_guards(d)),
         calls_(llvm::BasicBlock::Create(m.getContext(), "entry", jet)),
         head_(m.getContext()),
         body_(m.getContext()),
-        p_(body_, cfg.scalar, d.n_vars(), d.n_states, order_k, loop_from),
+        p_(body_, cfg.scalar, d.n_vars(), d.n_states, order_k),
         rec_(p_) {
     head_.setFastMathFlags(cfg.fast_math_flags());
     body_.setFastMathFlags(cfg.fast_math_flags());
@@ -252,9 +192,9 @@ class SegmentedJet {
       p_.set_order(k);
       // Eq. 21: (x)_k = (f)_{k-1} / k.
       for (int i = 0; k > 0 && i < d_.n_states; ++i) {
-        make_room(row_cost(d_, i, k, loop_from_));
+        make_room(row_cost(d_, i, k));
         set_guard({});
-        p_.set(i, body_.CreateFDiv(p_.coef(d_.der_var[static_cast<std::size_t>(i)], p_.index(k - 1)), p_.fp(p_.k())));
+        p_.set(i, body_.CreateFDiv(p_.coef(d_.der_var[static_cast<std::size_t>(i)], k - 1), p_.fp(k)));
       }
       emit_rows(d_.n_states, d_.n_step_vars);
     }
@@ -270,7 +210,7 @@ class SegmentedJet {
   void emit_rows(int first, int last) {
     for (int v = first; v < last; ++v) {
       if (computed_by_partner(d_.var(v).op)) continue;
-      make_room(row_cost(d_, v, p_.order(), loop_from_));
+      make_room(row_cost(d_, v, p_.k()));
       set_guard(guards_[static_cast<std::size_t>(v)]);
       emit_row(p_, rec_, *loader_, d_, v);
     }
@@ -361,7 +301,6 @@ class SegmentedJet {
   const EmitConfig& cfg_;
   const InputCounts& counts_;
   int order_k_;
-  int loop_from_;
   llvm::Function* jet_;
   std::vector<RowGuard> guards_;      // per row
   llvm::IRBuilder<> calls_;           // in the jet: one call per segment
@@ -390,16 +329,16 @@ void emit_order_zero(llvm::IRBuilder<>& ir, const EmitConfig& cfg, ScalarLoader&
   for (int v = d.n_states; v < d.n_vars(); ++v)
     if (!computed_by_partner(d.var(v).op)) emit_row(p, rec, loader, d, v);
   for (std::size_t i = 0; i < d.output_var.size(); ++i)
-    ir.CreateStore(p.coef(d.output_var[i], p.index(0)), ir.CreateConstInBoundsGEP1_64(real, out, i));
+    ir.CreateStore(p.coef(d.output_var[i], 0), ir.CreateConstInBoundsGEP1_64(real, out, i));
 }
 
 }  // namespace
 
 llvm::Function* emit_unrolled_jet(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg,
-                                  const InputCounts& counts, int order_k, llvm::StringRef name, int loop_from) {
+                                  const InputCounts& counts, int order_k, llvm::StringRef name) {
   check_inputs(d, counts);
   llvm::Function* f = declare_jet(m, cfg.scalar, name);
-  SegmentedJet(m, d, cfg, counts, order_k, loop_from, f).emit();
+  SegmentedJet(m, d, cfg, counts, order_k, f).emit();
   return f;
 }
 
@@ -432,10 +371,8 @@ llvm::Function* emit_action_values(llvm::Module& m, const Decomposition& actions
   return f;
 }
 
-double row_cost(const Decomposition& d, int v, int k, int loop_from) {
+double row_cost(const Decomposition& d, int v, int k) {
   if (v < d.n_states) return 1.0;
-  // A looped sum costs about as much code as kLoopCost expanded terms.
-  auto sum = [&](double terms) { return loop_from > 0 && terms >= loop_from ? kLoopCost : terms; };
   const double terms = k + 1.0;
   switch (d.var(v).op) {
     case AuxOp::Mul:
@@ -446,22 +383,22 @@ double row_cost(const Decomposition& d, int v, int k, int loop_from) {
     case AuxOp::Log:
     case AuxOp::Asin:
     case AuxOp::Acos:
-    case AuxOp::Atan: return sum(terms);
+    case AuxOp::Atan: return terms;
     case AuxOp::Square:
-    case AuxOp::Sqrt: return sum(terms / 2.0);
+    case AuxOp::Sqrt: return terms / 2.0;
     case AuxOp::Sin:
-    case AuxOp::Sinh: return 2.0 * sum(terms);
-    case AuxOp::Atan2: return 3.0 * sum(terms);
+    case AuxOp::Sinh: return 2.0 * terms;
+    case AuxOp::Atan2: return 3.0 * terms;
     case AuxOp::Cos:
     case AuxOp::Cosh: return 0.0;
     default: return 1.0;
   }
 }
 
-double unrolled_cost(const Decomposition& d, int order_k, int loop_from) {
+double unrolled_cost(const Decomposition& d, int order_k) {
   double cost = 0.0;
   for (int k = 0; k <= order_k; ++k)
-    for (int v = 0; v < d.n_vars(); ++v) cost += row_cost(d, v, k, loop_from);
+    for (int v = 0; v < d.n_vars(); ++v) cost += row_cost(d, v, k);
   return cost;
 }
 

@@ -18,12 +18,9 @@ namespace taylorc::llvm_backend {
 
 // Defines `void name(T* tape, i32 order, const StepInputs<T>* in)` filling
 // orders 0..order_k of a tape of stride order_k + 1; the order argument is
-// ignored (the caller dispatches on it). loop_from > 0 (the Looped shape):
-// sums of that many terms or more are loops with a constant trip count,
-// kept rolled, instead of straight-line code; each row and order is still
-// code of its own, with the order a constant.
+// ignored (the caller dispatches on it).
 llvm::Function* emit_unrolled_jet(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg,
-                                  const InputCounts& counts, int order_k, llvm::StringRef name, int loop_from = 0);
+                                  const InputCounts& counts, int order_k, llvm::StringRef name);
 
 // Defines `void name(const T* params, const T* modes, T* x)`: the initial
 // values (LoweredModel::initial, order 0 at t = 0).
@@ -36,18 +33,12 @@ llvm::Function* emit_initial_state(llvm::Module& m, const Decomposition& initial
 llvm::Function* emit_action_values(llvm::Module& m, const Decomposition& actions, const EmitConfig& cfg,
                                    const InputCounts& counts, llvm::StringRef name);
 
-// Sum terms of row v's order-k coefficient (state rows: the Eq. 21 division),
-// a looped sum (loop_from > 0, see emit_unrolled_jet) counted as kLoopCost.
-double row_cost(const Decomposition& d, int v, int k, int loop_from = 0);
+// Sum terms of row v's order-k coefficient (state rows: the Eq. 21 division).
+double row_cost(const Decomposition& d, int v, int k);
 
-// Sum terms of the whole unrolled (loop_from = 0) or looped code, for
-// choosing the shape before emitting anything.
-double unrolled_cost(const Decomposition& d, int order_k, int loop_from = 0);
-
-// The Looped shape: sums of this many terms or more are loops.
-inline constexpr int kLoopedSumMinTerms = 12;
-// The code of one looped sum, in expanded sum terms (~5 IR instructions each).
-inline constexpr double kLoopCost = 3.0;
+// Sum terms of the whole unrolled code, for choosing the shape before
+// emitting anything.
+double unrolled_cost(const Decomposition& d, int order_k);
 
 // Segment size bound, in sum terms (~5 IR instructions each). Measured on
 // kepler/functions at orders 11-25: 200 compiles 2-3x faster than one block
