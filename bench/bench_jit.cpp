@@ -69,7 +69,7 @@ void jet_loop(benchmark::State& state, const taylorc::Kernel<double>& k, int ord
 }
 
 // ns per jet at order range(0); backend: 0 the interpreter, 1 Unrolled JIT,
-// 2 Compact, 3 Unrolled without quick_codegen.
+// 2 Compact, 3 Unrolled without quick_codegen (O3 throughout).
 void jet(benchmark::State& state, const std::string& stem, int backend) {
   const int order = static_cast<int>(state.range(0));
   std::shared_ptr<const taylorc::Kernel<double>> k;
@@ -126,7 +126,11 @@ BENCHMARK_CAPTURE(jet, functions_interp, "functions", 0)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, functions_unrolled, "functions", 1)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, functions_compact, "functions", 2)->Arg(11)->Arg(19);
 BENCHMARK_CAPTURE(jet, horus_interp, "horus", 0)->Arg(11)->Arg(19);
-BENCHMARK_CAPTURE(jet, horus_compact, "horus", 2)->Arg(11)->Arg(19);
+BENCHMARK_CAPTURE(jet, horus_compact, "horus", 2)->Arg(7)->Arg(11)->Arg(18)->Arg(19);
+// compare.py's orders (tol 1e-5, 1e-8, 1e-14), quick code generation (as
+// Auto and Unrolled compile them) and O3 throughout.
+BENCHMARK_CAPTURE(jet, horus_unrolled, "horus", 1)->Arg(7)->Arg(11)->Arg(18);
+BENCHMARK_CAPTURE(jet, horus_unrolled_o3, "horus", 3)->Arg(7)->Arg(11)->Arg(18);
 BENCHMARK_CAPTURE(jet, horus_wind_compact, "horus_wind", 2)->Arg(13);
 BENCHMARK_CAPTURE(jet, horus_wind_unrolled, "horus_wind", 1)->Arg(13);
 BENCHMARK_CAPTURE(jet, horus_wind_unrolled_o3, "horus_wind", 3)->Arg(13);
@@ -161,6 +165,17 @@ BENCHMARK_CAPTURE(compile, kepler_compact_memory, "kepler", JitShape::Compact, 2
     ->Arg(11)
     ->Arg(19)
     ->Unit(benchmark::kMicrosecond);
+
+// HORUS at compare.py's loosest tolerance (1e-5: order 7): quick code
+// generation (as Auto compiles it) and O3 throughout.
+BENCHMARK_CAPTURE(compile, horus_unrolled_cold, "horus", JitShape::Unrolled, 0)
+    ->Arg(7)
+    ->Iterations(2)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(compile, horus_unrolled_o3_cold, "horus", JitShape::Unrolled, 0, false)
+    ->Arg(7)
+    ->Iterations(2)
+    ->Unit(benchmark::kMillisecond);
 
 // horus_wind at reentry simulate's default order (tol 1e-10: 13).
 BENCHMARK_CAPTURE(compile, horus_wind_unrolled_cold, "horus_wind", JitShape::Unrolled, 0)
