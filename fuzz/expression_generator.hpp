@@ -57,7 +57,11 @@ inline std::string expression(ByteSource& in, int depth) {
       return "(" + a + kOps[in.pick(4)] + expression(in, depth - 1) + ")";
     }
     case 4: return "(-" + expression(in, depth - 1) + ")";
-    case 5: return "(" + expression(in, depth - 1) + ")^(" + kExponents[in.pick(10)] + ")";
+    case 5: {  // appended, not "(" + s + ...: GCC 12's -Wstringop-overflow false positive
+      std::string e = "(";
+      e.append(expression(in, depth - 1)).append(")^(").append(kExponents[in.pick(10)]).append(")");
+      return e;
+    }
     case 6:
     case 7: {
       const char* f = kFunctions[in.pick(12)];
