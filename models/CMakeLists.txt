@@ -44,15 +44,16 @@ endforeach()
 
 # The HORUS reentry models (the reentry application's `--backend cpp`).
 file(GLOB TAYLORC_HORUS_PARTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/horus/*.ode)
-# The double kernels at the reentry app's automatic orders for 1e-5, 1e-8,
-# simulate's default 1e-10, 1e-12 and 1e-14 (runtime/integrator/step_control.hpp)
+# The double kernels at the reentry app's automatic orders for the paper's
+# tolerances 1e-5, 1e-6, 1e-7, 1e-8, 1e-10 (simulate's default), 1e-12 and
+# 1e-14 (7, 8, 10, 11, 13, 15, 18: runtime/integrator/step_control.hpp)
 # straight-line, split by order, in <stem>_jets.cpp at -O1 (a fraction of
 # -O3's compile time for ~2 % more instructions); the loop form at other
 # orders. At 15 and 18 the sums print as loops with constant bounds
 # (emit_cpp's kLoopSumsCells): fully expanded these orders were 470 and 660
 # KiB of code per jet, more than this CPU's L2, and ran 2x slower in wall
 # time (docs/benchmarks.md, "kcpp").
-set(TAYLORC_HORUS_ORDERS UNROLL_ORDERS 7 11 13 15 18 JETS_OPT O1)
+set(TAYLORC_HORUS_ORDERS UNROLL_ORDERS 7 8 10 11 13 15 18 JETS_OPT O1)
 taylorc_add_model(model_horus horus.ode DEPENDS ${TAYLORC_HORUS_PARTS} ${TAYLORC_HORUS_ORDERS} ${TAYLORC_SHIPPED_NATIVE})
 taylorc_add_model(model_horus_wind horus_wind.ode DEPENDS ${TAYLORC_HORUS_PARTS} ${TAYLORC_HORUS_ORDERS} ${TAYLORC_SHIPPED_NATIVE})
 # The same no-wind physics in Earth-fixed Cartesian states (the paper's RKF

@@ -23,7 +23,7 @@ using kernel_tapes::tape_of;
 using Factory = std::function<std::unique_ptr<Kernel<double>>()>;
 
 // HORUS at the orders of its straight-line double kernels (models/CMakeLists.txt:
-// 7, 11, 13 expanded, 15, 18 with their sums as loops) and runtime orders around
+// 7, 8, 10, 11, 13 expanded, 15, 18 with their sums as loops) and runtime orders around
 // them: the split straight-line forms of big models.
 TEST(HorusGeneratedKernel, AgreesBitwiseWithInterpreter) {
   const std::vector<std::pair<std::string, Factory>> models = {
@@ -36,13 +36,13 @@ TEST(HorusGeneratedKernel, AgreesBitwiseWithInterpreter) {
     const auto interpreted =
         make_interpreter<double>(load_model_file(std::string(TAYLORC_MODELS_DIR) + "/" + name + ".ode"));
     for (int branch : {0, 1})
-      for (int order : {7, 8, 9, 10, 11, 13, 15, 18}) {
+      for (int order : {7, 8, 9, 10, 11, 12, 13, 15, 18}) {
         const auto ta = tape_of<double>(*compiled, order, 12.5, branch);
         const auto tb = tape_of<double>(*interpreted, order, 12.5, branch);
         ASSERT_EQ(ta.size(), tb.size());
         // The straight-line orders keep rows nothing reads back in locals
         // only: the cells the kernel promises there, every cell elsewhere.
-        const bool straight = order == 7 || order == 11 || order == 13 || order == 15 || order == 18;
+        const bool straight = order != 9 && order != 12;  // 9, 12: the loop form
         if (straight) EXPECT_EQ(mismatches(ta, tb, promised_cells(compiled->info(), order)), 0u) << "order " << order;
         else EXPECT_EQ(mismatches(ta, tb), 0u) << "order " << order;
         // Not a comparison of NaNs only (rows of branches that do not fit
