@@ -325,16 +325,24 @@ TEST(Tables, ACheckpointCutMidLineResumesToTheSameTables) {
   EXPECT_NE(r.err.find("--checkpoint"), std::string::npos) << r.err;
 }
 
+// The JSON tables of `grid` run with options `a`, then with options `b`.
+std::pair<nlohmann::json, nlohmann::json> tables_of(const std::string& grid, const std::string& a,
+                                                    const std::string& b) {
+  std::pair<nlohmann::json, nlohmann::json> out;
+  for (int i = 0; i < 2; ++i) {
+    const std::string js = temp_path(i == 0 ? "tables_a.json" : "tables_b.json");
+    const auto r = run_reentry(grid + (i == 0 ? a : b) + " --json " + js);
+    EXPECT_EQ(r.rc, 0) << r.err;
+    (i == 0 ? out.first : out.second) = r.rc == 0 ? nlohmann::json::parse(read_text(js)) : nlohmann::json::object();
+  }
+  return out;
+}
+
 // --jit-shape auto: a kernel per order (unrolled at order 7); every flight
 // ends as with the compact kernel for every order (the shapes agree bit for bit).
 TEST(Tables, AKernelPerOrderFliesTheFlightsOfTheCompactKernel) {
   const std::string grid = "tables --n 3 --tols 1e-6 --orders 7-7 --winds none --no-extras --threads 2 --progress off";
-  const std::string compact = temp_path("tables_compact.json"), per_order = temp_path("tables_auto.json");
-  auto r = run_reentry(grid + " --jit-shape compact --json " + compact);
-  ASSERT_EQ(r.rc, 0) << r.err;
-  r = run_reentry(grid + " --json " + per_order);
-  ASSERT_EQ(r.rc, 0) << r.err;
-  const auto a = nlohmann::json::parse(read_text(compact)), b = nlohmann::json::parse(read_text(per_order));
+  const auto [a, b] = tables_of(grid, " --jit-shape compact", "");
   EXPECT_EQ(a["jit_shape"], "compact");
   EXPECT_EQ(b["jit_shape"], "auto");
   EXPECT_EQ(cell_outcomes(a), cell_outcomes(b));
@@ -347,12 +355,7 @@ TEST(Tables, TaylorCellsInLanesEndAsOneAtATime) {
   const std::string grid =
       "tables --n 6 --chunk 3 --tols 1e-6 --orders 7-8 --winds none,random --threads 2 --progress off "
       "--jit-shape compact";
-  const std::string one = temp_path("tables_b1.json"), four = temp_path("tables_b4.json");
-  auto r = run_reentry(grid + " --json " + one);
-  ASSERT_EQ(r.rc, 0) << r.err;
-  r = run_reentry(grid + " --batch 4 --json " + four);
-  ASSERT_EQ(r.rc, 0) << r.err;
-  const auto a = nlohmann::json::parse(read_text(one)), b = nlohmann::json::parse(read_text(four));
+  const auto [a, b] = tables_of(grid, "", " --batch 4");
   EXPECT_EQ(a["batch"], 1);
   EXPECT_EQ(b["batch"], 4);
   EXPECT_EQ(cell_outcomes(a), cell_outcomes(b));
@@ -360,7 +363,7 @@ TEST(Tables, TaylorCellsInLanesEndAsOneAtATime) {
     EXPECT_GT(c["cpu_s"].get<double>(), 0.0);
     EXPECT_EQ(c["terminal"].get<int>(), 6);  // the comparison is not of failed flights
   }
-  r = run_reentry(grid + " --batch 3");
+  auto r = run_reentry(grid + " --batch 3");
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.err.find("--batch"), std::string::npos) << r.err;
   r = run_reentry(grid + " --backend cpp --batch 4");
