@@ -72,9 +72,10 @@ std::vector<int> taylor_orders(const std::vector<CellPlan>& plan) {
 }
 
 // One JIT kernel per Taylor order of the plan (compiled in parallel; the
-// disk cache keeps them for the next run).
+// disk cache keeps them for the next run). Not with batch lanes: the Taylor
+// cells fly the batch kernel then (a cell whose batch failed, the campaign's).
 void load_order_kernels(const TablesOptions& o, WindCase& wc, tbb::task_arena& arena) {
-  if (o.backend != Backend::jit || o.jit_shape == "compact") return;
+  if (o.backend != Backend::jit || o.jit_shape == "compact" || wc.spherical->batch_width() > 1) return;
   const std::vector<int> orders = taylor_orders(wc.plan);
   std::vector<std::unique_ptr<Simulator>> sims(orders.size());
   arena.execute([&] {
