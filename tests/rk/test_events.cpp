@@ -392,5 +392,24 @@ TEST(RkfEvents, StageModesLatchACrossingTheStepEndDoesNotShow) {
   }
 }
 
+// The same surface with an `any` event that toggles the mode: fired on a stage's crossing, the step end is still
+// below x = 1 and the function falls away from the root from there on. That is not a second crossing (down): the
+// sign after the latched crossing holds until the function reaches it or moves away without crossing. Before, the
+// next step end fired `flip` again and m went back to +1.
+TEST(RkfEvents, AnyDirectionEventLatchedOnAStageFiresOnce) {
+  const auto k =
+      rk_test::kernel_from("model slide\nstate x = 0\nmode m = 1\nder x = m\nevent flip: x - 1 any -> m = -m\n");
+  for (double tol : {1e-8, 1e-12}) {
+    RkOptions<double> o = rk_test::tolerance(tol);
+    o.gstop = false;
+    RkfIntegrator<double> rkf(*k, o);
+    const auto r = rkf.propagate_until(3.0);
+    ASSERT_EQ(r.status, IntegratorStatus::Success) << tol;
+    EXPECT_EQ(rkf.event_log().size(), 1u) << tol;
+    EXPECT_EQ(rkf.modes()[0], -1.0) << tol;
+    EXPECT_NEAR(rkf.state()[0], -1.0, 1.0) << tol;
+  }
+}
+
 }  // namespace
 }  // namespace taylorc::rk

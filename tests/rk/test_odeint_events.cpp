@@ -278,6 +278,29 @@ TEST(OdeintEvents, StageModesLatchACrossingTheStepEndDoesNotShow) {
   }
 }
 
+// As RkfEvents.AnyDirectionEventLatchedOnAStageFiresOnce: an `any` event fired on a stage's crossing does not
+// fire again at the next step end, which is still on the side before the root (the function falls away from it).
+// Not at 1e-12: there dopri5 locates the root itself and ends its step a hair past x = 1, and an `any` event on a
+// root it has just fired chatters (OdeintIntegrator has no hold on such a root, RkfIntegrator's "hair"; known
+// limitation, docs/events.md).
+TEST(OdeintEvents, AnyDirectionEventLatchedOnAStageFiresOnce) {
+  const auto k =
+      rk_test::kernel_from("model slide\nstate x = 0\nmode m = 1\nder x = m\nevent flip: x - 1 any -> m = -m\n");
+  for (OdeintMethod m : kMethods) {
+    for (double tol : {1e-8, 1e-10}) {
+      OdeintOptions<double> o = odeint_tolerance(tol);
+      o.max_steps = 100000;
+      OdeintIntegrator<double> ode(*k, m, o);
+      const auto r = ode.propagate_until(3.0);
+      ASSERT_EQ(r.status, IntegratorStatus::Success) << to_string(m) << " " << tol;
+      EXPECT_EQ(ode.event_log().size(), 1u) << to_string(m) << " " << tol;
+      EXPECT_EQ(ode.modes()[0], -1.0) << to_string(m) << " " << tol;
+      const double bound = m == OdeintMethod::dopri5 ? 1e3 * tol : 0.1;
+      EXPECT_NEAR(ode.state()[0], -1.0, bound) << to_string(m) << " " << tol;
+    }
+  }
+}
+
 // `swap` at the end of the step over t = 1 (t_e): x = v, v = x with both
 // values from the state before either assignment; from there x = x0 cos s
 // + v0 sin s, s = t - t_e, with x0 = -sin t_e, v0 = cos t_e.
