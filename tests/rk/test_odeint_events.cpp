@@ -280,9 +280,9 @@ TEST(OdeintEvents, StageModesLatchACrossingTheStepEndDoesNotShow) {
 
 // As RkfEvents.AnyDirectionEventLatchedOnAStageFiresOnce: an `any` event fired on a stage's crossing does not
 // fire again at the next step end, which is still on the side before the root (the function falls away from it).
-// Not at 1e-12: there dopri5 locates the root itself and ends its step a hair past x = 1, and an `any` event on a
-// root it has just fired chatters (OdeintIntegrator has no hold on such a root, RkfIntegrator's "hair"; known
-// limitation, docs/events.md).
+// Not at 1e-12: there dopri5's step over the root ends just past x = 1 and fires there, and the new mode takes x
+// back through the root, a second (down) crossing the exact solution does not have: a root just fired at a step
+// end has no hold in OdeintIntegrator (RkfIntegrator's G-stop "hair"); known limitation, docs/events.md.
 TEST(OdeintEvents, AnyDirectionEventLatchedOnAStageFiresOnce) {
   const auto k =
       rk_test::kernel_from("model slide\nstate x = 0\nmode m = 1\nder x = m\nevent flip: x - 1 any -> m = -m\n");
