@@ -332,9 +332,10 @@ OptimizeResult optimize_profile_gradient(const Simulator& plain, const GradientS
     if (opts.progress)
       o.progress = [&](int n, const Profile& p, const FlightResult& r, bool f) { opts.progress(before + n, p, r, f); };
     const OptimizeResult res = optimize(plain, &sim, from, o);
-    const bool first = out.evals == out.prephase_evals && run == 0;
+    // Without a pre-phase, `out` has no point before the first run.
+    const bool no_point_yet = run == 0 && out.prephase_evals == 0;
     const double q_old = out.flight.state[6], q_new = res.flight.state[6];
-    const bool better = (first && out.prephase_evals == 0) || (res.feasible && !out.feasible) ||
+    const bool better = no_point_yet || (res.feasible && !out.feasible) ||
                         (res.feasible == out.feasible && q_new < q_old);
     const bool progress = better && (!out.feasible || q_new < q_old * (1 - opts.restart_gain));
     out.evals += res.evals;
