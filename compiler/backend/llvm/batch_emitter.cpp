@@ -392,4 +392,10 @@ llvm::Function* emit_batch_jet(llvm::Module& m, const Decomposition& d, int widt
   return f;
 }
 
+llvm::Function* scalar_row_set_routine(llvm::Module& m, unsigned rows, AuxOp op, bool zero) {
+  return row_set_routine(m, 1, rows, op, zero);
+}
+
+bool is_inline_op(AuxOp op, bool zero) { return inline_op(op, zero); }
+
 }  // namespace taylorc::llvm_backend

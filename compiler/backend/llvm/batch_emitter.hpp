@@ -27,4 +27,12 @@ inline constexpr const char* kBatchJetSymbol = "taylorc_batch_jet";
 
 llvm::Function* emit_batch_jet(llvm::Module& m, const Decomposition& d, int width, const InputCounts& counts);
 
+// Shared with the scalar compact shape (compact_emitter.cpp), double only:
+// the routine computing `rows` rows of `op` at once on <rows x double>
+// (lane r: row r, its scalar operations in its order), arguments (w_0, a_0,
+// b_0, c_0, ..., <rows x double> s, i64 k);
+llvm::Function* scalar_row_set_routine(llvm::Module& m, unsigned rows, AuxOp op, bool zero);
+// and whether a row of `op` is a vector instruction or two (no call).
+bool is_inline_op(AuxOp op, bool zero);
+
 }  // namespace taylorc::llvm_backend

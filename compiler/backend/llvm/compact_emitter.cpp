@@ -1,10 +1,12 @@
 #include "compiler/backend/llvm/compact_emitter.hpp"
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
 
+#include "compiler/backend/llvm/batch_emitter.hpp"
 #include "compiler/backend/llvm/compact_plan.hpp"
 #include "compiler/backend/llvm/compact_policy.hpp"
 #include "compiler/backend/llvm/recurrence_ir.hpp"
@@ -82,6 +84,9 @@ llvm::GlobalVariable* constant_table(llvm::Module& m, const std::vector<std::uin
 }
 
 constexpr unsigned kEntryFields = 5;  // w, a, b, c, slot
+// Rows of one group per routine call where they can share one (the batch
+// kernels' row sets at lane width 1).
+constexpr unsigned kRowsTogether = 4;
 
 class CompactDriver {
  public:
@@ -242,20 +247,59 @@ class CompactDriver {
     });
   }
 
+  // Without fast-math flags the routines of several rows (batch_emitter)
+  // perform each row's scalar operations in its order: the same numbers.
+  bool plain_double() const { return cfg_.scalar == ScalarType::Double && !cfg_.fp_contract && !cfg_.fast_math; }
+
   void emit_group(const CompactPlan::Group& g, std::size_t offset, llvm::Value* k, bool zero) {
-    llvm::Function* fn = routine(m_, cfg_, g.op, zero);
-    if (g.entries.size() == 1) {
-      const auto& e = g.entries.front();
-      llvm::Value* s = ir_.CreateLoad(real_, slot_ptr(ir_.getInt64(static_cast<std::uint64_t>(e.slot))));
-      ir_.CreateCall(fn, {row_ptr(e.w), row_ptr(e.a), row_ptr(e.b), row_ptr(e.c), s, k});
-      return;
-    }
-    counted_loop(g.entries.size(), op_name(g.op), [&](llvm::Value* i) {
+    const std::size_t n = g.entries.size();
+    // The operands of entry i of the group: its rows and scalar.
+    auto operands = [&](llvm::Value* i) {
       llvm::Value* base = ir_.CreateAdd(ir_.getInt64(offset), ir_.CreateMul(i, ir_.getInt64(kEntryFields)));
       auto field = [&](unsigned f) { return load_field(table_, ir_.CreateAdd(base, ir_.getInt64(f))); };
-      llvm::Value* s = ir_.CreateLoad(real_, slot_ptr(field(4)));
-      ir_.CreateCall(fn, {row_ptr(field(0)), row_ptr(field(1)), row_ptr(field(2)), row_ptr(field(3)), s, k});
-    });
+      return std::array<llvm::Value*, 5>{row_ptr(field(0)), row_ptr(field(1)), row_ptr(field(2)), row_ptr(field(3)),
+                                         ir_.CreateLoad(real_, slot_ptr(field(4)))};
+    };
+    auto constant_operands = [&](const CompactPlan::Entry& e) {
+      llvm::Value* s = ir_.CreateLoad(real_, slot_ptr(ir_.getInt64(static_cast<std::uint64_t>(e.slot))));
+      return std::array<llvm::Value*, 5>{row_ptr(e.w), row_ptr(e.a), row_ptr(e.b), row_ptr(e.c), s};
+    };
+    if (is_inline_op(g.op, zero)) {
+      // An instruction or two per row: in place, not a call per row.
+      CompactPolicy p(ir_, cfg_.scalar, k, zero);
+      RecurrenceEmitter<CompactPolicy> rec(p);
+      auto emit_row = [&](const std::array<llvm::Value*, 5>& o) { rec.emit(g.op, {o[0], o[1], o[2], o[3], o[4]}); };
+      if (n == 1) emit_row(constant_operands(g.entries.front()));
+      else counted_loop(n, op_name(g.op), [&](llvm::Value* i) { emit_row(operands(i)); });
+      return;
+    }
+    llvm::Function* fn = routine(m_, cfg_, g.op, zero);
+    auto call_row = [&](const std::array<llvm::Value*, 5>& o) {
+      ir_.CreateCall(fn, {o[0], o[1], o[2], o[3], o[4], k});
+    };
+    std::size_t done = 0;
+    if (plain_double() && n >= kRowsTogether) {
+      // kRowsTogether rows per call: independent chains of additions side
+      // by side instead of one row waiting on the adder's latency.
+      llvm::Function* set = scalar_row_set_routine(m_, kRowsTogether, g.op, zero);
+      const std::size_t sets = n / kRowsTogether;
+      counted_loop(sets, op_name(g.op), [&](llvm::Value* i) {
+        llvm::SmallVector<llvm::Value*, 4 * kRowsTogether + 2> args;
+        llvm::Value* scalars = llvm::PoisonValue::get(llvm::FixedVectorType::get(real_, kRowsTogether));
+        for (unsigned r = 0; r < kRowsTogether; ++r) {
+          const auto o = operands(ir_.CreateAdd(ir_.CreateMul(i, ir_.getInt64(kRowsTogether)), ir_.getInt64(r)));
+          args.append({o[0], o[1], o[2], o[3]});
+          scalars = ir_.CreateInsertElement(scalars, o[4], ir_.getInt64(r));
+        }
+        args.append({scalars, k});
+        ir_.CreateCall(set, args);
+      });
+      done = sets * kRowsTogether;
+    }
+    if (n - done == 1) call_row(constant_operands(g.entries[done]));
+    else if (n > done && done == 0) counted_loop(n, op_name(g.op), [&](llvm::Value* i) { call_row(operands(i)); });
+    else
+      for (std::size_t e = done; e < n; ++e) call_row(constant_operands(g.entries[e]));
   }
 
   void emit_selection(const CompactPlan::Selection& s, llvm::Value* k) {
