@@ -184,7 +184,14 @@ class CompactDriver {
     body(i);
     llvm::Value* next = ir_.CreateAdd(i, ir_.getInt64(1), "", true, true);
     i->addIncoming(next, ir_.GetInsertBlock());
-    ir_.CreateCondBr(ir_.CreateICmpULT(next, ir_.getInt64(n)), loop, exit);
+    llvm::BranchInst* latch = ir_.CreateCondBr(ir_.CreateICmpULT(next, ir_.getInt64(n)), loop, exit);
+    // Not unrolled: O3 would unroll these short constant-count loops and
+    // double the compile time (N-body N = 30: 0.4 -> 0.8 s) for no speed.
+    llvm::LLVMContext& ctx = m_.getContext();
+    llvm::Metadata* disable = llvm::MDNode::get(ctx, llvm::MDString::get(ctx, "llvm.loop.unroll.disable"));
+    llvm::MDNode* id = llvm::MDNode::getDistinct(ctx, {nullptr, disable});
+    id->replaceOperandWith(0, id);
+    latch->setMetadata(llvm::LLVMContext::MD_loop, id);
     ir_.SetInsertPoint(exit);
   }
 
