@@ -88,6 +88,78 @@ constexpr unsigned kEntryFields = 5;  // w, a, b, c, slot
 // kernels' row sets at lane width 1).
 constexpr unsigned kRowsTogether = 4;
 
+// for (i = 0; i < n; ++i) body(i), n > 0 known. Not unrolled: O3 unrolled
+// these short loops, doubling the compile time for no speed.
+template <class F>
+void counted_loop(llvm::IRBuilder<>& ir, llvm::Value* n, const char* name, F&& body) {
+  llvm::Function* f = ir.GetInsertBlock()->getParent();
+  llvm::LLVMContext& ctx = ir.getContext();
+  llvm::BasicBlock* pre = ir.GetInsertBlock();
+  llvm::BasicBlock* loop = llvm::BasicBlock::Create(ctx, name, f);
+  llvm::BasicBlock* exit = llvm::BasicBlock::Create(ctx, std::string(name) + ".end", f);
+  ir.CreateBr(loop);
+  ir.SetInsertPoint(loop);
+  llvm::PHINode* i = ir.CreatePHI(ir.getInt64Ty(), 2, "i");
+  i->addIncoming(ir.getInt64(0), pre);
+  body(static_cast<llvm::Value*>(i));
+  llvm::Value* next = ir.CreateAdd(i, ir.getInt64(1), "", true, true);
+  i->addIncoming(next, ir.GetInsertBlock());
+  llvm::BranchInst* latch = ir.CreateCondBr(ir.CreateICmpULT(next, n), loop, exit);
+  llvm::Metadata* disable = llvm::MDNode::get(ctx, llvm::MDString::get(ctx, "llvm.loop.unroll.disable"));
+  llvm::MDNode* id = llvm::MDNode::getDistinct(ctx, {nullptr, disable});
+  id->replaceOperandWith(0, id);
+  latch->setMetadata(llvm::LLVMContext::MD_loop, id);
+  ir.SetInsertPoint(exit);
+}
+
+// Entry i's field f of an operand table (i32 records of kEntryFields).
+llvm::Value* table_field(llvm::IRBuilder<>& ir, llvm::Value* table, llvm::Value* i, unsigned f) {
+  llvm::Value* index = ir.CreateAdd(ir.CreateMul(i, ir.getInt64(kEntryFields)), ir.getInt64(f));
+  llvm::Value* v = ir.CreateLoad(ir.getInt32Ty(), ir.CreateInBoundsGEP(ir.getInt32Ty(), table, index));
+  return ir.CreateZExt(v, ir.getInt64Ty());
+}
+
+// internal void @taylorc.group.<op>.{k0,k}(ptr tape, i64 stride, ptr
+// entries, i64 n, ptr scalars, i64 k): the n >= 2 rows of a group of an
+// operation that is an instruction or two per row (is_inline_op), in one
+// loop. In a routine of its own, not in the jet: the jet's one function
+// with every row's loads and stores made GVN's memory analysis cost more
+// than the rest of the compile (HORUS with wind: +18 % compile).
+llvm::Function* group_routine(llvm::Module& m, const EmitConfig& cfg, AuxOp op, bool zero) {
+  const std::string name = std::string("taylorc.group.") + op_name(op) + (zero ? ".k0" : ".k");
+  if (llvm::Function* f = m.getFunction(name)) return f;
+  llvm::LLVMContext& ctx = m.getContext();
+  llvm::Type* ptr = llvm::PointerType::getUnqual(ctx);
+  llvm::Type* i64 = llvm::Type::getInt64Ty(ctx);
+  llvm::Type* real = scalar_llvm_type(ctx, cfg.scalar);
+  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx), {ptr, i64, ptr, i64, ptr, i64}, false);
+  auto* f = llvm::Function::Create(type, llvm::Function::InternalLinkage, name, m);
+  f->setDoesNotThrow();
+  f->addFnAttr(llvm::Attribute::NoInline);
+  // It touches only the tape and reads the entries and the scalars: the
+  // jet's analyses need not look past its calls for the scalars' slots.
+  f->setMemoryEffects(llvm::MemoryEffects::argMemOnly());
+  for (unsigned a : {0u, 2u, 4u}) f->addParamAttr(a, llvm::Attribute::NoCapture);
+  for (unsigned a : {2u, 4u}) f->addParamAttr(a, llvm::Attribute::ReadOnly);
+  llvm::IRBuilder<> ir(llvm::BasicBlock::Create(ctx, "entry", f));
+  ir.setFastMathFlags(cfg.fast_math_flags());
+  llvm::Value* tape = f->getArg(0);
+  llvm::Value* stride = f->getArg(1);
+  llvm::Value* entries = f->getArg(2);
+  llvm::Value* k = zero ? static_cast<llvm::Value*>(ir.getInt64(0)) : f->getArg(5);
+  counted_loop(ir, f->getArg(3), "rows", [&](llvm::Value* i) {
+    auto row = [&](unsigned field) {
+      return ir.CreateInBoundsGEP(real, tape, ir.CreateMul(table_field(ir, entries, i, field), stride));
+    };
+    llvm::Value* s = ir.CreateLoad(real, ir.CreateInBoundsGEP(real, f->getArg(4), table_field(ir, entries, i, 4)));
+    CompactPolicy p(ir, cfg.scalar, k, zero);
+    RecurrenceEmitter<CompactPolicy> rec(p);
+    rec.emit(op, {row(0), row(1), row(2), row(3), s});
+  });
+  ir.CreateRetVoid();
+  return f;
+}
+
 class CompactDriver {
  public:
   CompactDriver(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg, const InputCounts& counts,
@@ -162,7 +234,8 @@ class CompactDriver {
     slots_ = ir_.CreateAlloca(type, nullptr, "scalars");
     for (std::size_t i = 0; i < plan_.slots.size(); ++i) {
       const auto& s = plan_.slots[i];
-      ir_.CreateStore(s.is_time ? loader_.t() : loader_.value(s.scalar), slot_ptr(ir_.getInt64(i)));
+      slot_values_.push_back(s.is_time ? loader_.t() : loader_.value(s.scalar));
+      ir_.CreateStore(slot_values_.back(), slot_ptr(ir_.getInt64(i)));
     }
   }
 
@@ -170,29 +243,9 @@ class CompactDriver {
   llvm::Value* row_ptr(llvm::Value* row) { return ir_.CreateInBoundsGEP(real_, tape_, ir_.CreateMul(row, stride_)); }
   llvm::Value* row_ptr(int row) { return row_ptr(ir_.getInt64(static_cast<std::uint64_t>(row))); }
 
-  // for (i = 0; i < n; ++i) body(i), n > 0 known.
   template <class F>
   void counted_loop(std::uint64_t n, const char* name, F&& body) {
-    llvm::Function* f = ir_.GetInsertBlock()->getParent();
-    llvm::BasicBlock* pre = ir_.GetInsertBlock();
-    llvm::BasicBlock* loop = llvm::BasicBlock::Create(m_.getContext(), name, f);
-    llvm::BasicBlock* exit = llvm::BasicBlock::Create(m_.getContext(), std::string(name) + ".end", f);
-    ir_.CreateBr(loop);
-    ir_.SetInsertPoint(loop);
-    llvm::PHINode* i = ir_.CreatePHI(ir_.getInt64Ty(), 2, "i");
-    i->addIncoming(ir_.getInt64(0), pre);
-    body(i);
-    llvm::Value* next = ir_.CreateAdd(i, ir_.getInt64(1), "", true, true);
-    i->addIncoming(next, ir_.GetInsertBlock());
-    llvm::BranchInst* latch = ir_.CreateCondBr(ir_.CreateICmpULT(next, ir_.getInt64(n)), loop, exit);
-    // Not unrolled: O3 would unroll these short constant-count loops and
-    // double the compile time (N-body N = 30: 0.4 -> 0.8 s) for no speed.
-    llvm::LLVMContext& ctx = m_.getContext();
-    llvm::Metadata* disable = llvm::MDNode::get(ctx, llvm::MDString::get(ctx, "llvm.loop.unroll.disable"));
-    llvm::MDNode* id = llvm::MDNode::getDistinct(ctx, {nullptr, disable});
-    id->replaceOperandWith(0, id);
-    latch->setMetadata(llvm::LLVMContext::MD_loop, id);
-    ir_.SetInsertPoint(exit);
+    llvm_backend::counted_loop(ir_, ir_.getInt64(n), name, std::forward<F>(body));
   }
 
   llvm::Value* load_field(llvm::GlobalVariable* table, llvm::Value* index) {
@@ -260,30 +313,22 @@ class CompactDriver {
 
   void emit_group(const CompactPlan::Group& g, std::size_t offset, llvm::Value* k, bool zero) {
     const std::size_t n = g.entries.size();
-    // The operands of entry i of the group: its rows and scalar.
-    auto operands = [&](llvm::Value* i) {
-      llvm::Value* base = ir_.CreateAdd(ir_.getInt64(offset), ir_.CreateMul(i, ir_.getInt64(kEntryFields)));
-      auto field = [&](unsigned f) { return load_field(table_, ir_.CreateAdd(base, ir_.getInt64(f))); };
-      return std::array<llvm::Value*, 5>{row_ptr(field(0)), row_ptr(field(1)), row_ptr(field(2)), row_ptr(field(3)),
-                                         ir_.CreateLoad(real_, slot_ptr(field(4)))};
+    llvm::Function* fn = routine(m_, cfg_, g.op, zero);
+    auto call_row = [&](const CompactPlan::Entry& e) {
+      // The value itself, not a load from the slots the calls are passed.
+      llvm::Value* s = slot_values_[static_cast<std::size_t>(e.slot)];
+      ir_.CreateCall(fn, {row_ptr(e.w), row_ptr(e.a), row_ptr(e.b), row_ptr(e.c), s, k});
     };
-    auto constant_operands = [&](const CompactPlan::Entry& e) {
-      llvm::Value* s = ir_.CreateLoad(real_, slot_ptr(ir_.getInt64(static_cast<std::uint64_t>(e.slot))));
-      return std::array<llvm::Value*, 5>{row_ptr(e.w), row_ptr(e.a), row_ptr(e.b), row_ptr(e.c), s};
-    };
+    if (n == 1) return call_row(g.entries.front());
+    llvm::Value* entries = ir_.CreateConstInBoundsGEP1_64(ir_.getInt32Ty(), table_, offset);
     if (is_inline_op(g.op, zero)) {
-      // An instruction or two per row: in place, not a call per row.
-      CompactPolicy p(ir_, cfg_.scalar, k, zero);
-      RecurrenceEmitter<CompactPolicy> rec(p);
-      auto emit_row = [&](const std::array<llvm::Value*, 5>& o) { rec.emit(g.op, {o[0], o[1], o[2], o[3], o[4]}); };
-      if (n == 1) emit_row(constant_operands(g.entries.front()));
-      else counted_loop(n, op_name(g.op), [&](llvm::Value* i) { emit_row(operands(i)); });
+      // An instruction or two per row: one call for the group's loop, not
+      // a call per row.
+      ir_.CreateCall(group_routine(m_, cfg_, g.op, zero),
+                     {tape_, stride_, entries, ir_.getInt64(n), slots_, zero ? ir_.getInt64(0) : k});
       return;
     }
-    llvm::Function* fn = routine(m_, cfg_, g.op, zero);
-    auto call_row = [&](const std::array<llvm::Value*, 5>& o) {
-      ir_.CreateCall(fn, {o[0], o[1], o[2], o[3], o[4], k});
-    };
+    auto operand = [&](llvm::Value* i, unsigned f) { return table_field(ir_, entries, i, f); };
     std::size_t done = 0;
     if (plain_double() && n >= kRowsTogether) {
       // kRowsTogether rows per call: independent chains of additions side
@@ -294,19 +339,24 @@ class CompactDriver {
         llvm::SmallVector<llvm::Value*, 4 * kRowsTogether + 2> args;
         llvm::Value* scalars = llvm::PoisonValue::get(llvm::FixedVectorType::get(real_, kRowsTogether));
         for (unsigned r = 0; r < kRowsTogether; ++r) {
-          const auto o = operands(ir_.CreateAdd(ir_.CreateMul(i, ir_.getInt64(kRowsTogether)), ir_.getInt64(r)));
-          args.append({o[0], o[1], o[2], o[3]});
-          scalars = ir_.CreateInsertElement(scalars, o[4], ir_.getInt64(r));
+          llvm::Value* e = ir_.CreateAdd(ir_.CreateMul(i, ir_.getInt64(kRowsTogether)), ir_.getInt64(r));
+          for (unsigned f = 0; f < 4; ++f) args.push_back(row_ptr(operand(e, f)));
+          scalars = ir_.CreateInsertElement(scalars, ir_.CreateLoad(real_, slot_ptr(operand(e, 4))), ir_.getInt64(r));
         }
         args.append({scalars, k});
         ir_.CreateCall(set, args);
       });
       done = sets * kRowsTogether;
     }
-    if (n - done == 1) call_row(constant_operands(g.entries[done]));
-    else if (n > done && done == 0) counted_loop(n, op_name(g.op), [&](llvm::Value* i) { call_row(operands(i)); });
-    else
-      for (std::size_t e = done; e < n; ++e) call_row(constant_operands(g.entries[e]));
+    if (done == 0) {
+      counted_loop(n, op_name(g.op), [&](llvm::Value* i) {
+        llvm::Value* s = ir_.CreateLoad(real_, slot_ptr(operand(i, 4)));
+        ir_.CreateCall(
+            fn, {row_ptr(operand(i, 0)), row_ptr(operand(i, 1)), row_ptr(operand(i, 2)), row_ptr(operand(i, 3)), s, k});
+      });
+      return;
+    }
+    for (std::size_t e = done; e < n; ++e) call_row(g.entries[e]);
   }
 
   void emit_selection(const CompactPlan::Selection& s, llvm::Value* k) {
@@ -335,6 +385,7 @@ class CompactDriver {
   llvm::Value* order64_ = nullptr;
   llvm::Value* stride_ = nullptr;
   llvm::Value* slots_ = nullptr;
+  std::vector<llvm::Value*> slot_values_;  // what slots_ holds, as values
   llvm::GlobalVariable* table_ = nullptr;
   llvm::GlobalVariable* der_table_ = nullptr;
   std::map<const CompactPlan::Group*, std::size_t> offsets_;  // into table_
