@@ -19,6 +19,7 @@ add_library(compiler
   # lower/, decompose/: decomposition
   lower/dag.cpp
   lower/lower.cpp
+  lower/products.cpp
   decompose/decompose.cpp
   decompose/verify.cpp
   decompose/branch_guards.cpp

@@ -197,6 +197,21 @@ Decomposition decompose_dynamics(const model::Model& m) {
   for (const auto& o : m.outputs) outputs.push_back(node(o.expr));
   for (const auto& e : m.events) events.push_back(node(e.function));
   for (const auto& pw : m.piecewise) piecewise.push_back(node(pw.argument));
+  std::vector<int> tables = lowering.table_arguments();
+  tables.resize(m.tables.size(), -1);
+
+  // Products re-associated for sharing, over all the roots at once.
+  std::vector<int> roots;
+  for (const auto* group : {&der, &outputs, &events, &piecewise})
+    roots.insert(roots.end(), group->begin(), group->end());
+  for (int t : tables)
+    if (t >= 0) roots.push_back(t);
+  roots = lower::reassociate_products(dag, roots);
+  std::size_t next = 0;
+  for (auto* group : {&der, &outputs, &events, &piecewise})
+    for (int& n : *group) n = roots[next++];
+  for (int& t : tables)
+    if (t >= 0) t = roots[next++];
 
   for (int n : der) d.der_var.push_back(emitter.row(n));
   for (std::size_t i = 0; i < events.size(); ++i) {
@@ -205,9 +220,8 @@ Decomposition decompose_dynamics(const model::Model& m) {
   }
   for (int n : piecewise) d.piecewise_arg_var.push_back(emitter.row(n));
   d.table_arg_var.assign(m.tables.size(), -1);
-  const auto& args = lowering.table_arguments();
-  for (std::size_t i = 0; i < args.size(); ++i)
-    if (args[i] >= 0) d.table_arg_var[i] = emitter.row(args[i]);
+  for (std::size_t i = 0; i < tables.size(); ++i)
+    if (tables[i] >= 0) d.table_arg_var[i] = emitter.row(tables[i]);
   d.n_step_vars = d.n_vars();
   for (std::size_t i = 0; i < outputs.size(); ++i) {
     d.output_var.push_back(emitter.row(outputs[i]));

@@ -67,6 +67,7 @@ class Lowering {
   Value binary(AuxOp op, int a, int b);
   Value with_scalar(AuxOp op, int a, const Scalar& s);
   Value integer_power(int base, long n);
+  int reciprocal(int x);
   Value table(int table, const Value& arg, const SourceLoc& loc, bool derivative = false);
 
   const model::Model& model_;
@@ -74,5 +75,10 @@ class Lowering {
   std::unordered_map<const model::Expr*, Value> memo_;  // lets are shared subtrees
   std::vector<int> table_args_;
 };
+
+// Re-associates the products reachable from `roots` so that shared pairs of
+// factors are computed once (products.cpp); returns the roots' new ids. The
+// old nodes stay in the DAG, unreachable.
+std::vector<int> reassociate_products(Dag& dag, const std::vector<int>& roots);
 
 }  // namespace taylorc::lower

@@ -99,16 +99,23 @@ Value Lowering::with_scalar(AuxOp op, int a, const Scalar& s) {
   return Value{false, {}, dag_.intern(std::move(n))};
 }
 
+// The node of 1 / x, when x is a series and c / x or c / x^2 is being lowered.
+int Lowering::reciprocal(int x) { return with_scalar(AuxOp::ScalarDiv, x, constant(1.0)).node; }
+
 // a^n by binary powering with squares; a^-n as 1 / a^n.
 Value Lowering::integer_power(int base, long n) {
-  if (n < 0) {
-    Value p = integer_power(base, -n);
-    Node d;
-    d.op = AuxOp::ScalarDiv;
-    d.args = {p.node};
-    d.scalar = constant(1.0);
-    return Value{false, {}, dag_.intern(std::move(d))};
+  // (c / x)^2 = c^2 (1 / x)^2 when c^2 is exact: the reciprocal of x is then
+  // shared with c' / x^2 (gravity's mu / r^2 and (R / r)^2 are one series).
+  const Node& b = dag_.node(base);
+  if (n == 2 && !b.is_state && b.op == AuxOp::ScalarDiv && b.scalar.kind == Scalar::Kind::Const &&
+      !b.scalar.reciprocal) {
+    const double c = b.scalar.value;
+    if (std::fma(c, c, -(c * c)) == 0.0 && std::isfinite(c * c)) {
+      const int sq = unary(AuxOp::Square, reciprocal(b.args[0])).node;
+      return c * c == 1.0 ? Value{false, {}, sq} : with_scalar(AuxOp::MulScalar, sq, constant(c * c));
+    }
   }
+  if (n < 0) return integer_power(reciprocal(base), -n);  // (1/a)^n: the same cost as 1/a^n, 1/a shared
   if (n == 1) return Value{false, {}, base};
   if (n == 2) return unary(AuxOp::Square, base);
   Value half = integer_power(base, n / 2);
@@ -216,7 +223,15 @@ Value Lowering::call(Func f, const std::vector<Value>& a, double exponent) {
                            power_of_two ? constant(1.0 / c) : Scalar{Scalar::Kind::Const, c, -1, true});
       }
       if (a[1].is_scalar) return with_scalar(AuxOp::DivScalar, as_node(a[0]), a[1].scalar);
-      if (a[0].is_scalar) return with_scalar(AuxOp::ScalarDiv, a[1].node, a[0].scalar);
+      if (a[0].is_scalar) {
+        // c / x^2 = c (1 / x)^2, sharing 1 / x (see integer_power).
+        const Node& den = dag_.node(a[1].node);
+        if (is_const(a[0]) && !den.is_state && den.op == AuxOp::Square) {
+          const int sq = unary(AuxOp::Square, reciprocal(den.args[0])).node;
+          return is_const(a[0], 1.0) ? Value{false, {}, sq} : with_scalar(AuxOp::MulScalar, sq, a[0].scalar);
+        }
+        return with_scalar(AuxOp::ScalarDiv, a[1].node, a[0].scalar);
+      }
       return binary(AuxOp::Div, a[0].node, a[1].node);
     case Func::Neg: return unary(AuxOp::Neg, as_node(a[0]));
     case Func::Pow: {

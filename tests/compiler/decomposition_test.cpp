@@ -39,6 +39,20 @@ TEST(Decomposition, LetsSharedNotCopied) {
   EXPECT_EQ(count(d, AuxOp::Square), 1) << to_string(d);
 }
 
+TEST(Decomposition, ProductsShareTheirCommonPairs) {
+  // As HORUS's V sin(chi) cos(gamma), V cos(chi) cos(gamma), V cos(gamma):
+  // V cos(gamma) once, then one product each (left to right: two each).
+  const auto d = dynamics(
+      "model pairs\nparam p = 2\nstate v = 1\nstate g = 0.1\nstate c = 0.2\n"
+      "der v = v * sin(c) * cos(g)\nder g = v * cos(c) * cos(g) * p\nder c = v * cos(g) / (1 + c)\n");
+  EXPECT_EQ(count(d, AuxOp::Mul), 3) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::MulScalar), 1) << to_string(d);
+  // A repeated factor stays a square: x * y * x * y * x -> (x^2 y^2) x, two squares.
+  const auto q = dynamics("model powers\nstate x = 1\nstate y = 2\nder x = x * y * x * y * x\nder y = x\n");
+  EXPECT_EQ(count(q, AuxOp::Square), 2) << to_string(q);
+  EXPECT_EQ(count(q, AuxOp::Mul), 2) << to_string(q);
+}
+
 TEST(Decomposition, SpecialisedOperations) {
   const auto d = dynamics(
       "model spec\nparam p = 2\nstate x = 1\n"

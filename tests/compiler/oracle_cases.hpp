@@ -46,7 +46,11 @@ namespace taylorc::testing {
     atan2(sin(x * y + T(3)), cos(x * y + T(3))) + cos(acos(T(0.3) * y)), 0.3, 0.7)                                     \
   /* rows constant over a step (of the parameter p = 0.7): products with them, divisions by them */                    \
   X(constant_rows, "x * sin(p) - y * sqrt(p)", x* sin(P) - y * sqrt(P), "y * cos(p) / (1 + p)",                        \
-    y * cos(P) / (T(1) + P), "x * exp(p) * y + x / sqrt(p)", x * exp(P) * y + x / sqrt(P), 0.4, 0.6)
+    y * cos(P) / (T(1) + P), "x * exp(p) * y + x / sqrt(p)", x * exp(P) * y + x / sqrt(P), 0.4, 0.6)                   \
+  /* products re-associated for sharing (products.cpp): shared pairs, repeated factors, constant factors last */       \
+  X(shared_products, "x * sin(y) * cos(x) * p - y * cos(y) * cos(x)", x* sin(y) * cos(x) * P - y * cos(y) * cos(x),    \
+    "x * cos(x) / (1 + y^2) + x * y * x * sin(p)", x * cos(x) / (T(1) + y * y) + x * y * x * sin(P),                   \
+    "x^3 * y^2 * x * cos(x) * y^2", x * x * x * y * y * x * cos(x) * y * y, 0.4, 0.6)
 
 struct OracleCase {
   const char* name;
