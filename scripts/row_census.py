@@ -6,12 +6,16 @@ A step computes the rows the derivatives, events and switching functions
 need (the output-only rows are skipped), and of the branch-guarded rows only
 those of the active branches (--branches: piecewise=branch; default: every
 guarded row counted as inactive). Prints the count per operation class and
-the cost per order k in multiply-adds (convolutions: k + 1 terms, etc.).
+the cost per order k in multiply-adds (convolutions: k + 1 terms, etc.);
+--order K: the exact sum terms of runtime/kernel/recurrences.hpp per order
+0..K and kind, and their total over a jet of order K.
 """
 import re, sys, argparse, collections
 
 ap = argparse.ArgumentParser()
 ap.add_argument("--branches", default="")
+ap.add_argument("--order", type=int, default=0,
+                help="also print the exact sum terms (multiply-adds) per order 0..ORDER and kind")
 a = ap.parse_args()
 active = {int(p): int(b) for p, b in (x.split("=") for x in a.branches.split(",") if x)}
 
@@ -71,3 +75,23 @@ print("rows in the listing: %d, step rows: %d, active in this step: %d" % (len(r
 for k in sorted(count, key=lambda c: -count[c]):
     print("  %-13s %4d" % (k, count[k]))
 print("multiply-adds per order k: %.1f k + %d (rows)" % (sum(cost[c] * n for c, n in count.items()), sum(count.values())))
+
+
+def terms(kind, k):
+    """Sum terms (multiply-adds) of one row of `kind` at order k >= 1 (recurrences.hpp)."""
+    half = (k + 1) // 2 + (1 if k % 2 == 0 else 0)
+    return {"product": k + 1, "division": k, "square": half, "sqrt": half - 1, "exp/log": k - 0.5,
+            "sin/cos": k, "pow": k, "atan2": 3 * k - 1, "inverse trig": k - 1}.get(kind, 0)
+
+
+if a.order:
+    kinds = [c for c in sorted(count, key=lambda c: -count[c]) if terms(c, 4)]
+    print("sum terms per order (rows x terms; exp/log: the mean of exp k and log k - 1; sin/cos per row):")
+    print("  k " + "".join("%13s" % c for c in kinds) + "        total")
+    total = 0
+    for k in range(1, a.order + 1):
+        row = [count[c] * terms(c, k) for c in kinds]
+        total += sum(row)
+        print("%3d " % k + "".join("%13g" % x for x in row) + "%13g" % sum(row))
+    print("jet of order %d: %g sum terms at orders 1..%d, plus %d rows x %d orders" %
+          (a.order, total, a.order, sum(count.values()), a.order + 1))

@@ -9,7 +9,7 @@
 // the model needs are rebuilt together: the pair of series factors that
 // occurs in the most monomials (at least two) becomes one product, shared,
 // until no pair is shared; the rest of each monomial is multiplied out, the
-// constant factors last (one-term `Scale` rows). A product of n series
+// product of its constant factors last (one one-term `Scale` row). A product of n series
 // factors never costs more than the n - 1 convolutions of the left-to-right
 // form. Rounding may differ in the last bits (another association).
 #include <algorithm>
@@ -253,11 +253,13 @@ class Reassociation {
       acc = acc < 0 ? p : product(acc, p);
       i = j;
     }
-    for (int c : m.constants) {
-      const int f = factor(c);
-      acc = acc < 0 ? f : product(acc, f);
-    }
-    return acc;
+    // The constant factors as one constant row (shared by every monomial with
+    // the same ones), then one single-term Scale.
+    std::vector<int> constants = m.constants;
+    std::sort(constants.begin(), constants.end());
+    int c = -1;
+    for (int f : constants) c = c < 0 ? factor(f) : product(c, factor(f));
+    return acc < 0 ? c : c < 0 ? acc : product(acc, c);
   }
 
   Dag& dag_;
