@@ -53,6 +53,16 @@ TEST(Decomposition, ProductsShareTheirCommonPairs) {
   EXPECT_EQ(count(q, AuxOp::Mul), 2) << to_string(q);
 }
 
+TEST(Decomposition, ReciprocalsShared) {
+  // Gravity's mu / r^2 and (R / r)^2, and a / r, use one 1 / r and one square.
+  const auto d = dynamics(
+      "model grav\nstate r = 2\nstate v = 1\n"
+      "der r = v / r\nder v = 4 / r^2 + (3 / r)^2 * v\n");
+  EXPECT_EQ(count(d, AuxOp::ScalarDiv), 1) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Div), 0) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Square), 1) << to_string(d);
+}
+
 TEST(Decomposition, SpecialisedOperations) {
   const auto d = dynamics(
       "model spec\nparam p = 2\nstate x = 1\n"

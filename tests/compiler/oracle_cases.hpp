@@ -50,7 +50,11 @@ namespace taylorc::testing {
   /* products re-associated for sharing (products.cpp): shared pairs, repeated factors, constant factors last */       \
   X(shared_products, "x * sin(y) * cos(x) * p - y * cos(y) * cos(x)", x* sin(y) * cos(x) * P - y * cos(y) * cos(x),    \
     "x * cos(x) / (1 + y^2) + x * y * x * sin(p)", x * cos(x) / (T(1) + y * y) + x * y * x * sin(P),                   \
-    "x^3 * y^2 * x * cos(x) * y^2", x * x * x * y * y * x * cos(x) * y * y, 0.4, 0.6)
+    "x^3 * y^2 * x * cos(x) * y^2", x * x * x * y * y * x * cos(x) * y * y, 0.4, 0.6)                                  \
+  /* reciprocals shared: c / y^2 and (c / y)^2 as powers of 1 / y, a / y as a * (1 / y) */                             \
+  X(shared_reciprocals, "3 / (y + 1)^2 - x / (y + 1)", T(3) / ((y + T(1)) * (y + T(1))) - x / (y + T(1)),              \
+    "(2 / (y + 1))^2 * x - y^-2", (T(2) / (y + T(1))) * (T(2) / (y + T(1))) * x - T(1) / (y * y),                      \
+    "x / y + sin(x) / y", x / y + sin(x) / y, 0.4, 0.6)
 
 struct OracleCase {
   const char* name;
