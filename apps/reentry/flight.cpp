@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
+#include <cstdio>
 #include <stdexcept>
 
 #include "apps/reentry/flight_recorder.hpp"
@@ -273,12 +273,12 @@ std::string FlightRecorder::describe_gstop(EventKind kind, int index, int from, 
       arg = info.output_names[i];
       break;
     }
-  std::ostringstream o;
+  // "%g" is what an ostream prints a double as by default; snprintf skips
+  // the stream's construction (most of a flight's logging cost).
+  char value[32] = "";
   if (lo >= 0 && lo < static_cast<int>(pw.breakpoints.size()))
-    o << arg << " = " << pw.breakpoints[static_cast<std::size_t>(lo)];
-  else o << arg;
-  o << " (piecewise " << index << ")";
-  return o.str();
+    std::snprintf(value, sizeof value, " = %g", pw.breakpoints[static_cast<std::size_t>(lo)]);
+  return arg + value + " (piecewise " + std::to_string(index) + ")";
 }
 
 void FlightRecorder::finish_at(double t, const double* x, const double* modes) {

@@ -125,6 +125,13 @@ void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptio
   const std::size_t n_sw = static_cast<std::size_t>(layer_.n_switches());
   ref_.assign(n_sw, T(0));
   ref_tol_.assign(n_sw, T(0));
+  same_arg_.assign(n_sw, 0);
+  tails_.assign(n_sw, T(-1));
+  for (std::size_t i = 0; i < n_sw; ++i) {
+    std::size_t j = 0;
+    while (state_.switches[j].arg_var != state_.switches[i].arg_var) ++j;
+    same_arg_[i] = static_cast<int>(j);
+  }
 
   events_.clear();
   for (int j = 0; j < layer_.n_events(); ++j) {
@@ -248,22 +255,40 @@ events::RootResult<T> EventEngine<T>::search(events::FinderKind kind, std::span<
 }
 
 template <class T>
-T EventEngine<T>::convergence_limit(const T* row, int order, T H, T scale) const {
+T EventEngine<T>::convergence_limit(const T* row, int order, const T* powers, T scale) const {
   // The step over which the function's polynomial is accurate to the
   // integrator's tolerance in its own units, from its last two
   // coefficients (as Eq. 25 for the states): (eps_g / |c_j|)^(1/j), eps_g
   // relative to the function's size, its change over the step or the size
   // of its terms (`scale`), whichever is largest.
+  const T H = powers[1];
   scale = std::max(scale, std::max(math::fabs(row[0]), math::fabs(row[1]) * H));
   const T eps_g = std::max(tolerance_ * scale, math::min_normal<T>());
   T limit = math::infinity<T>();
   for (int j = order - 1; j <= order; ++j) {
     const T a = math::fabs(row[j]);
     if (a == T(0)) continue;
-    const T hj = math::exp(math::log(eps_g / a) / T(j));
+    const T q = eps_g / a;
+    // The caller takes min(H, limit): a limit that is certainly >= H (q >=
+    // H^j with a margin far beyond the rounding of H^j and of exp(log(q)/j),
+    // a few hundred ulp) changes nothing, so its log and exp are skipped.
+    if (powers[j] >= math::min_normal<T>() && q >= powers[j] * (T(1) + T(1e-9))) {
+      if (H < limit) limit = H;
+      continue;
+    }
+    const T hj = math::exp(math::log(q) / T(j));
     if (hj < limit) limit = hj;
   }
   return limit;
+}
+
+template <class T>
+int EventEngine<T>::live_alias(int n_live, int arg_var, int side, T point) const {
+  for (int l = 0; l < n_live; ++l) {
+    const Live& x = live_[static_cast<std::size_t>(l)];
+    if (x.var == arg_var && x.side == side && x.point == point && x.alias < 0) return l;
+  }
+  return -1;
 }
 
 template <class T>
@@ -294,19 +319,37 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
   T limit = H;
   auto live = [&](int source, int side, const T* row, T scale) {
     live_[static_cast<std::size_t>(n_live++)] = Live{source, side};
-    if (options_.control_functions) limit = std::min(limit, convergence_limit(row, order, H, scale));
+    if (options_.control_functions) limit = std::min(limit, convergence_limit(row, order, powers, scale));
+  };
+  // A switch's function: its argument row less a point. Switches on the
+  // same row share the tail, and those on the same point too the search
+  // (the same polynomial: a duplicate's limit and root are the first's).
+  auto live_switch = [&](int i, int side, const T* row, T point) {
+    const int alias = live_alias(n_live, static_cast<int>(row - tape) / stride, side, point);
+    if (alias >= 0) live_[static_cast<std::size_t>(n_live++)] = Live{i, side, alias};
+    else live(i, side, row, T(0));
+    Live& x = live_[static_cast<std::size_t>(n_live - 1)];
+    x.var = static_cast<int>(row - tape) / stride;
+    x.point = point;
   };
   if (gstop_) {
     for (int i = 0; i < n_sw; ++i) {
       const Switch& sw = state_.switches[static_cast<std::size_t>(i)];
+      T& tail = tails_[static_cast<std::size_t>(i)];
+      tail = T(-1);
       if (sw.points.empty() || sw.arg_var < 0) continue;
       const T* row = row_of(sw.arg_var);
-      const T tail = abs_tail(row, powers, order);  // shared by both points
-      if (sw.region > 0 && !excluded(row[0] - sw.points[static_cast<std::size_t>(sw.region - 1)], tail, order))
-        live(i, -1, row, T(0));
-      if (sw.region < static_cast<int>(sw.points.size()) &&
-          !excluded(row[0] - sw.points[static_cast<std::size_t>(sw.region)], tail, order))
-        live(i, +1, row, T(0));
+      // Shared by both points, and by the switches on the same argument.
+      const T first = tails_[static_cast<std::size_t>(same_arg_[static_cast<std::size_t>(i)])];
+      tail = first >= T(0) ? first : abs_tail(row, powers, order);
+      if (sw.region > 0) {
+        const T point = sw.points[static_cast<std::size_t>(sw.region - 1)];
+        if (!excluded(row[0] - point, tail, order)) live_switch(i, -1, row, point);
+      }
+      if (sw.region < static_cast<int>(sw.points.size())) {
+        const T point = sw.points[static_cast<std::size_t>(sw.region)];
+        if (!excluded(row[0] - point, tail, order)) live_switch(i, +1, row, point);
+      }
     }
   }
   for (std::size_t i = 0; i < events_.size(); ++i) {
@@ -340,17 +383,29 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
   const bool forward = h > T(0);
   const T H_search = math::fabs(h);
   for (int l = 0; l < n_live; ++l) {
-    const Live& x = live_[static_cast<std::size_t>(l)];
+    Live& x = live_[static_cast<std::size_t>(l)];
     if (x.source < n_sw) {
+      if (x.alias >= 0) {
+        const Live& a = live_[static_cast<std::size_t>(x.alias)];
+        if (a.found)
+          candidates_[static_cast<std::size_t>(n_candidates_++)] = Candidate{a.s, x.source, x.side, a.crossing};
+        continue;
+      }
       const Switch& sw = state_.switches[static_cast<std::size_t>(x.source)];
       const T* row = row_of(sw.arg_var);
       std::copy(row, row + order + 1, g_.begin());
-      g_[0] = row[0] - sw.points[static_cast<std::size_t>(x.side < 0 ? sw.region - 1 : sw.region)];
+      g_[0] = row[0] - x.point;
+      x.found = false;
       if (monotone_without_root(g_.data(), powers, order, h)) continue;
       const events::Direction exit = x.side < 0 ? lower_exit(forward) : upper_exit(forward);
       const events::RootResult<T> r =
           search(options_.gstop_finder, std::span<const T>(g_.data(), g_.size()), h, exit, T(0));
-      if (r.found) add_candidate(r.s, x.source, x.side, r.crossing);
+      if (r.found) {
+        add_candidate(r.s, x.source, x.side, r.crossing);
+        x.found = true;
+        x.s = r.s;
+        x.crossing = candidates_[static_cast<std::size_t>(n_candidates_ - 1)].crossing;
+      }
     } else {
       Event& e = events_[static_cast<std::size_t>(x.source - n_sw)];
       if (e.cool_left >= H_search) continue;
@@ -407,6 +462,12 @@ typename EventEngine<T>::Fired EventEngine<T>::fire(const T* tape, int order, co
   for (int i = 0; i < n_sw; ++i) {
     const Switch& sw = state_.switches[static_cast<std::size_t>(i)];
     if (sw.arg_var < 0) continue;
+    const std::size_t first = static_cast<std::size_t>(same_arg_[static_cast<std::size_t>(i)]);
+    if (first < static_cast<std::size_t>(i)) {  // the same row: the same values
+      ref_[static_cast<std::size_t>(i)] = ref_[first];
+      ref_tol_[static_cast<std::size_t>(i)] = ref_tol_[first];
+      continue;
+    }
     const std::span<const T> row(tape + static_cast<std::ptrdiff_t>(sw.arg_var) * stride,
                                  static_cast<std::size_t>(order) + 1);
     ref_[static_cast<std::size_t>(i)] = events::poly_eval(row, cut_);

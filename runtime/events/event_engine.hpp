@@ -205,6 +205,15 @@ class EventEngine {
   struct Live {
     int source = 0;  // as Candidate
     int side = 0;
+    // An earlier live entry with the same function (a switch on the same
+    // argument row and point, e.g. three piecewise definitions on H with the
+    // same breakpoints): its search result is taken, not searched again.
+    int alias = -1;
+    int var = -1;  // switches: the argument row, and the point
+    T point = T(0);
+    bool found = false;  // pass 2's result for this function
+    T s = T(0);
+    int crossing = 0;
   };
   struct Candidate {
     T s;
@@ -213,7 +222,8 @@ class EventEngine {
     int crossing;
   };
 
-  T convergence_limit(const T* row, int order, T H, T scale) const;
+  T convergence_limit(const T* row, int order, const T* powers, T scale) const;
+  int live_alias(int n_live, int arg_var, int side, T point) const;
   T terms_scale(const Event& e, const T* tape, int stride) const;
   events::RootResult<T> search(events::FinderKind kind, std::span<const T> g, T h, events::Direction direction,
                                T window);
@@ -230,6 +240,10 @@ class EventEngine {
   std::vector<Event> events_;
   // Per switch: the argument at the last event, and its rounding level.
   std::vector<T> ref_, ref_tol_;
+  // Per switch: the first switch on the same argument row (itself if none),
+  // and its sum_k |x_k| H^k in the current step (-1: not computed).
+  std::vector<int> same_arg_;
+  std::vector<T> tails_;
   std::vector<discontinuity::Firing> firing_;  // fire()'s list
 
   std::vector<T> g_;        // a function's coefficients, order + 1

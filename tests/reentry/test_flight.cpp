@@ -71,6 +71,14 @@ TEST(Reference, EndsAtTaemWithinTheConstraints) {
   // the dead band twice; 5 nodes of each control table.
   EXPECT_EQ(r.gstops_piecewise, 31);
   EXPECT_EQ(r.gstops_table, 10);
+  // Their log (reentry compare's marks): the breakpoint as printed by
+  // "%g" (z_3 = r0 h3 / (r0 - h3) = 32161.90 m), the knot from 1.
+  std::map<std::string, int> what;
+  for (const LoggedGStop& g : r.gstops) ++what[g.what];
+  EXPECT_EQ(r.gstops.size(), 41u);
+  EXPECT_EQ(what["H = 86000 (piecewise 0)"], 1);
+  EXPECT_EQ(what["H = 32161.9 (piecewise 2)"], 1);
+  EXPECT_EQ(what["alpha_profile knot 5"], 1);
   const auto c = constraint_values(r, 0.02);
   for (double v : c) EXPECT_LE(v, 1e-5);
 }
