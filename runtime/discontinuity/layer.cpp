@@ -11,22 +11,25 @@ namespace taylorc::discontinuity {
 
 template <class T>
 Layer<T>::Layer(const KernelInfo& info, const char* who) : info_(&info), who_(who) {
-  const auto require = [who](bool ok, const std::string& what) {
-    if (!ok) throw std::invalid_argument(std::string(who) + ": " + what);
+  // The message is composed only on failure (a layer is made per flight).
+  const auto require = [who](bool ok, auto&& what) {
+    if (!ok) throw std::invalid_argument(std::string(who) + ": " + what());
   };
-  require(static_cast<int>(info.piecewise.size()) == info.n_piecewise,
-          "the kernel has " + std::to_string(info.n_piecewise) + " piecewise definitions but describes " +
-              std::to_string(info.piecewise.size()) + " (KernelInfo::piecewise)");
+  require(static_cast<int>(info.piecewise.size()) == info.n_piecewise, [&] {
+    return "the kernel has " + std::to_string(info.n_piecewise) + " piecewise definitions but describes " +
+           std::to_string(info.piecewise.size()) + " (KernelInfo::piecewise)";
+  });
   const auto valid_row = [&](int v) { return v >= 0 && v < info.n_vars; };
   for (std::size_t p = 0; p < info.piecewise.size(); ++p) {
     const PiecewiseInfo& pw = info.piecewise[p];
-    require(valid_row(pw.arg_var), "piecewise " + std::to_string(p) + ": argument row out of range");
+    require(valid_row(pw.arg_var), [&] { return "piecewise " + std::to_string(p) + ": argument row out of range"; });
     for (std::size_t j = 0; j < pw.breakpoints.size(); ++j)
       require(std::isfinite(pw.breakpoints[j]) && (j == 0 || pw.breakpoints[j] > pw.breakpoints[j - 1]),
-              "piecewise " + std::to_string(p) + ": breakpoints must be finite and increasing");
+              [&] { return "piecewise " + std::to_string(p) + ": breakpoints must be finite and increasing"; });
   }
   for (const TableInfo& t : info.tables)
-    require(t.arg_var == -1 || valid_row(t.arg_var), "table '" + t.name + "': argument row out of range");
+    require(t.arg_var == -1 || valid_row(t.arg_var),
+            [&] { return "table '" + t.name + "': argument row out of range"; });
   n_piecewise_ = static_cast<int>(info.piecewise.size());
   n_tables_ = static_cast<int>(info.tables.size());
   check_event_actions(info, who);

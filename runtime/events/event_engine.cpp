@@ -11,8 +11,14 @@ namespace taylorc {
 
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("EventEngine: " + what);
+void require(bool ok, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string("EventEngine: ") + what);
+}
+
+// The message is composed only on failure (prepare runs once per flight).
+template <class Message>
+void require_that(bool ok, Message&& what) {
+  if (!ok) throw std::invalid_argument("EventEngine: " + what());
 }
 
 template <class T>
@@ -116,9 +122,10 @@ void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptio
   root_options_ = {};
   root_options_.max_iterations = options.max_iterations;
   n_vars_ = info.n_vars;
-  require(info.tables.size() == info.table_names.size(),
-          "the kernel has " + std::to_string(info.table_names.size()) + " tables but describes " +
-              std::to_string(info.tables.size()) + " (KernelInfo::tables)");
+  require_that(info.tables.size() == info.table_names.size(), [&] {
+    return "the kernel has " + std::to_string(info.table_names.size()) + " tables but describes " +
+           std::to_string(info.tables.size()) + " (KernelInfo::tables)";
+  });
   layer_ = discontinuity::Layer<T>(info, who);
   layer_.init(state_, options.log);
   state_.jump.enabled = options.sensitivity_jumps;
@@ -138,9 +145,11 @@ void EventEngine<T>::prepare(const KernelInfo& info, int order, const EventOptio
     const EventInfo& ev = info.events[static_cast<std::size_t>(j)];
     Event x;
     x.var = ev.var;
-    require(ev.scale_vars.size() <= x.terms.size(), "event " + ev.name + " has more than two terms");
+    require_that(ev.scale_vars.size() <= x.terms.size(),
+                 [&] { return "event " + ev.name + " has more than two terms"; });
     for (std::size_t t = 0; t < ev.scale_vars.size(); ++t) {
-      require(ev.scale_vars[t] >= 0 && ev.scale_vars[t] < info.n_vars, "event " + ev.name + ": term row out of range");
+      require_that(ev.scale_vars[t] >= 0 && ev.scale_vars[t] < info.n_vars,
+                   [&] { return "event " + ev.name + ": term row out of range"; });
       x.terms[t] = ev.scale_vars[t];
     }
     x.direction = ev.direction;

@@ -48,15 +48,16 @@ T abs_value(T x) {
   return math::fabs(x);
 }
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("TaylorIntegrator: " + what);
+void require(bool ok, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string("TaylorIntegrator: ") + what);
 }
 
 // Tolerance vector: the option's vector if given, else the scalar expanded.
 template <class T>
 Vector<T> expand_tolerance(const Vector<T>& given, T scalar, int n, const char* name) {
   if (given.size() == 0) return Vector<T>::Constant(n, scalar);
-  require(given.size() == n, std::string(name) + " must have one entry per state");
+  if (given.size() != n)
+    throw std::invalid_argument(std::string("TaylorIntegrator: ") + name + " must have one entry per state");
   return given;
 }
 
