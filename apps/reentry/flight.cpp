@@ -124,6 +124,32 @@ Simulator::Simulator(std::shared_ptr<const Kernel<double>> kernel) : kernel_(std
   has_wind_ = t_wind_[0] >= 0 && t_wind_[1] >= 0 && t_wind_[2] >= 0;
   const char* limits[3] = {"q_c", "n_g", "q_bar"};
   for (int c = 0; c < 3; ++c) out_limit_[static_cast<std::size_t>(c)] = output_index_of(info, limits[c]);
+  // A piecewise definition's G-stops are named by its argument (an output
+  // of the model, e.g. H or Mach) and the breakpoint crossed, printed as
+  // "%g" (an ostream's default).
+  for (std::size_t p = 0; p < info.piecewise.size(); ++p) {
+    const PiecewiseInfo& pw = info.piecewise[p];
+    std::string arg = "argument";
+    for (std::size_t i = 0; i < info.output_var.size(); ++i)
+      if (info.output_var[i] == pw.arg_var) {
+        arg = info.output_names[i];
+        break;
+      }
+    const std::string tail = " (piecewise " + std::to_string(p) + ")";
+    std::vector<std::string> names;
+    for (double b : pw.breakpoints) {
+      char value[32];
+      std::snprintf(value, sizeof value, " = %g", b);
+      names.push_back(arg + value + tail);
+    }
+    names.push_back(arg + tail);
+    piecewise_gstops_.push_back(std::move(names));
+  }
+}
+
+const std::string& Simulator::piecewise_gstop(int p, int lo) const {
+  const std::vector<std::string>& names = piecewise_gstops_.at(static_cast<std::size_t>(p));
+  return lo >= 0 && lo + 1 < static_cast<int>(names.size()) ? names[static_cast<std::size_t>(lo)] : names.back();
 }
 
 Profile Simulator::default_profile() const {
@@ -260,25 +286,10 @@ void FlightRecorder::sample(double t, const double* x, const double* modes) {
 }
 
 std::string FlightRecorder::describe_gstop(EventKind kind, int index, int from, int to) const {
-  const KernelInfo& info = sim_->info();
   const int lo = std::min(from, to);
   if (kind == EventKind::table)
-    return info.tables.at(static_cast<std::size_t>(index)).name + " knot " + std::to_string(lo + 1);
-  // A piecewise definition: named by its argument (an output of the model,
-  // e.g. H or Mach) and the breakpoint crossed.
-  const PiecewiseInfo& pw = info.piecewise.at(static_cast<std::size_t>(index));
-  std::string arg = "argument";
-  for (std::size_t i = 0; i < info.output_var.size(); ++i)
-    if (info.output_var[i] == pw.arg_var) {
-      arg = info.output_names[i];
-      break;
-    }
-  // "%g" is what an ostream prints a double as by default; snprintf skips
-  // the stream's construction (most of a flight's logging cost).
-  char value[32] = "";
-  if (lo >= 0 && lo < static_cast<int>(pw.breakpoints.size()))
-    std::snprintf(value, sizeof value, " = %g", pw.breakpoints[static_cast<std::size_t>(lo)]);
-  return arg + value + " (piecewise " + std::to_string(index) + ")";
+    return sim_->info().tables.at(static_cast<std::size_t>(index)).name + " knot " + std::to_string(lo + 1);
+  return sim_->piecewise_gstop(index, lo);
 }
 
 void FlightRecorder::finish_at(double t, const double* x, const double* modes) {

@@ -205,6 +205,10 @@ class Simulator {
   }
   bool cartesian() const { return cartesian_; }
   int limit_output(int c) const { return out_limit_[static_cast<std::size_t>(c)]; }
+  // How a G-stop of piecewise definition p at breakpoint lo is logged
+  // ("H = 86000 (piecewise 0)"; lo out of range: "H (piecewise 0)"), made
+  // once here rather than per G-stop of every flight.
+  const std::string& piecewise_gstop(int p, int lo) const;
 
  private:
   std::shared_ptr<const Kernel<double>> kernel_;
@@ -215,6 +219,9 @@ class Simulator {
   std::array<int, 3> out_limit_{-1, -1, -1};  // outputs q_c, n_g, q_bar
   bool cartesian_ = false;                    // states x, y, z, vx, vy, vz, Q
   std::array<int, 6> out_spherical_{};        // outputs r, tau, delta, V, gamma, chi
+  // Per piecewise definition: its breakpoints' G-stop names, then the name
+  // without a breakpoint.
+  std::vector<std::vector<std::string>> piecewise_gstops_;
 };
 
 }  // namespace taylorc::reentry

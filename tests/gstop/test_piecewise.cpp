@@ -92,6 +92,49 @@ TEST(Piecewise, StateArgumentCrossingsMatchClosedForm) {
   }
 }
 
+// Three definitions on the same argument, two on the same points (the
+// engine searches a shared point once, HORUS's atmosphere): x' = 1 + x up
+// to x = 1 (t1 = ln 2), then 3 up to x = 3 (t2 = t1 + 2/3), then 8.
+const char* kSharedPoints = R"(model shared_points
+state x = 0
+let a = piecewise(x) {
+    < 1 : 1 + x
+    else : 2
+}
+let b = piecewise(x) {
+    < 1 : 0
+    else : 1
+}
+let c = piecewise(x) {
+    < 1 : 0
+    < 3 : 0
+    else : 5
+}
+der x = a + b + c
+)";
+
+TEST(Piecewise, DefinitionsOnTheSamePointsSwitchTogether) {
+  const auto k = kernel_from(kSharedPoints);
+  TaylorIntegrator<double> ti(*k, tolerance(1e-15));
+  const double T = 2.0, t1 = std::log(2.0), t2 = t1 + 2.0 / 3.0;
+  const auto r = ti.propagate_until(T);
+  ASSERT_EQ(r.status, IntegratorStatus::Success);
+  EXPECT_LT(std::abs(ti.state()[0] - (3.0 + 8.0 * (T - t2))), 1e-13);
+  const auto& log = ti.event_log();
+  ASSERT_EQ(log.size(), 4u);
+  for (int i = 0; i < 3; ++i) {  // all three at x = 1, in index order
+    EXPECT_EQ(log[static_cast<std::size_t>(i)].index, i);
+    EXPECT_EQ(log[static_cast<std::size_t>(i)].to, 1);
+    EXPECT_LT(std::abs(log[static_cast<std::size_t>(i)].t - t1), 1e-14);
+  }
+  EXPECT_EQ(log[3].index, 2);
+  EXPECT_EQ(log[3].to, 2);
+  EXPECT_LT(std::abs(log[3].t - t2), 1e-14);
+  EXPECT_EQ(ti.branch(0), 1);
+  EXPECT_EQ(ti.branch(1), 1);
+  EXPECT_EQ(ti.branch(2), 2);
+}
+
 TEST(Piecewise, BackwardIntegrationSwitchesTheOtherWay) {
   // From t = 5 back to 0 through both breakpoints of the time switch.
   const auto k = kernel_from(kTimeSwitch);
