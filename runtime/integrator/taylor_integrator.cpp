@@ -298,13 +298,15 @@ StepResult<T> TaylorIntegrator<T>::do_step(int direction, T bound, bool& lands) 
       return {status, T(0), time()};
     }
   }
-  engine_.elapse(abs_value(h));
+  const bool has_functions = engine_.has_functions();
+  if (has_functions) engine_.elapse(abs_value(h));  // else no cooldowns to run down
   // The controller's step, not the clipped one, feeds growth; after a cut,
   // at most the caller's bound (else repeated cuts would grow it unbounded).
   last_h_ = hit.found && p.h_abs > bound ? bound : p.h_abs;
   StepResult<T> out{IntegratorStatus::Success, h, time()};
   if (!hit.found) {
-    engine_.note_step(false, abs_value(h), time());
+    // Without functions nothing is ever cut, so the Zeno run stays at 0.
+    if (has_functions) engine_.note_step(false, abs_value(h), time());
     out.n_events = static_cast<int>(engine_.fired_count() - fired_before);
     return out;
   }
