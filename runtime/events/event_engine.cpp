@@ -333,12 +333,12 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
   // A switch's function: its argument row less a point. Switches on the
   // same row share the tail, and those on the same point too the search
   // (the same polynomial: a duplicate's limit and root are the first's).
-  auto live_switch = [&](int i, int side, const T* row, T point) {
-    const int alias = live_alias(n_live, static_cast<int>(row - tape) / stride, side, point);
+  auto live_switch = [&](int i, int side, int var, T point) {
+    const int alias = live_alias(n_live, var, side, point);
     if (alias >= 0) live_[static_cast<std::size_t>(n_live++)] = Live{i, side, alias};
-    else live(i, side, row, T(0));
+    else live(i, side, row_of(var), T(0));
     Live& x = live_[static_cast<std::size_t>(n_live - 1)];
-    x.var = static_cast<int>(row - tape) / stride;
+    x.var = var;
     x.point = point;
   };
   if (gstop_) {
@@ -353,11 +353,11 @@ typename EventEngine<T>::Hit EventEngine<T>::find(const T* tape, int order, T h,
       tail = first >= T(0) ? first : abs_tail(row, powers, order);
       if (sw.region > 0) {
         const T point = sw.points[static_cast<std::size_t>(sw.region - 1)];
-        if (!excluded(row[0] - point, tail, order)) live_switch(i, -1, row, point);
+        if (!excluded(row[0] - point, tail, order)) live_switch(i, -1, sw.arg_var, point);
       }
       if (sw.region < static_cast<int>(sw.points.size())) {
         const T point = sw.points[static_cast<std::size_t>(sw.region)];
-        if (!excluded(row[0] - point, tail, order)) live_switch(i, +1, row, point);
+        if (!excluded(row[0] - point, tail, order)) live_switch(i, +1, sw.arg_var, point);
       }
     }
   }
