@@ -48,15 +48,16 @@ T abs_value(T x) {
   return math::fabs(x);
 }
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("TaylorIntegrator: " + what);
+void require(bool ok, const char* what) {
+  if (!ok) throw std::invalid_argument(std::string("TaylorIntegrator: ") + what);
 }
 
 // Tolerance vector: the option's vector if given, else the scalar expanded.
 template <class T>
 Vector<T> expand_tolerance(const Vector<T>& given, T scalar, int n, const char* name) {
   if (given.size() == 0) return Vector<T>::Constant(n, scalar);
-  require(given.size() == n, std::string(name) + " must have one entry per state");
+  if (given.size() != n)
+    throw std::invalid_argument(std::string("TaylorIntegrator: ") + name + " must have one entry per state");
   return given;
 }
 
@@ -297,13 +298,15 @@ StepResult<T> TaylorIntegrator<T>::do_step(int direction, T bound, bool& lands) 
       return {status, T(0), time()};
     }
   }
-  engine_.elapse(abs_value(h));
+  const bool has_functions = engine_.has_functions();
+  if (has_functions) engine_.elapse(abs_value(h));  // else no cooldowns to run down
   // The controller's step, not the clipped one, feeds growth; after a cut,
   // at most the caller's bound (else repeated cuts would grow it unbounded).
   last_h_ = hit.found && p.h_abs > bound ? bound : p.h_abs;
   StepResult<T> out{IntegratorStatus::Success, h, time()};
   if (!hit.found) {
-    engine_.note_step(false, abs_value(h), time());
+    // Without functions nothing is ever cut, so the Zeno run stays at 0.
+    if (has_functions) engine_.note_step(false, abs_value(h), time());
     out.n_events = static_cast<int>(engine_.fired_count() - fired_before);
     return out;
   }
