@@ -1,9 +1,11 @@
 // A batch kernel of any backend against the batch interpreter (the oracle),
-// bit for bit, at orders 0, 5 and 19: every row each lane computes.
+// bit for bit, at orders 0, 5 and 19 (or the orders given): every row each
+// lane computes.
 #pragma once
 
 #include <gtest/gtest.h>
 
+#include <initializer_list>
 #include <string>
 
 #include "compiler/backend/interp/batch_interpreter.hpp"
@@ -11,13 +13,14 @@
 
 namespace taylorc::batch_test {
 
-inline void expect_matches_batch_interpreter(const BatchKernel<double>& kernel, const model::Model& m, Branches mode) {
+inline void expect_matches_batch_interpreter(const BatchKernel<double>& kernel, const model::Model& m, Branches mode,
+                                             std::initializer_list<int> orders = {0, 5, 19}) {
   const auto interp = make_batch_interpreter<double>(m, kernel.width());
   const auto& scalar = dynamic_cast<const InterpretedKernel<double>&>(interp->scalar());
   const Decomposition& d = scalar.lowered().dynamics;
   const KernelInfo& info = interp->info();
   const int w = kernel.width();
-  for (const int order : {0, 5, 19}) {
+  for (const int order : orders) {
     SCOPED_TRACE(m.name + " W=" + std::to_string(w) + " order " + std::to_string(order));
     Batch a(scalar, w, order, 7 + static_cast<unsigned>(order), mode);
     Batch b(scalar, w, order, 7 + static_cast<unsigned>(order), mode);

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "compiler/backend/interp/batch_interpreter.hpp"
@@ -56,6 +57,42 @@ TEST(BatchJit, DefaultWidthIsTheHostsWidest) {
   const auto k = jit_compile_batch(load_model_file(std::string(TAYLORC_MODELS_DIR) + "/kepler.ode"));
   EXPECT_EQ(k->width(), w);
   EXPECT_THROW(jit_compile_batch(load_model_file(std::string(TAYLORC_MODELS_DIR) + "/kepler.ode"), 9), CompileError);
+}
+
+// The Unrolled batch shape (batch_unrolled.hpp) at its order, and its
+// compact code at the other orders, bit for bit the batch interpreter.
+model::Model shipped(const std::string& file) { return load_model_file(std::string(TAYLORC_MODELS_DIR) + "/" + file); }
+
+std::shared_ptr<const BatchKernel<double>> unrolled_batch(const model::Model& m, int width, int order) {
+  JitOptions o;
+  o.shape = JitShape::Unrolled;
+  o.order = order;
+  auto k = jit_compile_batch(m, width, o);
+  EXPECT_EQ(batch_jit_stats(*k)->shape, JitShape::Unrolled);
+  EXPECT_EQ(batch_jit_stats(*k)->order, order);
+  return k;
+}
+
+// Every shipped model at order 5 but, for the test's time (their unrolled
+// compiles dominate it), horus.ode (horus_wind.ode without the wind) and
+// horus_cartesian.ode (the same row kinds in other coordinates; the compact
+// batch test above covers both); horus_wind at order 3.
+TEST(BatchJitUnrolled, EveryShippedModelMatchesTheBatchInterpreterAtItsOrder) {
+  for (const std::string& f : shipped_models()) {
+    if (f == "horus.ode" || f == "horus_cartesian.ode") continue;
+    const model::Model m = shipped(f);
+    const Branches mode = f == "ball.ode" ? Branches::Shifted : Branches::FromState;
+    const int order = f == "horus_wind.ode" ? 3 : 5;
+    batch_test::expect_matches_batch_interpreter(*unrolled_batch(m, 4, order), m, mode, {order});
+  }
+}
+
+// The other widths at order 19; order 0 runs the compact code.
+TEST(BatchJitUnrolled, KeplerAndTheBallAtOrder19AndTheCompactCodeForOthers) {
+  const std::pair<const char*, int> cases[] = {{"kepler.ode", 8}, {"ball.ode", 2}, {"ball.ode", 1}};
+  for (const auto& [f, w] : cases)
+    batch_test::expect_matches_batch_interpreter(*unrolled_batch(shipped(f), w, 19), shipped(f), Branches::Shifted,
+                                                 {19, 0});
 }
 
 // The ball on JIT kernels: the batch integrator gives the scalar JIT

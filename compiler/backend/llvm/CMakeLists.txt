@@ -15,6 +15,7 @@ add_library(compiler_llvm
   compact_plan.cpp
   compact_emitter.cpp
   batch_emitter.cpp
+  batch_unrolled.cpp
   ir_emitter.cpp
   # IR -> machine code
   host_target.cpp

@@ -1,6 +1,8 @@
 // The LLVM backend's batch kernels (issue 12): a model -> a JIT-compiled
 // BatchKernel<double> (runtime/kernel/batch_kernel.hpp) of W lanes, the
-// Compact shape on <W x double> (batch_emitter.hpp).
+// Compact shape on <W x double> (batch_emitter.hpp), or with an order given
+// the Unrolled shape at that order (batch_unrolled.hpp; Auto: when its cold
+// compile fits the batch budget).
 //
 //   auto k = taylorc::jit_compile_batch(model);       // W = host_batch_width()
 //   k->jet(tape, 19, inputs);                         // lane-minor tape
@@ -26,7 +28,8 @@ namespace taylorc {
 // AVX-512, 4 with AVX, else 2.
 int host_batch_width();
 
-// width 0: host_batch_width(). opts: the scalar kernel's options, and the
+// width 0: host_batch_width(). opts: the scalar kernel's options, the
+// batch shape's (shape, order, auto_compile_budget_s, quick_codegen) and the
 // disk cache's (use_disk_cache, cache_dir, verbose); the batch code is
 // always exact: fast-math options do not apply to it.
 std::shared_ptr<const BatchKernel<double>> jit_compile_batch(const model::Model& m, int width = 0,
@@ -34,6 +37,8 @@ std::shared_ptr<const BatchKernel<double>> jit_compile_batch(const model::Model&
 
 struct BatchJitStats {
   int width = 0;
+  JitShape shape = JitShape::Compact;  // the shape compiled (JitOptions::shape and order, see batch_unrolled.hpp)
+  int order = -1;                      // Unrolled: the compiled order (others run compact batch code)
   JitCacheHit cache = JitCacheHit::None;
   double compile_ms = 0.0;  // wall time of the request (scalar kernel and look-ups included)
   double link_ms = 0.0;     // linking the object (cold or from disk)

@@ -1,8 +1,10 @@
 #include "compiler/backend/llvm/emit_common.hpp"
 
+#include <cstddef>
 #include <string>
 
 #include "compiler/source/diagnostic.hpp"
+#include "runtime/kernel/batch_kernel.hpp"
 #include "runtime/kernel/kernel.hpp"
 
 namespace taylorc::llvm_backend {
@@ -19,6 +21,22 @@ std::string row_label(int v) {
   std::string s = "u";
   s += std::to_string(v);
   return s;
+}
+
+// BatchInputs<double> as IR: five pointers (t is the lanes' array), then
+// skip_outputs.
+static_assert(offsetof(BatchInputs<double>, skip_outputs) == 5 * sizeof(void*));
+llvm::StructType* batch_inputs_type(llvm::LLVMContext& ctx) {
+  llvm::Type* ptr = llvm::PointerType::getUnqual(ctx);
+  return llvm::StructType::get(ctx, {ptr, ptr, ptr, ptr, ptr, llvm::Type::getInt32Ty(ctx)});
+}
+
+// The lanes of element `index` of a lane-minor array of `element`s, aligned
+// as one element (the arrays are plain arrays of doubles and ints).
+llvm::Value* load_lanes(llvm::IRBuilder<>& ir, llvm::Type* element, llvm::Value* base, int index, unsigned lanes) {
+  llvm::Value* p = ir.CreateConstInBoundsGEP1_64(element, base, static_cast<std::uint64_t>(index) * lanes);
+  return ir.CreateAlignedLoad(llvm::FixedVectorType::get(element, lanes), p,
+                              llvm::Align(element->getScalarSizeInBits() / 8));
 }
 
 void mark_pointer_args(llvm::Function* f, std::initializer_list<unsigned> noalias) {
@@ -79,13 +97,27 @@ llvm::Function* declare_action_values(llvm::Module& m, ScalarType s, llvm::Strin
   return f;
 }
 
-ScalarLoader::ScalarLoader(llvm::IRBuilder<>& ir, ScalarType s, Sources src, InputCounts counts)
-    : ir_(ir), real_(scalar_llvm_type(ir.getContext(), s)), src_(src), counts_(counts) {}
+ScalarLoader::ScalarLoader(llvm::IRBuilder<>& ir, ScalarType s, Sources src, InputCounts counts, unsigned lanes)
+    : ir_(ir), real_(scalar_llvm_type(ir.getContext(), s)), lanes_(lanes), src_(src), counts_(counts) {
+  if (lanes_ && s != ScalarType::Double) throw CompileError("taylorc: LLVM backend: batch kernels are double only");
+}
 
-ScalarLoader::Sources ScalarLoader::from_step_inputs(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* in) {
+ScalarLoader::Sources ScalarLoader::from_step_inputs(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* in,
+                                                     unsigned lanes) {
+  llvm::Type* ptr = llvm::PointerType::getUnqual(ir.getContext());
+  if (lanes) {
+    llvm::StructType* st = batch_inputs_type(ir.getContext());
+    auto field = [&](unsigned f, const char* name) { return ir.CreateLoad(ptr, ir.CreateStructGEP(st, in, f), name); };
+    Sources src;
+    src.t = load_lanes(ir, ir.getDoubleTy(), field(kFieldT, "t.lanes"), 0, lanes);
+    src.params = field(kFieldParams, "params");
+    src.modes = field(kFieldModes, "modes");
+    src.table_segments = field(kFieldTableSegments, "table_segments");
+    src.branches = field(kFieldBranches, "branches");
+    return src;
+  }
   llvm::Module& m = *ir.GetInsertBlock()->getModule();
   llvm::StructType* st = step_inputs_type(m, s);
-  llvm::Type* ptr = llvm::PointerType::getUnqual(ir.getContext());
   auto field = [&](unsigned f, llvm::Type* type, const char* name) {
     return ir.CreateLoad(type, ir.CreateStructGEP(st, in, f), name);
   };
@@ -98,8 +130,9 @@ ScalarLoader::Sources ScalarLoader::from_step_inputs(llvm::IRBuilder<>& ir, Scal
   return src;
 }
 
-llvm::Value* ScalarLoader::skip_outputs(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* in) {
-  llvm::StructType* st = step_inputs_type(*ir.GetInsertBlock()->getModule(), s);
+llvm::Value* ScalarLoader::skip_outputs(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* in, unsigned lanes) {
+  llvm::StructType* st =
+      lanes ? batch_inputs_type(ir.getContext()) : step_inputs_type(*ir.GetInsertBlock()->getModule(), s);
   llvm::Value* flag = ir.CreateLoad(ir.getInt32Ty(), ir.CreateStructGEP(st, in, kFieldSkipOutputs), "skip_outputs");
   return ir.CreateICmpNE(flag, ir.getInt32(0));
 }
@@ -107,6 +140,7 @@ llvm::Value* ScalarLoader::skip_outputs(llvm::IRBuilder<>& ir, ScalarType s, llv
 llvm::Value* ScalarLoader::load(llvm::Value* base, int index, const char* what, int limit) {
   if (!base) throw CompileError(std::string("taylorc: LLVM backend: ") + what + " values are not available here");
   if (index < 0 || index >= limit) bad_input(std::string(what) + " index " + std::to_string(index) + " out of range");
+  if (lanes_) return load_lanes(ir_, real_, base, index, lanes_);
   return ir_.CreateLoad(real_, ir_.CreateConstInBoundsGEP1_64(real_, base, static_cast<std::uint64_t>(index)));
 }
 
@@ -114,8 +148,9 @@ llvm::Value* ScalarLoader::value(const Scalar& s) {
   if (s.kind == Scalar::Kind::Const) {
     // reciprocal: 1/value rounded in T, as the interpreter's T(1) / T(value)
     // (the IR builder folds it with correctly rounded APFloat division).
-    llvm::Constant* c = llvm::ConstantFP::get(real_, s.value);
-    return s.reciprocal ? ir_.CreateFDiv(llvm::ConstantFP::get(real_, 1.0), c) : c;
+    llvm::Type* type = lanes_ ? llvm::FixedVectorType::get(real_, lanes_) : real_;  // vectors: splat
+    llvm::Constant* c = llvm::ConstantFP::get(type, s.value);
+    return s.reciprocal ? ir_.CreateFDiv(llvm::ConstantFP::get(type, 1.0), c) : c;
   }
   const auto key = std::make_pair(static_cast<int>(s.kind), s.index);
   if (auto it = loaded_.find(key); it != loaded_.end()) return it->second;
@@ -139,14 +174,21 @@ llvm::Value* ScalarLoader::branch(int index, int n_branches) {
   if (index < 0 || index >= counts_.n_piecewise) bad_input("piecewise index " + std::to_string(index));
   llvm::Type* i32 = ir_.getInt32Ty();
   llvm::Value* b =
-      ir_.CreateLoad(i32, ir_.CreateConstInBoundsGEP1_64(i32, src_.branches, static_cast<std::uint64_t>(index)),
-                     "branch" + std::to_string(index));
+      lanes_
+          ? load_lanes(ir_, i32, src_.branches, index, lanes_)
+          : ir_.CreateLoad(i32, ir_.CreateConstInBoundsGEP1_64(i32, src_.branches, static_cast<std::uint64_t>(index)),
+                           "branch" + std::to_string(index));
   // Out-of-range branches select the last one rather than reading past the
   // operand list.
-  llvm::Value* last = ir_.getInt32(n_branches - 1);
+  llvm::Value* last = llvm::ConstantInt::get(b->getType(), static_cast<std::uint64_t>(n_branches - 1));
   b = ir_.CreateSelect(ir_.CreateICmpULT(b, last), b, last);
   branches_.emplace(index, b);
   return b;
+}
+
+llvm::Value* ScalarLoader::branch_is(int index, int n_branches, int b) {
+  llvm::Value* active = branch(index, n_branches);
+  return ir_.CreateICmpEQ(active, llvm::ConstantInt::get(active->getType(), static_cast<std::uint64_t>(b)));
 }
 
 std::vector<RowGuard> row_guards(const Decomposition& d) {

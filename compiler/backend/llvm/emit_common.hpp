@@ -19,6 +19,10 @@ struct EmitConfig {
   ScalarType scalar = ScalarType::Double;
   bool fp_contract = false;
   bool fast_math = false;
+  // 0: a scalar kernel (StepInputs<T>). W > 0: a batch kernel of W lanes
+  // (double only): every value a <W x double>, the tape and the inputs
+  // lane-minor (BatchInputs<double>, runtime/kernel/batch_kernel.hpp).
+  unsigned lanes = 0;
   llvm::FastMathFlags fast_math_flags() const;
 };
 
@@ -53,23 +57,30 @@ class ScalarLoader {
     llvm::Value* branches = nullptr;
   };
 
-  ScalarLoader(llvm::IRBuilder<>& ir, ScalarType s, Sources src, InputCounts counts);
-  // The five StepInputs fields, loaded from `in` at the builder's position.
-  static Sources from_step_inputs(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* in);
+  // lanes > 0: a batch kernel's inputs (EmitConfig::lanes): every value is
+  // the vector of the lanes' values, read from the lane-minor arrays.
+  ScalarLoader(llvm::IRBuilder<>& ir, ScalarType s, Sources src, InputCounts counts, unsigned lanes = 0);
+  // The five StepInputs fields (lanes > 0: BatchInputs<double>, whose t is
+  // the lanes' array), loaded from `in` at the builder's position.
+  static Sources from_step_inputs(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* in, unsigned lanes = 0);
 
-  // StepInputs::skip_outputs != 0 (i1), loaded from `in` at the builder's position.
-  static llvm::Value* skip_outputs(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* in);
+  // StepInputs::skip_outputs != 0 (i1), loaded from `in` at the builder's
+  // position (lanes > 0: BatchInputs::skip_outputs).
+  static llvm::Value* skip_outputs(llvm::IRBuilder<>& ir, ScalarType s, llvm::Value* in, unsigned lanes = 0);
 
   llvm::Value* value(const Scalar& s);
   llvm::Value* t() const { return src_.t; }
-  // The active branch of piecewise definition `index` (i32).
+  // The active branch of piecewise definition `index` (i32; batch: <W x i32>).
   llvm::Value* branch(int index, int n_branches);
+  // branch(index, n_branches) == b (i1; batch: <W x i1>, per lane).
+  llvm::Value* branch_is(int index, int n_branches, int b);
 
  private:
   llvm::Value* load(llvm::Value* base, int index, const char* what, int limit);
 
   llvm::IRBuilder<>& ir_;
   llvm::Type* real_;
+  unsigned lanes_;
   Sources src_;
   InputCounts counts_;
   std::map<std::pair<int, int>, llvm::Value*> loaded_;  // (kind, index)

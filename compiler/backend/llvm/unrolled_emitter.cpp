@@ -14,16 +14,21 @@ namespace {
 
 // Rows are row numbers, orders are ints known while emitting. Coefficients
 // computed in the current function are SSA values; others are loaded from
-// the tape (once per function).
+// the tape (once per function). lanes > 0 (EmitConfig::lanes): every value
+// is a <lanes x double> of one coefficient of the batch's trajectories, the
+// tape lane-minor, loaded and stored with the alignment of a double.
 class UnrolledPolicy {
  public:
   using Row = int;
   using Index = int;
 
-  UnrolledPolicy(llvm::IRBuilder<>& ir, ScalarType s, int n_vars, int n_states, int order_k)
+  UnrolledPolicy(llvm::IRBuilder<>& ir, ScalarType s, int n_vars, int n_states, int order_k, unsigned lanes = 0)
       : ir_(ir),
         scalar_(s),
-        real_(scalar_llvm_type(ir.getContext(), s)),
+        real_(lanes ? static_cast<llvm::Type*>(llvm::FixedVectorType::get(scalar_llvm_type(ir.getContext(), s), lanes))
+                    : scalar_llvm_type(ir.getContext(), s)),
+        align_(lanes ? llvm::Align(alignof(double)) : llvm::Align(8)),
+        lanes_(lanes),
         stride_(order_k + 1),
         values_(cells(n_vars, order_k), nullptr),
         generation_(cells(n_vars, order_k), 0),
@@ -69,7 +74,8 @@ class UnrolledPolicy {
     if (!computed_[c] || !tape_)
       throw std::logic_error("unrolled emitter: u" + std::to_string(r) + " order " + std::to_string(j) +
                              " read before it is computed");
-    return remember(c, ir_.CreateLoad(real_, address(r, j)));
+    return remember(
+        c, lanes_ ? ir_.CreateAlignedLoad(real_, address(r, j), align_) : ir_.CreateLoad(real_, address(r, j)));
   }
   // A coefficient given by the function's inputs (e.g. a state argument).
   void provide(int r, int j, llvm::Value* v) {
@@ -81,7 +87,8 @@ class UnrolledPolicy {
     const std::size_t c = cell(r, k_);
     computed_[c] = true;
     remember(c, v);
-    if (tape_) ir_.CreateStore(v, address(r, k_));
+    if (tape_ && lanes_) ir_.CreateAlignedStore(v, address(r, k_), align_);
+    else if (tape_) ir_.CreateStore(v, address(r, k_));
   }
 
   template <class F>
@@ -117,6 +124,8 @@ class UnrolledPolicy {
   llvm::IRBuilder<>& ir_;
   ScalarType scalar_;
   llvm::Type* real_;
+  llvm::Align align_;  // batch tapes: a double's
+  unsigned lanes_;
   llvm::Value* tape_ = nullptr;
   int stride_;
   int k_ = 0;
@@ -150,11 +159,10 @@ void emit_row(UnrolledPolicy& p, RecurrenceEmitter<UnrolledPolicy>& rec, ScalarL
   const AuxVar& a = d.var(v);
   if (a.op == AuxOp::Select) {
     const int n = static_cast<int>(a.args.size());
-    llvm::Value* branch = loader.branch(a.index, n);
+    // Batch lanes blend: each lane takes its own branch's coefficient.
     llvm::Value* w = p.coef(a.args.back(), p.k());
     for (int i = n - 2; i >= 0; --i)
-      w = ir.CreateSelect(ir.CreateICmpEQ(branch, ir.getInt32(static_cast<std::uint32_t>(i))),
-                          p.coef(a.args[static_cast<std::size_t>(i)], p.k()), w);
+      w = ir.CreateSelect(loader.branch_is(a.index, n, i), p.coef(a.args[static_cast<std::size_t>(i)], p.k()), w);
     p.set(v, w);
     return;
   }
@@ -180,7 +188,7 @@ class SegmentedJet {
         calls_(llvm::BasicBlock::Create(m.getContext(), "entry", jet)),
         head_(m.getContext()),
         body_(m.getContext()),
-        p_(body_, cfg.scalar, d.n_vars(), d.n_states, order_k),
+        p_(body_, cfg.scalar, d.n_vars(), d.n_states, order_k, cfg.lanes),
         rec_(p_) {
     head_.setFastMathFlags(cfg.fast_math_flags());
     body_.setFastMathFlags(cfg.fast_math_flags());
@@ -222,7 +230,7 @@ class SegmentedJet {
     llvm::LLVMContext& ctx = m_.getContext();
     auto* outputs = llvm::BasicBlock::Create(ctx, "outputs", jet_);
     auto* done = llvm::BasicBlock::Create(ctx, "done", jet_);
-    calls_.CreateCondBr(ScalarLoader::skip_outputs(calls_, cfg_.scalar, jet_->getArg(2)), done, outputs);
+    calls_.CreateCondBr(ScalarLoader::skip_outputs(calls_, cfg_.scalar, jet_->getArg(2), cfg_.lanes), done, outputs);
     calls_.SetInsertPoint(outputs);
     begin_segment();
     for (int k = 0; k <= order_k_; ++k) {
@@ -260,7 +268,8 @@ class SegmentedJet {
     // Inputs are loaded in the entry block, which dominates every row, also
     // those in guarded blocks.
     head_.SetInsertPoint(llvm::BasicBlock::Create(ctx, "entry", f));
-    loader_.emplace(head_, cfg_.scalar, ScalarLoader::from_step_inputs(head_, cfg_.scalar, f->getArg(1)), counts_);
+    loader_.emplace(head_, cfg_.scalar, ScalarLoader::from_step_inputs(head_, cfg_.scalar, f->getArg(1), cfg_.lanes),
+                    counts_, cfg_.lanes);
     rows_ = llvm::BasicBlock::Create(ctx, "rows", f);
     body_.SetInsertPoint(rows_);
     p_.begin_function(f->getArg(0));
@@ -274,7 +283,8 @@ class SegmentedJet {
   }
 
   // Rows emitted from here on are computed only while g holds
-  // (`if (in.branches[p] == b)`, one block per run of rows with one guard).
+  // (`if (in.branches[p] == b)`, one block per run of rows with one guard;
+  // batch lanes: while some lane is in that branch).
   void set_guard(const RowGuard& g) {
     if (g == guard_) return;
     if (guard_.active()) {
@@ -289,8 +299,8 @@ class SegmentedJet {
     const std::string name = "branch" + std::to_string(g.piecewise) + "." + std::to_string(g.branch);
     auto* then = llvm::BasicBlock::Create(ctx, name, f);
     guard_end_ = llvm::BasicBlock::Create(ctx, name + ".end", f);
-    llvm::Value* active = body_.CreateICmpEQ(loader_->branch(g.piecewise, g.n_branches),
-                                             body_.getInt32(static_cast<std::uint32_t>(g.branch)));
+    llvm::Value* active = loader_->branch_is(g.piecewise, g.n_branches, g.branch);
+    if (cfg_.lanes) active = body_.CreateOrReduce(active);
     body_.CreateCondBr(active, then, guard_end_);
     body_.SetInsertPoint(then);
     p_.begin_conditional();
