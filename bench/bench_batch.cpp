@@ -1,7 +1,7 @@
 // Batch mode (issue 12): the Kepler jet in ns per trajectory-step at orders
 // 11 and 19, scalar JIT kernels (compact and unrolled) against the JIT's
-// batch kernels of W lanes (compact shape on <W x double>): the time of one
-// batch call divided by W. And whole integrations (BM_*Integration): Kepler,
+// batch kernels of W lanes (compact and unrolled shapes on <W x double>):
+// the time of one batch call divided by W. And whole integrations (BM_*Integration): Kepler,
 // 100 orbits from pericentre at e = 0.5 (+1e-3 per lane), tol 1e-8 (order
 // 11) and 1e-15 (order 19), heyoka's anchor problem (kepler_heyoka), in ns
 // per trajectory-step: scalar TaylorIntegrator vs BatchTaylorIntegrator of W
@@ -47,11 +47,12 @@ void scalar_jet(benchmark::State& state, JitShape shape) {
       static_cast<double>(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void batch_jet(benchmark::State& state) {
+void batch_jet(benchmark::State& state, JitShape shape) {
   const int order = static_cast<int>(state.range(0));
   const int w = static_cast<int>(state.range(1));
   JitOptions opts;
   opts.order = order;
+  opts.shape = shape;
   const auto k = jit_compile_batch(kepler(), w, opts);
   const KernelInfo& info = k->info();
   std::vector<double> tape(static_cast<std::size_t>(info.n_vars * (order + 1) * w));
@@ -112,7 +113,9 @@ void scalar_integration(benchmark::State& state) {
 void batch_integration(benchmark::State& state) {
   const int order = static_cast<int>(state.range(0));
   const int w = static_cast<int>(state.range(1));
-  const auto k = jit_compile_batch(kepler(), w);
+  JitOptions opts;
+  opts.order = order;  // the JIT's choice for this order: unrolled for Kepler
+  const auto k = jit_compile_batch(kepler(), w, opts);
   std::int64_t steps = 0;
   for (auto _ : state) {
     BatchTaylorIntegrator<double> bi(*k, kepler_options(order));
@@ -131,12 +134,15 @@ void batch_integration(benchmark::State& state) {
 
 void BM_ScalarCompact(benchmark::State& s) { scalar_jet(s, JitShape::Compact); }
 void BM_ScalarUnrolled(benchmark::State& s) { scalar_jet(s, JitShape::Unrolled); }
+void BM_BatchCompact(benchmark::State& s) { batch_jet(s, JitShape::Compact); }
+void BM_BatchUnrolled(benchmark::State& s) { batch_jet(s, JitShape::Unrolled); }
 
 }  // namespace
 
 BENCHMARK(BM_ScalarCompact)->Arg(11)->Arg(19);
 BENCHMARK(BM_ScalarUnrolled)->Arg(11)->Arg(19);
-BENCHMARK(batch_jet)->ArgsProduct({{11, 19}, {1, 2, 4, 8}});
+BENCHMARK(BM_BatchCompact)->ArgsProduct({{11, 19}, {1, 2, 4, 8}});
+BENCHMARK(BM_BatchUnrolled)->ArgsProduct({{11, 19}, {1, 2, 4, 8}});
 BENCHMARK(scalar_integration)->Arg(11)->Arg(19)->Unit(benchmark::kMillisecond);
 BENCHMARK(batch_integration)->ArgsProduct({{11, 19}, {1, 4, 8}})->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

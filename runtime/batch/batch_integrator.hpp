@@ -110,9 +110,9 @@ class BatchTaylorIntegrator {
   int order_ = 0;
   int n_states_ = 0;
   std::vector<Lane> lanes_;
-  std::vector<T> tape_;  // the batch tape, lane-minor
-  std::vector<T> t_, params_, modes_, segments_;
-  std::vector<std::int32_t> branches_;
+  BatchVector<T> tape_;  // the batch tape, lane-minor
+  BatchVector<T> t_, params_, modes_, segments_;
+  BatchVector<std::int32_t> branches_;
   BatchStats stats_;
 };
 

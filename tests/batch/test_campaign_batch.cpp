@@ -23,7 +23,9 @@ std::string without_cpu(const CampaignRow& row) {
   return line.substr(0, line.rfind(','));
 }
 
-void check_campaign(bool wind, double tol, int width) {
+// shape: the JIT's (auto: the unrolled batch shape at W <= the host's
+// width); "compact" keeps a test's cold compiles cheap.
+void check_campaign(bool wind, double tol, int width, const char* shape = "auto") {
   SCOPED_TRACE(std::string(wind ? "wind" : "no wind") + " tol " + std::to_string(tol) + " W " + std::to_string(width));
   CampaignOptions o;
   o.n = 7;  // not a multiple of the width: refill and a ragged last round
@@ -31,6 +33,7 @@ void check_campaign(bool wind, double tol, int width) {
   o.wind = wind;
   o.controls = ControlDraw::uniform;
   o.tol = tol;
+  o.jit_shape = shape;
   o.batch = 1;
   const Campaign scalar(o);
   ASSERT_EQ(scalar.batch_width(), 1);
@@ -53,7 +56,7 @@ void check_campaign(bool wind, double tol, int width) {
 
 TEST(CampaignBatch, HorusLanesGiveTheScalarRows) { check_campaign(false, 1e-8, 4); }
 TEST(CampaignBatch, HorusWindLanesGiveTheScalarRows) { check_campaign(true, 1e-8, 8); }
-TEST(CampaignBatch, HorusWindTightToleranceTwoLanes) { check_campaign(true, 1e-12, 2); }
+TEST(CampaignBatch, HorusWindTightToleranceTwoLanes) { check_campaign(true, 1e-12, 2, "compact"); }
 
 // --batch auto (campaign_batch_width.hpp): the widest native width, but 1
 // where a cold batch kernel would cost more than it saves.

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "compiler/backend/llvm/batch_jit.hpp"
 #include "compiler/backend/llvm/ir_emitter.hpp"
 #include "compiler/backend/llvm/unrolled_emitter.hpp"
 #include "compiler/source/diagnostic.hpp"
@@ -12,9 +13,12 @@ BatchSpec resolve_batch_spec(const Decomposition& dynamics, const JitOptions& op
   // The scalar rules (option checks, the hard limit), with the batch cost
   // and budget.
   JitOptions scaled = opts;
+  // Lanes wider than the host's vectors (W = 8 on AVX2: two registers per
+  // value) double the unrolled code's register pressure: it spills, and ran
+  // slower than the compact batch code at high orders (docs/batch.md).
+  if (opts.shape == JitShape::Auto && width > host_batch_width()) scaled.shape = JitShape::Compact;
   scaled.auto_compile_budget_s = opts.auto_compile_budget_s * kBatchBudgetFactor / kBatchUnrolledCostFactor;
   const ModuleSpec s = resolve_spec(dynamics, scaled, ScalarType::Double, InputCounts{});
-  (void)width;  // W = 4 and 8 compile in about the same time (one or two registers per value)
   BatchSpec spec;
   spec.shape = s.shape;
   spec.order = s.order;

@@ -39,7 +39,8 @@ inline constexpr double kBatchUnrolledCostFactor = 1.5;
 inline constexpr double kBatchBudgetFactor = 3.0;
 
 // Resolves JitOptions::shape and order for a batch of `width` lanes (Auto:
-// Unrolled when an order is given and its estimated cold compile fits the
+// Unrolled when an order is given, the lanes fit one host vector register
+// (width <= host_batch_width()) and the estimated cold compile fits the
 // batch budget; Unrolled beyond kUnrolledMaxCost is refused).
 BatchSpec resolve_batch_spec(const Decomposition& dynamics, const JitOptions& opts, int width);
 
