@@ -116,7 +116,7 @@ void batch_integration(benchmark::State& state) {
   JitOptions opts;
   opts.order = order;  // the JIT's choice for this order: unrolled for Kepler
   const auto k = jit_compile_batch(kepler(), w, opts);
-  std::int64_t steps = 0;
+  std::int64_t steps = 0, rounds = 0, scalar_jets = 0;
   for (auto _ : state) {
     BatchTaylorIntegrator<double> bi(*k, kepler_options(order));
     bi.run(
@@ -127,7 +127,13 @@ void batch_integration(benchmark::State& state) {
           return kKeplerEnd;
         },
         [&](int, const TaylorIntegrator<double>&, const PropagateResult<double>& r) { steps += r.n_steps; });
+    rounds += bi.stats().rounds;
+    scalar_jets += bi.stats().scalar_jets;
   }
+  // Per trajectory-step: batch jet calls and jets the lanes' scalar kernel
+  // recomputed (LaneKernel fallbacks).
+  state.counters["rounds_per_step"] = static_cast<double>(rounds) / static_cast<double>(steps);
+  state.counters["scalar_jets_per_step"] = static_cast<double>(scalar_jets) / static_cast<double>(steps);
   state.counters["ns_per_trajectory_step"] =
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
