@@ -126,6 +126,7 @@ nlohmann::ordered_json campaign_summary(const CampaignOptions& o, const std::vec
   j["threads"] = run.threads;
   j["threads_total"] = run.threads_total > 0 ? run.threads_total : run.threads;
   j["ranks"] = run.ranks;
+  j["batch"] = run.batch;
   j["resumed_rows"] = run.resumed_rows;
   j["interrupted"] = run.interrupted;
   return j;
@@ -140,9 +141,10 @@ std::string campaign_one_line(const std::vector<CampaignRow>& rows, const RunInf
   }
   const double flown = static_cast<double>(rows.size() - static_cast<std::size_t>(run.resumed_rows));
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%zu trajectories%s in %.2f s (%d thread%s%s, %.0f/s, CPU %.2f s):", rows.size(),
+  std::snprintf(buf, sizeof buf, "%zu trajectories%s in %.2f s (%d thread%s%s%s, %.0f/s, CPU %.2f s):", rows.size(),
                 run.interrupted ? " (interrupted)" : "", run.wall_s, run.threads, run.threads == 1 ? "" : "s",
                 run.ranks > 1 ? (", " + std::to_string(run.ranks) + " ranks").c_str() : "",
+                run.batch > 1 ? (", batch " + std::to_string(run.batch)).c_str() : "",
                 run.wall_s > 0 ? flown / run.wall_s : 0.0, cpu_us * 1e-6);
   std::ostringstream o;
   o << buf;

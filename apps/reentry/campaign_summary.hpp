@@ -26,6 +26,7 @@ struct RunInfo {
   int threads = 1;        // per rank
   int threads_total = 0;  // over all ranks (0: threads)
   int ranks = 1;
+  int batch = 1;  // trajectories per kernel call (--batch auto's choice)
   bool interrupted = false;
   std::int64_t resumed_rows = 0;  // rows read back from the file (--resume)
 };
@@ -34,7 +35,7 @@ struct RunInfo {
 // terminal, failed, quantities {t, H, mach, d_deg, V, gamma_deg, chi_deg,
 // Q, q_c_max, n_g_max, q_bar_max, steps, gstops, cpu_us: statistics},
 // violations {trajectories, q_c, n_g, q_bar}, cpu_s, wall_s,
-// trajectories_per_s, threads, ranks, interrupted.
+// trajectories_per_s, threads, ranks, batch, interrupted.
 nlohmann::ordered_json campaign_summary(const CampaignOptions& o, const std::vector<CampaignRow>& rows,
                                         const RunInfo& run);
 

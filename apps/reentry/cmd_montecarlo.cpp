@@ -93,6 +93,7 @@ int montecarlo(const MonteCarloArgs& a) {
     const Campaign campaign(o);
     RunInfo run;
     run.ranks = mpi.size();
+    run.batch = campaign.batch_width();
     run.threads = resolve_threads(a.threads);
     run.resumed_rows = static_cast<std::int64_t>(cp.rows.size());
     const auto begin = static_cast<std::int64_t>(cp.rows.size());

@@ -135,6 +135,7 @@ TEST(MonteCarlo, SummaryCountsAreTheRows) {
   for (const char* k : {"seed", "options", "statuses", "wall_s", "trajectories_per_s", "threads"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["threads"], 2);
+  EXPECT_EQ(j["batch"], 1);  // the generated C++ has no batch kernels
   for (const char* k : {"mean", "std", "min", "max", "p5", "p50", "p95"}) EXPECT_TRUE(j["quantities"]["Q"].contains(k));
 }
 
