@@ -402,12 +402,9 @@ class OdeintIntegrator {
     for (int j = 0; j < n_ev_; ++j) {
       const std::size_t k = static_cast<std::size_t>(j);
       const T motion = rhs_.derivative(info().events[k].var) * T(direction_);
-      // An event just fired on a stage's crossing keeps the sign after it
-      // while it moves towards that side with the new modes (reaching it is
-      // not a second crossing); moving away, the sign of the side it is on
-      // (an `any` event would else fire again at the next step end).
-      const bool keeps = stage_modes_.crossed_in_attempt(j) != 0 && sign_of(motion) == sig_[k];
-      if (!keeps) sig_[k] = g0_[k] != T(0) ? sign_of(g0_[k]) : sign_of(motion);
+      // An event just fired on a stage's crossing may keep the sign after it.
+      if (!stage_modes_.keeps_sign_after(j, sign_of(motion), sig_[k]))
+        sig_[k] = g0_[k] != T(0) ? sign_of(g0_[k]) : sign_of(motion);
     }
     stage_modes_.begin_attempt();
     have_f_ = true;

@@ -263,11 +263,8 @@ IntegratorStatus RkfIntegrator<T>::start_point(int direction, bool after_event) 
       held = 1;
     } else if (held && abs_value(g) <= hair_[static_cast<std::size_t>(fn)]) {
       // Still on the root it fired on earlier (another event fired here).
-    } else if (after_event && stage_modes_.crossed_in_attempt(j) && motion == sig) {
-      // Fired on a stage's crossing (do_step) and still moving towards it
-      // with the new modes: keeps the sign after it, so that reaching that
-      // side is not a second crossing. Moving away, it stays on the side
-      // it is on (below): an `any` event would else fire again there.
+    } else if (after_event && stage_modes_.keeps_sign_after(j, motion, sig)) {
+      // Fired on a stage's crossing (do_step): the sign after it.
     } else {
       sig = g != T(0) ? sign_of(g) : motion;
       held = 0;

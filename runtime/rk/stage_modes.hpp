@@ -89,6 +89,15 @@ class StageModes {
   int crossed_in_attempt(int j) const { return latch_[static_cast<std::size_t>(j)]; }
   // Event j's record dropped (the step end decided it does not fire).
   void forget_crossing(int j) { latch_[static_cast<std::size_t>(j)] = 0; }
+  // At the start of the step after event j fired on a stage's crossing
+  // (the end still on the side before its root): whether its sign stays
+  // `sign_after`, the side after the root. Only while its function, with
+  // the new modes, moves towards that side (`motion`): reaching it is then
+  // not a second crossing. Moving away, the side it is on holds, else an
+  // `any` event would fire again at the next step end.
+  bool keeps_sign_after(int j, int motion, int sign_after) const {
+    return crossed_in_attempt(j) != 0 && motion == sign_after;
+  }
 
   // f(t, x) (order 0 or 1, as KernelRhs::eval_selected) with the modes
   // that hold at x: crossing(j, g) is event j's crossing (nonzero: its

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "runtime/integrator/taylor_integrator.hpp"
 #include "runtime/rk/rkf_integrator.hpp"
@@ -370,15 +371,24 @@ event ground: h down -> stop
 // drives x back below 1, so a step whose stages pass x = 1 ends with x < 1. The stage's crossing is latched and
 // fires with the step; before, RKF5(6) without G-stop fired it late (x(3) = +1.137 instead of -1 at both
 // tolerances). Exact: x = t up to 1, then 2 - t.
-TEST(RkfEvents, StageModesLatchACrossingTheStepEndDoesNotShow) {
+// x' = m, m = 1 from x = 0, with the event `flip: x - 1 <event>`, flown by RKF5(6) without G-stop to t = 3
+// at tolerances 1e-8 and 1e-12; check(rkf, result, tol) after each flight that succeeded.
+template <class Check>
+void fly_sliding_surface(const std::string& event, Check&& check) {
   const auto k =
-      rk_test::kernel_from("model slide\nstate x = 0\nmode m = 1\nder x = m\nevent flip: x - 1 up -> m = -1\n");
+      rk_test::kernel_from("model slide\nstate x = 0\nmode m = 1\nder x = m\nevent flip: x - 1 " + event + "\n");
   for (double tol : {1e-8, 1e-12}) {
     RkOptions<double> o = rk_test::tolerance(tol);
     o.gstop = false;
     RkfIntegrator<double> rkf(*k, o);
     const auto r = rkf.propagate_until(3.0);
     ASSERT_EQ(r.status, IntegratorStatus::Success) << tol;
+    check(rkf, r, tol);
+  }
+}
+
+TEST(RkfEvents, StageModesLatchACrossingTheStepEndDoesNotShow) {
+  fly_sliding_surface("up -> m = -1", [](const RkfIntegrator<double>& rkf, const auto& r, double tol) {
     ASSERT_EQ(rkf.event_log().size(), 1u) << tol;
     EXPECT_EQ(rkf.modes()[0], -1.0);
     const double t_flip = rkf.event_log()[0].t;
@@ -389,7 +399,7 @@ TEST(RkfEvents, StageModesLatchACrossingTheStepEndDoesNotShow) {
     EXPECT_GT(t_flip, 1.0);
     EXPECT_LT(t_flip, 2.0);
     EXPECT_NEAR(rkf.state()[0], -1.0, 1.0);
-  }
+  });
 }
 
 // The same surface with an `any` event that toggles the mode: fired on a stage's crossing, the step end is still
@@ -397,18 +407,11 @@ TEST(RkfEvents, StageModesLatchACrossingTheStepEndDoesNotShow) {
 // sign after the latched crossing holds until the function reaches it or moves away without crossing. Before, the
 // next step end fired `flip` again and m went back to +1.
 TEST(RkfEvents, AnyDirectionEventLatchedOnAStageFiresOnce) {
-  const auto k =
-      rk_test::kernel_from("model slide\nstate x = 0\nmode m = 1\nder x = m\nevent flip: x - 1 any -> m = -m\n");
-  for (double tol : {1e-8, 1e-12}) {
-    RkOptions<double> o = rk_test::tolerance(tol);
-    o.gstop = false;
-    RkfIntegrator<double> rkf(*k, o);
-    const auto r = rkf.propagate_until(3.0);
-    ASSERT_EQ(r.status, IntegratorStatus::Success) << tol;
+  fly_sliding_surface("any -> m = -m", [](const RkfIntegrator<double>& rkf, const auto&, double tol) {
     EXPECT_EQ(rkf.event_log().size(), 1u) << tol;
     EXPECT_EQ(rkf.modes()[0], -1.0) << tol;
     EXPECT_NEAR(rkf.state()[0], -1.0, 1.0) << tol;
-  }
+  });
 }
 
 }  // namespace

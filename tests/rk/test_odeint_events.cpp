@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <initializer_list>
 #include <string>
 #include <utility>
 #include <vector>
@@ -252,30 +253,41 @@ TEST(OdeintEvents, StageModesSwitchTheEquationsAtTheRoot) {
 // before t = 3 (x(3) off by 2.6), and on HORUS with wind at 1e-10 dopri5,
 // whose estimate sees the jump of f at every such step, crawled along the
 // surface (10^6 steps of 5e-8 s). Exact: x = t up to 1, then 2 - t.
-TEST(OdeintEvents, StageModesLatchACrossingTheStepEndDoesNotShow) {
+// x' = m, m = 1 from x = 0, with the event `flip: x - 1 <event>`, flown to t = 3 by both methods at each of
+// `tols`; check(ode, result, method, tol) after each flight that succeeded.
+template <class Check>
+void fly_sliding_surface(const std::string& event, std::initializer_list<double> tols, Check&& check) {
   const auto k =
-      rk_test::kernel_from("model slide\nstate x = 0\nmode m = 1\nder x = m\nevent flip: x - 1 up -> m = -1\n");
+      rk_test::kernel_from("model slide\nstate x = 0\nmode m = 1\nder x = m\nevent flip: x - 1 " + event + "\n");
   for (OdeintMethod m : kMethods) {
-    for (double tol : {1e-8, 1e-12}) {
+    for (double tol : tols) {
       OdeintOptions<double> o = odeint_tolerance(tol);
       o.max_steps = 100000;
       OdeintIntegrator<double> ode(*k, m, o);
       const auto r = ode.propagate_until(3.0);
       ASSERT_EQ(r.status, IntegratorStatus::Success) << to_string(m) << " " << tol;
-      ASSERT_EQ(ode.event_log().size(), 1u) << to_string(m) << " " << tol;
-      const auto& e = ode.event_log()[0];
-      EXPECT_EQ(ode.event_name(e), "flip");
-      EXPECT_EQ(ode.modes()[0], -1.0);
-      std::printf("  sliding surface %s tol %.0e: flip logged at t - 1 = %.2e, x(3) + 1 = %.2e (%lld steps)\n",
-                  to_string(m), tol, e.t - 1.0, ode.state()[0] + 1.0, static_cast<long long>(r.n_steps));
-      EXPECT_LT(r.n_steps, 1000);
-      // rkf78's estimate is blind to the jump (StageModesSwitchTheEquationsAtTheRoot): its step over the root is
-      // accepted whole, so only dopri5 is held to the tolerance.
-      const double bound = m == OdeintMethod::dopri5 ? 1e3 * tol : 0.1;
-      EXPECT_LT(std::abs(e.t - 1.0), bound);
-      EXPECT_NEAR(ode.state()[0], -1.0, bound);
+      check(ode, r, m, tol);
     }
   }
+}
+
+TEST(OdeintEvents, StageModesLatchACrossingTheStepEndDoesNotShow) {
+  fly_sliding_surface(
+      "up -> m = -1", {1e-8, 1e-12},
+      [](const OdeintIntegrator<double>& ode, const auto& r, OdeintMethod m, double tol) {
+        ASSERT_EQ(ode.event_log().size(), 1u) << to_string(m) << " " << tol;
+        const auto& e = ode.event_log()[0];
+        EXPECT_EQ(ode.event_name(e), "flip");
+        EXPECT_EQ(ode.modes()[0], -1.0);
+        std::printf("  sliding surface %s tol %.0e: flip logged at t - 1 = %.2e, x(3) + 1 = %.2e (%lld steps)\n",
+                    to_string(m), tol, e.t - 1.0, ode.state()[0] + 1.0, static_cast<long long>(r.n_steps));
+        EXPECT_LT(r.n_steps, 1000);
+        // rkf78's estimate is blind to the jump (StageModesSwitchTheEquationsAtTheRoot): its step over the root is
+        // accepted whole, so only dopri5 is held to the tolerance.
+        const double bound = m == OdeintMethod::dopri5 ? 1e3 * tol : 0.1;
+        EXPECT_LT(std::abs(e.t - 1.0), bound);
+        EXPECT_NEAR(ode.state()[0], -1.0, bound);
+      });
 }
 
 // As RkfEvents.AnyDirectionEventLatchedOnAStageFiresOnce: an `any` event fired on a stage's crossing does not
@@ -284,21 +296,13 @@ TEST(OdeintEvents, StageModesLatchACrossingTheStepEndDoesNotShow) {
 // back through the root, a second (down) crossing the exact solution does not have: a root just fired at a step
 // end has no hold in OdeintIntegrator (RkfIntegrator's G-stop "hair"); known limitation, docs/events.md.
 TEST(OdeintEvents, AnyDirectionEventLatchedOnAStageFiresOnce) {
-  const auto k =
-      rk_test::kernel_from("model slide\nstate x = 0\nmode m = 1\nder x = m\nevent flip: x - 1 any -> m = -m\n");
-  for (OdeintMethod m : kMethods) {
-    for (double tol : {1e-8, 1e-10}) {
-      OdeintOptions<double> o = odeint_tolerance(tol);
-      o.max_steps = 100000;
-      OdeintIntegrator<double> ode(*k, m, o);
-      const auto r = ode.propagate_until(3.0);
-      ASSERT_EQ(r.status, IntegratorStatus::Success) << to_string(m) << " " << tol;
-      EXPECT_EQ(ode.event_log().size(), 1u) << to_string(m) << " " << tol;
-      EXPECT_EQ(ode.modes()[0], -1.0) << to_string(m) << " " << tol;
-      const double bound = m == OdeintMethod::dopri5 ? 1e3 * tol : 0.1;
-      EXPECT_NEAR(ode.state()[0], -1.0, bound) << to_string(m) << " " << tol;
-    }
-  }
+  fly_sliding_surface("any -> m = -m", {1e-8, 1e-10},
+                      [](const OdeintIntegrator<double>& ode, const auto&, OdeintMethod m, double tol) {
+                        EXPECT_EQ(ode.event_log().size(), 1u) << to_string(m) << " " << tol;
+                        EXPECT_EQ(ode.modes()[0], -1.0) << to_string(m) << " " << tol;
+                        const double bound = m == OdeintMethod::dopri5 ? 1e3 * tol : 0.1;
+                        EXPECT_NEAR(ode.state()[0], -1.0, bound) << to_string(m) << " " << tol;
+                      });
 }
 
 // `swap` at the end of the step over t = 1 (t_e): x = v, v = x with both

@@ -112,11 +112,15 @@ void counted_loop(llvm::IRBuilder<>& ir, llvm::Value* n, const char* name, F&& b
   ir.SetInsertPoint(exit);
 }
 
-// Entry i's field f of an operand table (i32 records of kEntryFields).
-llvm::Value* table_field(llvm::IRBuilder<>& ir, llvm::Value* table, llvm::Value* i, unsigned f) {
-  llvm::Value* index = ir.CreateAdd(ir.CreateMul(i, ir.getInt64(kEntryFields)), ir.getInt64(f));
+// table[index] of a u32 table, as i64.
+llvm::Value* load_u32(llvm::IRBuilder<>& ir, llvm::Value* table, llvm::Value* index) {
   llvm::Value* v = ir.CreateLoad(ir.getInt32Ty(), ir.CreateInBoundsGEP(ir.getInt32Ty(), table, index));
   return ir.CreateZExt(v, ir.getInt64Ty());
+}
+
+// Entry i's field f of an operand table (u32 records of kEntryFields).
+llvm::Value* table_field(llvm::IRBuilder<>& ir, llvm::Value* table, llvm::Value* i, unsigned f) {
+  return load_u32(ir, table, ir.CreateAdd(ir.CreateMul(i, ir.getInt64(kEntryFields)), ir.getInt64(f)));
 }
 
 // internal void @taylorc.group.<op>.{k0,k}(ptr tape, i64 stride, ptr
@@ -248,19 +252,13 @@ class CompactDriver {
     llvm_backend::counted_loop(ir_, ir_.getInt64(n), name, std::forward<F>(body));
   }
 
-  llvm::Value* load_field(llvm::GlobalVariable* table, llvm::Value* index) {
-    llvm::Type* i32 = ir_.getInt32Ty();
-    llvm::Value* v = ir_.CreateLoad(i32, ir_.CreateInBoundsGEP(i32, table, index));
-    return ir_.CreateZExt(v, ir_.getInt64Ty());
-  }
-
   // Eq. 21: (x_i)_k = (f_i)_{k-1} / k.
   void emit_state_update(llvm::Value* k) {
     if (d_.n_states == 0) return;
     llvm::Value* fk = ir_.CreateSIToFP(k, real_, "k.fp");
     llvm::Value* km1 = ir_.CreateSub(k, ir_.getInt64(1));
     counted_loop(static_cast<std::uint64_t>(d_.n_states), "states", [&](llvm::Value* i) {
-      llvm::Value* der = ir_.CreateInBoundsGEP(real_, row_ptr(load_field(der_table_, i)), km1);
+      llvm::Value* der = ir_.CreateInBoundsGEP(real_, row_ptr(load_u32(ir_, der_table_, i)), km1);
       llvm::Value* v = ir_.CreateFDiv(ir_.CreateLoad(real_, der), fk);
       ir_.CreateStore(v, ir_.CreateInBoundsGEP(real_, row_ptr(i), k));
     });
