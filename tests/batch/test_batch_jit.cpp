@@ -95,6 +95,30 @@ TEST(BatchJitUnrolled, KeplerAndTheBallAtOrder19AndTheCompactCodeForOthers) {
                                                  {19, 0});
 }
 
+// JitShape::Auto (batch_unrolled.hpp): the host's lanes unroll at an order
+// whose straight-line code fits kBatchUnrolledMaxAutoCost (HORUS with wind at
+// order 11, unrolled_cost 19,092; Kepler at 19, 1,565) and keep the compact
+// loops beyond it (HORUS with wind at order 18, 43,662: its 1.2-1.4 MB of
+// code ran slower than the loops); lanes wider than the host's vectors keep
+// them too, and an explicit Unrolled is obeyed.
+TEST(BatchJitUnrolled, AutoUnrollsOnlyCodeThatFitsTheCache) {
+  const model::Model wind = shipped("horus_wind.ode"), kepler = shipped("kepler.ode");
+  const int w = host_batch_width();
+  JitOptions o;
+  o.order = 11;
+  EXPECT_EQ(batch_jit_shape(wind, w, o), JitShape::Unrolled);
+  if (w < 8) {
+    EXPECT_EQ(batch_jit_shape(wind, 2 * w, o), JitShape::Compact);
+  }
+  o.order = 18;
+  EXPECT_EQ(batch_jit_shape(wind, w, o), JitShape::Compact);
+  o.order = 19;
+  EXPECT_EQ(batch_jit_shape(kepler, w, o), JitShape::Unrolled);
+  o.order = 18;
+  o.shape = JitShape::Unrolled;
+  EXPECT_EQ(batch_jit_shape(wind, w, o), JitShape::Unrolled);
+}
+
 // The ball on JIT kernels: the batch integrator gives the scalar JIT
 // integrator's event logs and final states, bit for bit.
 TEST(BatchJit, BallBatchIntegratorMatchesTheScalarJitIntegrator) {

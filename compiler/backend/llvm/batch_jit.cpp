@@ -260,6 +260,10 @@ const BatchJitStats* batch_jit_stats(const BatchKernel<double>& k) {
   return j ? &j->stats() : nullptr;
 }
 
+JitShape batch_jit_shape(const model::Model& m, int width, const JitOptions& opts) {
+  return resolve_batch_spec(lower_for_jit(m).dynamics, opts, checked_width(width)).shape;
+}
+
 bool batch_kernel_cached(const model::Model& m, int width, const JitOptions& opts) {
   width = checked_width(width);
   const LoweredModel lowered = lower_for_jit(m);

@@ -47,6 +47,11 @@ struct BatchJitStats {
 // The stats of a JIT batch kernel, nullptr for other batch kernels.
 const BatchJitStats* batch_jit_stats(const BatchKernel<double>& k);
 
+// The shape jit_compile_batch(m, width, opts) compiles (JitShape::Auto
+// resolved, batch_unrolled.hpp: Unrolled only for lanes that fit the host's
+// vectors and straight-line code that fits the cache), without compiling.
+JitShape batch_jit_shape(const model::Model& m, int width = 0, const JitOptions& opts = {});
+
 // Whether jit_compile_batch(m, width, opts) would find its code in this
 // process's memory or in the disk cache (no compilation, no warning).
 bool batch_kernel_cached(const model::Model& m, int width = 0, const JitOptions& opts = {});

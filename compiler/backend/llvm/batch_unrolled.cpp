@@ -17,6 +17,9 @@ BatchSpec resolve_batch_spec(const Decomposition& dynamics, const JitOptions& op
   // value) double the unrolled code's register pressure: it spills, and ran
   // slower than the compact batch code at high orders (docs/batch.md).
   if (opts.shape == JitShape::Auto && width > host_batch_width()) scaled.shape = JitShape::Compact;
+  // Straight-line code beyond the L2 cache ran slower than the compact loops.
+  if (opts.shape == JitShape::Auto && opts.order > 0 && unrolled_cost(dynamics, opts.order) > kBatchUnrolledMaxAutoCost)
+    scaled.shape = JitShape::Compact;
   scaled.auto_compile_budget_s = opts.auto_compile_budget_s * kBatchBudgetFactor / kBatchUnrolledCostFactor;
   const ModuleSpec s = resolve_spec(dynamics, scaled, ScalarType::Double, InputCounts{});
   BatchSpec spec;

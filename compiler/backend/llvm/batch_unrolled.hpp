@@ -37,11 +37,21 @@ inline constexpr double kBatchUnrolledCostFactor = 1.5;
 // apps/reentry/campaign_batch_width.hpp), so Auto allows the unrolled batch
 // shape this many times the scalar budget: HORUS at 1e-14 (order 18) fits.
 inline constexpr double kBatchBudgetFactor = 3.0;
+// Above this unrolled_cost Auto keeps the compact batch shape: the
+// straight-line code (~32 bytes of object per unit at W = 4, 8: HORUS with
+// wind at order 18, cost 43,662, is 1.2-1.4 MB) no longer fits the L2 cache
+// (1 MB a core on the AVX-512 host) and every call streams it from L3. On
+// that host the unrolled batch code won at HORUS order 11 (cost 12,885 and
+// 19,092, with wind) and lost at order 18 (29,013 and 43,662): campaign CPU
+// 0.42 against 0.37 s, 0.91 against 0.72 s with wind, at W = 8 (docs/batch.md,
+// "bcost").
+inline constexpr double kBatchUnrolledMaxAutoCost = 24000.0;
 
 // Resolves JitOptions::shape and order for a batch of `width` lanes (Auto:
 // Unrolled when an order is given, the lanes fit one host vector register
-// (width <= host_batch_width()) and the estimated cold compile fits the
-// batch budget; Unrolled beyond kUnrolledMaxCost is refused).
+// (width <= host_batch_width()), the code fits kBatchUnrolledMaxAutoCost and
+// the estimated cold compile fits the batch budget; Unrolled beyond
+// kUnrolledMaxCost is refused).
 BatchSpec resolve_batch_spec(const Decomposition& dynamics, const JitOptions& opts, int width);
 
 // Defines the batch jet `name` in the Unrolled shape at order spec.order.
