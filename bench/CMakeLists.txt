@@ -17,7 +17,12 @@ function(taylorc_add_bench name)
 endfunction()
 
 foreach(m kepler example13)
-  taylorc_add_model(bench_model_${m} ${PROJECT_SOURCE_DIR}/models/${m}.ode UNROLL_ORDERS 10 11 19 20 30 NATIVE)
+  # Kepler's generated batch kernels (BATCH) for bench_batch's C++ rows.
+  set(batch "")
+  if(m STREQUAL "kepler")
+    set(batch BATCH 2 4 8)
+  endif()
+  taylorc_add_model(bench_model_${m} ${PROJECT_SOURCE_DIR}/models/${m}.ode UNROLL_ORDERS 10 11 19 20 30 ${batch} NATIVE)
 endforeach()
 
 taylorc_add_bench(bench_kernels compiler bench_model_kepler bench_model_example13 MODELS)
@@ -39,4 +44,4 @@ taylorc_add_bench(bench_nbody compiler_llvm)
 taylorc_add_bench(bench_sensitivity compiler_llvm MODELS)
 
 # Batch mode (issue 12): Kepler jets per trajectory-step, scalar vs batch.
-taylorc_add_bench(bench_batch compiler_llvm MODELS)
+taylorc_add_bench(bench_batch compiler_llvm bench_model_kepler MODELS)

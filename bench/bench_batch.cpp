@@ -5,13 +5,17 @@
 // 100 orbits from pericentre at e = 0.5 (+1e-3 per lane), tol 1e-8 (order
 // 11) and 1e-15 (order 19), heyoka's anchor problem (kepler_heyoka), in ns
 // per trajectory-step: scalar TaylorIntegrator vs BatchTaylorIntegrator of W
-// lanes. docs/batch.md has the numbers.
+// lanes. BM_Cpp*: the generated C++ kernels (bench_model_kepler: the scalar
+// kernel unrolled at 11 and 19, the batch kernels' loop form on VecLanes<W>).
+// docs/batch.md has the numbers.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <string>
 #include <vector>
 
+#include "bench_model_kepler/kepler.hpp"
+#include "bench_model_kepler/kepler_batch.hpp"
 #include "compiler/backend/llvm/batch_jit.hpp"
 #include "compiler/backend/llvm/jit_api.hpp"
 #include "compiler/check/load.hpp"
@@ -26,12 +30,8 @@ const model::Model& kepler() {
   return m;
 }
 
-void scalar_jet(benchmark::State& state, JitShape shape) {
-  const int order = static_cast<int>(state.range(0));
-  JitOptions opts;
-  opts.order = order;
-  opts.shape = shape;
-  const auto k = jit_compile(kepler(), opts);
+void time_scalar_jet(benchmark::State& state, const Kernel<double>& kernel, int order) {
+  const Kernel<double>* k = &kernel;
   std::vector<double> tape(static_cast<std::size_t>(k->info().n_vars * (order + 1)));
   const double x0[4] = {0.5, 0.0, 0.0, 1.7320508075688772};
   const std::vector<double> params(k->info().default_params.begin(), k->info().default_params.end());
@@ -47,13 +47,17 @@ void scalar_jet(benchmark::State& state, JitShape shape) {
       static_cast<double>(state.iterations()), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void batch_jet(benchmark::State& state, JitShape shape) {
+void scalar_jet(benchmark::State& state, JitShape shape) {
   const int order = static_cast<int>(state.range(0));
-  const int w = static_cast<int>(state.range(1));
   JitOptions opts;
   opts.order = order;
   opts.shape = shape;
-  const auto k = jit_compile_batch(kepler(), w, opts);
+  time_scalar_jet(state, *jit_compile(kepler(), opts), order);
+}
+
+void time_batch_jet(benchmark::State& state, const BatchKernel<double>& kernel, int order) {
+  const BatchKernel<double>* k = &kernel;
+  const int w = k->width();
   const KernelInfo& info = k->info();
   std::vector<double> tape(static_cast<std::size_t>(info.n_vars * (order + 1) * w));
   std::vector<double> params(static_cast<std::size_t>(info.n_params * w)), t(static_cast<std::size_t>(w), 0.0);
@@ -77,6 +81,15 @@ void batch_jet(benchmark::State& state, JitShape shape) {
   }
   state.counters["ns_per_trajectory_step"] = benchmark::Counter(
       static_cast<double>(state.iterations()) * w, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void batch_jet(benchmark::State& state, JitShape shape) {
+  const int order = static_cast<int>(state.range(0));
+  const int w = static_cast<int>(state.range(1));
+  JitOptions opts;
+  opts.order = order;
+  opts.shape = shape;
+  time_batch_jet(state, *jit_compile_batch(kepler(), w, opts), order);
 }
 
 // heyoka's anchor (kepler_heyoka.cpp): the orbit of lane l at e = 0.5 + 1e-3 l.
@@ -142,6 +155,12 @@ void BM_ScalarCompact(benchmark::State& s) { scalar_jet(s, JitShape::Compact); }
 void BM_ScalarUnrolled(benchmark::State& s) { scalar_jet(s, JitShape::Unrolled); }
 void BM_BatchCompact(benchmark::State& s) { batch_jet(s, JitShape::Compact); }
 void BM_BatchUnrolled(benchmark::State& s) { batch_jet(s, JitShape::Unrolled); }
+void BM_CppScalar(benchmark::State& s) {
+  time_scalar_jet(s, *generated::kepler::make_kernel<double>(), static_cast<int>(s.range(0)));
+}
+void BM_CppBatch(benchmark::State& s) {
+  time_batch_jet(s, *generated::kepler::make_batch_kernel(static_cast<int>(s.range(1))), static_cast<int>(s.range(0)));
+}
 
 }  // namespace
 
@@ -149,6 +168,8 @@ BENCHMARK(BM_ScalarCompact)->Arg(11)->Arg(19);
 BENCHMARK(BM_ScalarUnrolled)->Arg(11)->Arg(19);
 BENCHMARK(BM_BatchCompact)->ArgsProduct({{11, 19}, {1, 2, 4, 8}});
 BENCHMARK(BM_BatchUnrolled)->ArgsProduct({{11, 19}, {1, 2, 4, 8}});
+BENCHMARK(BM_CppScalar)->Arg(11)->Arg(19);
+BENCHMARK(BM_CppBatch)->ArgsProduct({{11, 19}, {2, 4, 8}});
 BENCHMARK(scalar_integration)->Arg(11)->Arg(19)->Unit(benchmark::kMillisecond);
 BENCHMARK(batch_integration)->ArgsProduct({{11, 19}, {1, 4, 8}})->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
