@@ -20,6 +20,7 @@ add_library(compiler
   lower/dag.cpp
   lower/lower.cpp
   lower/products.cpp
+  lower/lin_comb.cpp
   decompose/decompose.cpp
   decompose/verify.cpp
   decompose/branch_guards.cpp

@@ -9,6 +9,7 @@
 
 #include "compiler/decompose/decomposition.hpp"
 #include "compiler/lower/dag.hpp"
+#include "compiler/lower/lin_comb.hpp"
 #include "runtime/kernel/kernel.hpp"
 
 namespace taylorc {
@@ -35,7 +36,8 @@ AuxOp pair_other(AuxOp op) {
 // Emits DAG nodes as rows of a Decomposition.
 class Emitter {
  public:
-  Emitter(const model::Model& m, lower::Dag& dag, Decomposition& d) : model_(m), dag_(dag), d_(d) {}
+  Emitter(const model::Model& m, lower::Dag& dag, Decomposition& d, const lower::LinearForms* forms = nullptr)
+      : model_(m), dag_(dag), d_(d), forms_(forms) {}
 
   int row(int node) {
     if (auto it = rows_.find(node); it != rows_.end()) return it->second;
@@ -49,8 +51,9 @@ class Emitter {
         stack.pop_back();
         continue;
       }
-      if (next < n.args.size()) {
-        int child = n.args[next++];
+      const std::vector<int>& children = operands(id);
+      if (next < children.size()) {
+        int child = children[next++];
         if (!rows_.count(child)) stack.emplace_back(child, 0);
         continue;
       }
@@ -61,7 +64,24 @@ class Emitter {
   }
 
  private:
+  // The nodes a row reads: a linear combination's term nodes, else the node's operands.
+  const std::vector<int>& operands(int id) {
+    auto it = form_.find(id);
+    if (it == form_.end()) {
+      std::vector<lower::FormTerm> terms;
+      if (forms_) terms = forms_->form(id);
+      it = form_.emplace(id, Form{terms, {}}).first;
+      for (const auto& t : terms)
+        if (t.node >= 0) it->second.nodes.push_back(t.node);
+    }
+    return it->second.terms.empty() ? dag_.node(id).args : it->second.nodes;
+  }
+
   void emit(int id) {
+    if (const Form& f = form_.at(id); !f.terms.empty()) {
+      rows_[id] = push_lin_comb(f.terms);
+      return;
+    }
     const lower::Node n = dag_.node(id);
     if (pair_first(n.op) || pair_second(n.op)) {
       lower::Node other = n;
@@ -100,6 +120,25 @@ class Emitter {
     constant_.resize(static_cast<std::size_t>(d_.n_vars()), false);
     constant_.back() = constant;
     return d_.n_vars() - 1;
+  }
+
+  int push_lin_comb(const std::vector<lower::FormTerm>& terms) {
+    lower::Node n;
+    n.op = AuxOp::LinComb;
+    const int row = push(n);
+    AuxVar& v = d_.aux.back();
+    bool constant = true;
+    for (const auto& t : terms) {
+      LinTerm lt{t.node >= 0 ? rows_.at(t.node) : -1, t.negate, t.scaled, t.scalar};
+      if (lt.var >= 0) {
+        v.args.push_back(lt.var);
+        constant = constant && is_constant(lt.var);
+      }
+      v.terms.push_back(lt);
+    }
+    v.text = render(v);
+    constant_.back() = constant;
+    return row;
   }
 
   bool is_constant(int row) const {
@@ -161,6 +200,15 @@ class Emitter {
       case AuxOp::Atan: return "atan(" + a(0) + ")    [uses " + a(1) + " = 1 + " + a(0) + "^2]";
       case AuxOp::Atan2: return "atan2(" + a(0) + ", " + a(1) + ")    [uses " + a(2) + "]";
       case AuxOp::AngleWrap: return "wrap(" + a(0) + ")";
+      case AuxOp::LinComb: {
+        std::string out;
+        for (const LinTerm& t : v.terms) {
+          out += out.empty() ? (t.negate ? "-" : "") : (t.negate ? " - " : " + ");
+          if (t.var < 0) out += scalar(t.scalar);
+          else out += (t.scaled ? scalar(t.scalar) + " * " : "") + var(t.var);
+        }
+        return out;
+      }
       case AuxOp::Select: {
         std::string out = "piecewise#" + std::to_string(v.index) + "(";
         for (std::size_t i = 0; i < v.args.size(); ++i) out += (i ? ", " : "") + a(i);
@@ -173,11 +221,17 @@ class Emitter {
   const model::Model& model_;
   lower::Dag& dag_;
   Decomposition& d_;
+  const lower::LinearForms* forms_;
+  struct Form {
+    std::vector<lower::FormTerm> terms;  // empty: the node as it is
+    std::vector<int> nodes;              // the row terms' nodes
+  };
+  std::unordered_map<int, Form> form_;  // per node visited
   std::unordered_map<int, int> rows_;
   std::vector<bool> constant_;  // per row: constant over a step
 };
 
-Decomposition decompose_dynamics(const model::Model& m) {
+Decomposition decompose_dynamics(const model::Model& m, bool linear_combinations) {
   Decomposition d;
   d.model_name = m.name;
   d.n_states = static_cast<int>(m.states.size());
@@ -186,7 +240,6 @@ Decomposition decompose_dynamics(const model::Model& m) {
   lower::Dag dag;
   for (int i = 0; i < d.n_states; ++i) dag.state(i);
   lower::Lowering lowering(m, dag);
-  Emitter emitter(m, dag, d);
   auto node = [&](const model::ExprPtr& e) { return lowering.as_node(lowering.lower(e)); };
 
   // Lower everything first (so every table's argument is known), then emit
@@ -213,6 +266,8 @@ Decomposition decompose_dynamics(const model::Model& m) {
   for (int& t : tables)
     if (t >= 0) t = roots[next++];
 
+  const lower::LinearForms forms(dag, roots, events);
+  Emitter emitter(m, dag, d, linear_combinations ? &forms : nullptr);
   for (int n : der) d.der_var.push_back(emitter.row(n));
   for (std::size_t i = 0; i < events.size(); ++i) {
     d.event_var.push_back(emitter.row(events[i]));
@@ -267,8 +322,8 @@ Decomposition decompose_initial(const model::Model& m) {
 
 }  // namespace
 
-LoweredModel decompose(const model::Model& m) {
-  LoweredModel out{decompose_dynamics(m), decompose_initial(m), decompose_actions(m)};
+LoweredModel decompose(const model::Model& m, bool linear_combinations) {
+  LoweredModel out{decompose_dynamics(m, linear_combinations), decompose_initial(m), decompose_actions(m)};
   assign_branch_guards(out.dynamics);
   assign_branch_guards(out.actions);
   verify(out.dynamics);

@@ -72,6 +72,26 @@ enum class AuxOp {
   Atan2,       // atan2(a, b), c = a^2 + b^2
   AngleWrap,   // atan2(sin(a), cos(a)): a wrapped into (-pi, pi]; its series is a's from order 1 on
   Select,      // piecewise: the row args[StepInputs::branches[index]]
+  LinComb,     // sum of `terms` in order (n-ary linear combination, see LinTerm)
+};
+
+// One term of a LinComb row. Its value at order k: a scalar term (var < 0)
+// is `scalar` at order 0 and nothing at higher orders; a row term is
+// (var)_k, or scalar * (var)_k when `scaled`. The row is
+//
+//     (u)_k = ((t_0 (+|-) t_1) (+|-) t_2) ...     (`negate`: -, and -t_0 first)
+//
+// left to right in term order: exactly what the chain of binary Add / Sub /
+// AddScalar / SubScalar / MulScalar / Neg rows it replaces computed, so the
+// coefficients are the same bit for bit (lin_comb.cpp forms these rows).
+// Backends may start the sum from -0.0 (the identity of IEEE addition) and
+// add scalar terms as -0.0 at orders >= 1.
+struct LinTerm {
+  int var = -1;
+  bool negate = false;
+  bool scaled = false;
+  Scalar scalar;  // scalar terms, and the factor of scaled ones
+  bool operator==(const LinTerm&) const = default;
 };
 
 struct AuxVar {
@@ -81,6 +101,8 @@ struct AuxVar {
   double exponent = 0.0;  // Pow
   int partner = -1;       // Sin/Cos, Sinh/Cosh: the other row of the pair
   int index = -1;         // Select: the piecewise definition
+  // LinComb: the terms; `args` holds the rows of the row terms, in order.
+  std::vector<LinTerm> terms;
   // The row is needed only while piecewise definition `guard` is in branch
   // `guard_branch` (it feeds nothing but that branch); -1: always needed.
   // Backends may skip it otherwise: its coefficients are then unspecified.
@@ -124,7 +146,9 @@ struct LoweredModel {
   Decomposition actions;
 };
 
-LoweredModel decompose(const model::Model& m);
+// linear_combinations: chains of linear rows in the dynamics as LinComb rows
+// (lin_comb.hpp; the same coefficients bit for bit); false keeps them binary.
+LoweredModel decompose(const model::Model& m, bool linear_combinations = true);
 
 // Checks the invariants above (operands precede their users, pairs adjacent
 // and consistent, indices in range); throws std::logic_error naming the row.

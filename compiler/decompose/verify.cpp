@@ -1,6 +1,8 @@
 // The decomposition verifier: every backend relies on these invariants, so
 // they are checked once, here, rather than assumed.
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "compiler/decompose/decomposition.hpp"
 
@@ -21,7 +23,8 @@ std::size_t arity(AuxOp op) {
     case AuxOp::Acos:
     case AuxOp::Atan: return 2;
     case AuxOp::Atan2: return 3;
-    case AuxOp::Select: return 0;  // variadic
+    case AuxOp::Select:
+    case AuxOp::LinComb: return 0;  // variadic
     default: return 1;
   }
 }
@@ -30,13 +33,25 @@ std::size_t arity(AuxOp op) {
   throw std::logic_error("invalid decomposition at u" + std::to_string(row) + ": " + what);
 }
 
+// A LinComb's args are its row terms' rows, in order; it starts with a row.
+void verify_terms(const AuxVar& a, int row) {
+  std::vector<int> rows;
+  for (const LinTerm& t : a.terms)
+    if (t.var >= 0) rows.push_back(t.var);
+    else if (t.scaled) fail(row, "scaled scalar term");
+  if (rows != a.args) fail(row, "linear combination's operands are not its terms' rows");
+  if (a.terms.empty() || a.terms.front().var < 0) fail(row, "linear combination does not start with a row");
+}
+
 }  // namespace
 
 void verify(const Decomposition& d) {
   if (static_cast<int>(d.state_names.size()) != d.n_states) fail(0, "state names do not match n_states");
   for (int v = d.n_states; v < d.n_vars(); ++v) {
     const AuxVar& a = d.var(v);
-    if (a.op != AuxOp::Select && a.args.size() != arity(a.op)) fail(v, "wrong number of operands");
+    const bool variadic = a.op == AuxOp::Select || a.op == AuxOp::LinComb;
+    if (!variadic && a.args.size() != arity(a.op)) fail(v, "wrong number of operands");
+    if (a.op == AuxOp::LinComb) verify_terms(a, v);
     if (a.op == AuxOp::Select && (a.args.empty() || a.index < 0)) fail(v, "malformed piecewise selection");
     for (int arg : a.args)
       if (arg < 0 || arg >= v) fail(v, "operand u" + std::to_string(arg) + " does not precede its user");

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 #include "compiler/check/load.hpp"
 #include "compiler/decompose/decomposition.hpp"
@@ -15,6 +16,18 @@ Decomposition dynamics(const std::string& text) { return decompose(load_model_st
 
 int count(const Decomposition& d, AuxOp op) {
   return static_cast<int>(std::count_if(d.aux.begin(), d.aux.end(), [&](const AuxVar& a) { return a.op == op; }));
+}
+
+// The scalar multiples of rows: MulScalar rows and the scaled terms of
+// LinComb rows (a multiple used only in a sum is a term of it).
+std::vector<Scalar> scalar_multiples(const Decomposition& d) {
+  std::vector<Scalar> out;
+  for (const AuxVar& a : d.aux) {
+    if (a.op == AuxOp::MulScalar) out.push_back(a.scalar);
+    for (const LinTerm& t : a.terms)
+      if (t.scaled) out.push_back(t.scalar);
+  }
+  return out;
 }
 
 TEST(Decomposition, RepeatedSubexpressionIsOneVariable) {
@@ -68,15 +81,16 @@ TEST(Decomposition, SpecialisedOperations) {
       "model spec\nparam p = 2\nstate x = 1\n"
       "der x = x / 4 + x^2 + x / p + 3 - x + 2 / x + x^1.5 + x^0.5 + x^-1 + x / 3\n");
   EXPECT_EQ(count(d, AuxOp::Div), 0) << to_string(d);
-  EXPECT_GE(count(d, AuxOp::MulScalar), 1);  // x / 4 -> 0.25 * x, x / 3 -> (1/3) * x
-  bool quarter = std::any_of(d.aux.begin(), d.aux.end(), [](const AuxVar& a) {
-    return a.op == AuxOp::MulScalar && a.scalar.kind == Scalar::Kind::Const && a.scalar.value == 0.25;
+  // x / 4 -> 0.25 * x, x / 3 -> (1/3) * x (terms of the sum's LinComb row)
+  const auto multiples = scalar_multiples(d);
+  bool quarter = std::any_of(multiples.begin(), multiples.end(), [](const Scalar& s) {
+    return s.kind == Scalar::Kind::Const && !s.reciprocal && s.value == 0.25;
   });
   EXPECT_TRUE(quarter) << to_string(d);
-  bool third = std::any_of(d.aux.begin(), d.aux.end(), [](const AuxVar& a) {
-    return a.op == AuxOp::MulScalar && a.scalar.reciprocal && a.scalar.value == 3.0;
-  });
+  bool third =
+      std::any_of(multiples.begin(), multiples.end(), [](const Scalar& s) { return s.reciprocal && s.value == 3.0; });
   EXPECT_TRUE(third) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::LinComb), 1) << to_string(d);
   EXPECT_EQ(count(d, AuxOp::Square), 1);
   EXPECT_EQ(count(d, AuxOp::DivScalar), 1);  // x / p, p a runtime parameter
   EXPECT_EQ(count(d, AuxOp::ScalarDiv), 2);  // 2 / x and x^-1 = 1 / x differ in the scalar
@@ -112,8 +126,10 @@ TEST(Decomposition, RowsAHandDerivationWouldNotWrite) {
   EXPECT_EQ(count(d, AuxOp::Sin), 1) << to_string(d);
   // x * sin(p): sin(p) is constant over a step, one term per order; x * p is a scalar product.
   EXPECT_EQ(count(d, AuxOp::Scale), 1) << to_string(d);
-  EXPECT_EQ(count(d, AuxOp::MulScalar), 3) << to_string(d);  // 3 * x, 0.5 * x, p * x
-  EXPECT_EQ(count(d, AuxOp::Mul), 1) << to_string(d);        // sqrt(1 - y^2) * y
+  // 3 * x, 0.5 * x (rows: sin's and acos's operands), p * x (a term of the sum)
+  EXPECT_EQ(count(d, AuxOp::MulScalar), 2) << to_string(d);
+  EXPECT_EQ(scalar_multiples(d).size(), 3u) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Mul), 1) << to_string(d);  // sqrt(1 - y^2) * y
   for (const AuxVar& a : d.aux)
     if (a.op == AuxOp::Scale) {
       EXPECT_EQ(a.args[0], 0);  // the series operand first, the constant row second

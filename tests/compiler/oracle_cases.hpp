@@ -54,7 +54,11 @@ namespace taylorc::testing {
   /* reciprocals shared: c / y^2 and (c / y)^2 as powers of 1 / y, a / y as a * (1 / y) */                             \
   X(shared_reciprocals, "3 / (y + 1)^2 - x / (y + 1)", T(3) / ((y + T(1)) * (y + T(1))) - x / (y + T(1)),              \
     "(2 / (y + 1))^2 * x - y^-2", (T(2) / (y + T(1))) * (T(2) / (y + T(1))) * x - T(1) / (y * y),                      \
-    "x / y + sin(x) / y", x / y + sin(x) / y, 0.4, 0.6)
+    "x / y + sin(x) / y", x / y + sin(x) / y, 0.4, 0.6)                                                                \
+  /* chains of linear operations as n-ary LinComb rows (lin_comb.cpp): multiples, scalars, a parameter, t */           \
+  X(linear_combinations, "x - 0.5 * y - t / 3 + 2 - p * x", x - T(0.5) * y - t / T(3) + T(2) - P * x,                  \
+    "-x + 0.25 * y - (x - 3 * y) * y + p", -x + T(0.25) * y - (x - T(3) * y) * y + P, "1 - x - y - x * y + p * y",     \
+    T(1) - x - y - x * y + P * y, 0.4, 0.6)
 
 struct OracleCase {
   const char* name;

@@ -83,6 +83,7 @@ class BodyPrinter {
       case AuxOp::Atan: return lhs + "rec::atan(" + arg(0) + ", " + arg(1) + ", " + w + ", k);";
       case AuxOp::Atan2: return lhs + "rec::atan2(" + arg(0) + ", " + arg(1) + ", " + arg(2) + ", " + w + ", k);";
       case AuxOp::AngleWrap: return lhs + "rec::angle_wrap(" + arg(0) + ", k);";
+      case AuxOp::LinComb: return lin_comb(a, lhs);
       case AuxOp::Select: {
         std::string s = "switch (in.branches[" + std::to_string(a.index) + "]) {";
         for (std::size_t i = 0; i < a.args.size(); ++i)
@@ -92,6 +93,25 @@ class BodyPrinter {
       }
     }
     return "";
+  }
+
+  // The terms left to right, as the interpreter adds them (scalar terms at
+  // order 0 only): one expression, no loop, no call.
+  std::string lin_comb(const AuxVar& a, const std::string& lhs) const {
+    auto sum = [&](bool order_zero) {
+      std::string e;
+      for (const LinTerm& t : a.terms) {
+        if (t.var < 0 && !order_zero) continue;
+        std::string x = t.var < 0 ? scalar(t.scalar) : row_name(t.var) + "[k]";
+        if (t.scaled) x = "(" + x + " * " + scalar(t.scalar) + ")";
+        e += e.empty() ? (t.negate ? "-" : "") + x : (t.negate ? " - " : " + ") + x;
+      }
+      return e;
+    };
+    bool scalars = false;
+    for (const LinTerm& t : a.terms) scalars = scalars || t.var < 0;
+    if (!scalars) return lhs + sum(false) + ";";
+    return lhs + "k == 0 ? " + sum(true) + " : " + sum(false) + ";";
   }
 
   // The body of jet_loop<T>: one lambda per order k, called in a loop.

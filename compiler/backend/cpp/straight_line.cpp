@@ -31,6 +31,7 @@ bool same_order_operand(AuxOp op, std::size_t i) {
     case AuxOp::MulScalar:
     case AuxOp::DivScalar:
     case AuxOp::AngleWrap:
+    case AuxOp::LinComb:
     case AuxOp::Select: return true;
     case AuxOp::Scale:
     case AuxOp::Div:
@@ -208,11 +209,14 @@ class StraightLinePrinter {
       if (a.op == AuxOp::Time) time = true;
       if (!expanded(a.op)) generic = true;
       // (Rows without a scalar operand have the default, a Const.)
-      if (a.scalar.kind != Scalar::Kind::Const) {
-        const std::string text = g_.scalar(a.scalar);
+      auto input = [&](const Scalar& sc) {
+        if (sc.kind == Scalar::Kind::Const) return;
+        const std::string text = g_.scalar(sc);
         if (scalars_.emplace(text, "in" + std::to_string(scalars_.size())).second)
           line("const T " + scalars_[text] + " = " + text + ";");
-      }
+      };
+      input(a.scalar);
+      for (const LinTerm& t : a.terms) input(t.scalar);
     }
     if (time) line("const T in_t = in.t;");
     for (int p : branches) line("const std::int32_t " + branch(p) + " = in.branches[" + std::to_string(p) + "];");
@@ -267,6 +271,7 @@ class StraightLinePrinter {
       case AuxOp::SubScalar: return define(v, k == 0 ? ak(0) + " - " + s : ak(0));
       case AuxOp::ScalarSub: return define(v, k == 0 ? s + " - " + ak(0) : "-" + ak(0));
       case AuxOp::Neg: return define(v, "-" + ak(0));
+      case AuxOp::LinComb: return define(v, lin_comb(a, k));
       case AuxOp::Mul: return define(v, convolution(a.args[0], a.args[1], 0));
       case AuxOp::Scale: return define(v, ak(0) + " * " + arg(1, 0));  // b constant over the step
       case AuxOp::MulScalar: return define(v, ak(0) + " * " + s);
@@ -331,6 +336,19 @@ class StraightLinePrinter {
     // Not expanded here: the loop form's statement at this order; readers
     // then load its coefficients from the tape.
     line("{ const int k = " + std::to_string(k) + "; " + g_.statement(v) + " }");
+  }
+
+  // A LinComb's terms left to right, as the interpreter adds them (scalar
+  // terms at order 0 only).
+  std::string lin_comb(const AuxVar& a, int k) {
+    std::string e;
+    for (const LinTerm& t : a.terms) {
+      if (t.var < 0 && k != 0) continue;
+      std::string x = t.var < 0 ? scalar(t.scalar) : cell(t.var, k);
+      if (t.scaled) x = "(" + x + " * " + scalar(t.scalar) + ")";
+      e += e.empty() ? (t.negate ? "-" : "") + x : (t.negate ? " - " : " + ") + x;
+    }
+    return e;
   }
 
   // sum_{j=lo..k} a_j b_{k-j}

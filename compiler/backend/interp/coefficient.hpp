@@ -21,6 +21,20 @@
 
 namespace taylorc::interp {
 
+// A LinComb row's k-th coefficient: the terms left to right from -0.0 (the
+// identity of addition), scalar terms at order 0 only (decomposition.hpp).
+template <class V, class Row, class Env>
+V lin_comb(const AuxVar& a, const Row& row, int k, const Env& env) {
+  V acc = V(-0.0);
+  for (const LinTerm& t : a.terms) {
+    if (t.var < 0 && k != 0) continue;
+    V x = t.var < 0 ? env.scalar(t.scalar) : row(t.var)[k];
+    if (t.scaled) x = x * env.scalar(t.scalar);
+    acc = t.negate ? acc - x : acc + x;
+  }
+  return acc;
+}
+
 // The k-th coefficient of row v (pairs: both rows).
 template <class V, class Env>
 void coefficient(const Decomposition& d, int v, V* tape, int stride, int k, const Env& env) {
@@ -59,6 +73,7 @@ void coefficient(const Decomposition& d, int v, V* tape, int stride, int k, cons
     case AuxOp::Atan2: w[k] = rec::atan2(arg(0), arg(1), arg(2), w, k); return;
     case AuxOp::AngleWrap: w[k] = rec::angle_wrap(arg(0), k); return;
     case AuxOp::Select: env.select(a, k, w, row); return;
+    case AuxOp::LinComb: w[k] = lin_comb<V>(a, row, k, env); return;
   }
 }
 

@@ -247,7 +247,8 @@ class BatchDriver {
       llvm::Value* base = s.scalar.kind == Scalar::Kind::Param  ? params
                           : s.scalar.kind == Scalar::Kind::Mode ? modes
                                                                 : segments;
-      slots_.push_back(scalar_lanes(base, s.scalar));
+      llvm::Value* v = scalar_lanes(base, s.scalar);
+      slots_.push_back(s.negate ? ir_.CreateFNeg(v) : v);
     }
     llvm::Value* branches = field(kBatchBranches, ptr);
     auto* ivec = llvm::FixedVectorType::get(ir_.getInt32Ty(), static_cast<unsigned>(width_));
@@ -309,6 +310,10 @@ class BatchDriver {
     for (const auto& level : levels) {
       for (const auto& g : level.groups) {
         set_guard(guards_[static_cast<std::size_t>(g.entries.front().w)]);
+        if (g.op == AuxOp::LinComb) {
+          for (const auto& e : g.entries) emit_lin_comb(e, k, zero);
+          continue;
+        }
         if (inline_op(g.op, zero)) {
           // One or two vector instructions: in place, not a call per row.
           CompactPolicy p(ir_, ScalarType::Double, k, zero, static_cast<unsigned>(width_));
@@ -344,6 +349,18 @@ class BatchDriver {
       }
     }
     set_guard({});
+  }
+
+  // A LinComb row in place: the terms' signed products summed from -0.0
+  // (compact_plan.hpp), a vector multiply and add per term.
+  void emit_lin_comb(const CompactPlan::Entry& e, llvm::Value* k, bool zero) {
+    llvm::Value* acc = llvm::ConstantFP::get(vec_, -0.0);
+    for (const auto& t : e.terms) {
+      if (t.row < 0 && !zero) continue;
+      llvm::Value* s = slots_[static_cast<std::size_t>(t.slot)];
+      acc = ir_.CreateFAdd(acc, t.row < 0 ? s : ir_.CreateFMul(load(t.row, k), s));
+    }
+    store(e.w, k, acc);
   }
 
   // From here on, code runs only while some lane is in g's branch.

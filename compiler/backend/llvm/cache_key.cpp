@@ -45,7 +45,12 @@ std::string canonical_text(const Decomposition& d) {
          std::to_string(static_cast<int>(a.scalar.kind)) + " " + bits(a.scalar.value) + " " +
          std::to_string(a.scalar.index) + (a.scalar.reciprocal ? " reciprocal" : "") + " exp " + bits(a.exponent) +
          " partner " + std::to_string(a.partner) + " index " + std::to_string(a.index) + " guard " +
-         std::to_string(a.guard) + " " + std::to_string(a.guard_branch) + "\n";
+         std::to_string(a.guard) + " " + std::to_string(a.guard_branch);
+    for (const LinTerm& t : a.terms)
+      s += " term " + std::to_string(t.var) + (t.negate ? " -" : " +") + (t.scaled ? " scaled " : " ") +
+           std::to_string(static_cast<int>(t.scalar.kind)) + " " + bits(t.scalar.value) + " " +
+           std::to_string(t.scalar.index) + (t.scalar.reciprocal ? " reciprocal" : "");
+    s += "\n";
   }
   s += "step rows " + std::to_string(d.n_step_vars) + "\n";
   s += "der" + ints(d.der_var) + "\noutputs" + ints(d.output_var) + "\nevents" + ints(d.event_var) + "\n";

@@ -46,6 +46,7 @@ const char* op_name(AuxOp op) {
     case AuxOp::Atan2: return "atan2";
     case AuxOp::AngleWrap: return "angle_wrap";
     case AuxOp::Select: return "select";
+    case AuxOp::LinComb: return "lin_comb";
   }
   return "op";
 }
@@ -164,6 +165,75 @@ llvm::Function* group_routine(llvm::Module& m, const EmitConfig& cfg, AuxOp op, 
   return f;
 }
 
+// The term records of LinComb rows (compact_plan.hpp): {row, slot}, row
+// kScalarTerm for a scalar term (order 0 only).
+constexpr unsigned kTermFields = 2;
+constexpr std::uint32_t kScalarTerm = 0xffffffffu;
+
+// internal void @taylorc.group.lin_comb.{k0,k}(ptr tape, i64 stride, ptr
+// entries, i64 n, ptr scalars, i64 k, ptr table): the n LinComb rows of a
+// group, a loop over the rows and in it one over each row's terms. An entry
+// is {w, order-0 terms' offset, their count, higher orders' offset, count}
+// (offsets into `table`, in u32s): the higher orders' list leaves out the
+// scalar terms. Each term adds (row)_k * slot to a sum that starts at -0.0.
+llvm::Function* lin_comb_routine(llvm::Module& m, const EmitConfig& cfg, bool zero) {
+  const std::string name = std::string("taylorc.group.lin_comb") + (zero ? ".k0" : ".k");
+  if (llvm::Function* f = m.getFunction(name)) return f;
+  llvm::LLVMContext& ctx = m.getContext();
+  llvm::Type* ptr = llvm::PointerType::getUnqual(ctx);
+  llvm::Type* i64 = llvm::Type::getInt64Ty(ctx);
+  llvm::Type* real = scalar_llvm_type(ctx, cfg.scalar);
+  auto* type = llvm::FunctionType::get(llvm::Type::getVoidTy(ctx), {ptr, i64, ptr, i64, ptr, i64, ptr}, false);
+  auto* f = llvm::Function::Create(type, llvm::Function::InternalLinkage, name, m);
+  f->setDoesNotThrow();
+  f->addFnAttr(llvm::Attribute::NoInline);
+  f->setMemoryEffects(llvm::MemoryEffects::argMemOnly());
+  for (unsigned a : {0u, 2u, 4u, 6u}) f->addParamAttr(a, llvm::Attribute::NoCapture);
+  for (unsigned a : {2u, 4u, 6u}) f->addParamAttr(a, llvm::Attribute::ReadOnly);
+  llvm::IRBuilder<> ir(llvm::BasicBlock::Create(ctx, "entry", f));
+  ir.setFastMathFlags(cfg.fast_math_flags());
+  llvm::Value* tape = f->getArg(0);
+  llvm::Value* stride = f->getArg(1);
+  llvm::Value* entries = f->getArg(2);
+  llvm::Value* scalars = f->getArg(4);
+  llvm::Value* k = zero ? static_cast<llvm::Value*>(ir.getInt64(0)) : f->getArg(5);
+  llvm::Value* table = f->getArg(6);
+  counted_loop(ir, f->getArg(3), "rows", [&](llvm::Value* i) {
+    llvm::Value* w = table_field(ir, entries, i, 0);
+    llvm::Value* offset = table_field(ir, entries, i, zero ? 1 : 3);
+    llvm::Value* count = table_field(ir, entries, i, zero ? 2 : 4);
+    llvm::BasicBlock* pre = ir.GetInsertBlock();
+    llvm::Value* minus_zero = llvm::ConstantFP::get(real, -0.0);
+    llvm::PHINode* acc = nullptr;
+    llvm::Value* next = nullptr;
+    // Every list has a row term (the first), so count >= 1.
+    counted_loop(ir, count, "terms", [&](llvm::Value* j) {
+      acc = ir.CreatePHI(real, 2, "acc");
+      acc->addIncoming(minus_zero, pre);
+      llvm::Value* rec = ir.CreateAdd(offset, ir.CreateMul(j, ir.getInt64(kTermFields)));
+      llvm::Value* row = load_u32(ir, table, rec);
+      llvm::Value* s = ir.CreateLoad(
+          real, ir.CreateInBoundsGEP(real, scalars, load_u32(ir, table, ir.CreateAdd(rec, ir.getInt64(1)))));
+      llvm::Value* x = nullptr;
+      if (zero) {
+        llvm::Value* scalar_term = ir.CreateICmpEQ(row, ir.getInt64(kScalarTerm));
+        llvm::Value* r = ir.CreateSelect(scalar_term, ir.getInt64(0), row);  // a row to read, unused
+        llvm::Value* c = ir.CreateLoad(real, ir.CreateInBoundsGEP(real, tape, ir.CreateMul(r, stride)));
+        x = ir.CreateSelect(scalar_term, s, ir.CreateFMul(c, s));
+      } else {
+        llvm::Value* c =
+            ir.CreateLoad(real, ir.CreateInBoundsGEP(real, tape, ir.CreateAdd(ir.CreateMul(row, stride), k)));
+        x = ir.CreateFMul(c, s);
+      }
+      next = ir.CreateFAdd(acc, x);
+      acc->addIncoming(next, ir.GetInsertBlock());
+    });
+    ir.CreateStore(next, ir.CreateInBoundsGEP(real, tape, ir.CreateAdd(ir.CreateMul(w, stride), k)));
+  });
+  ir.CreateRetVoid();
+  return f;
+}
+
 class CompactDriver {
  public:
   CompactDriver(llvm::Module& m, const Decomposition& d, const EmitConfig& cfg, const InputCounts& counts,
@@ -222,10 +292,33 @@ class CompactDriver {
       for (const auto& level : *levels)
         for (const auto& g : level.groups) {
           offsets_[&g] = data.size();
+          if (g.op == AuxOp::LinComb) {
+            for (const auto& e : g.entries) lin_comb_entries_.push_back({&e, data.size()});
+            data.resize(data.size() + kEntryFields * g.entries.size());  // filled below
+            continue;
+          }
           if (g.entries.size() < 2) continue;
           for (const auto& e : g.entries)
             for (int x : {e.w, e.a, e.b, e.c, e.slot}) data.push_back(static_cast<std::uint32_t>(x));
         }
+    // The LinComb rows' term lists after the entries.
+    for (const auto& [e, at] : lin_comb_entries_) {
+      auto terms = [&](bool zero) {
+        const std::size_t offset = data.size();
+        for (const auto& t : e->terms)
+          if (t.row >= 0 || zero) {
+            data.push_back(t.row < 0 ? kScalarTerm : static_cast<std::uint32_t>(t.row));
+            data.push_back(static_cast<std::uint32_t>(t.slot));
+          }
+        return std::pair<std::size_t, std::size_t>{offset, (data.size() - offset) / kTermFields};
+      };
+      bool scalar_terms = false;
+      for (const auto& t : e->terms) scalar_terms = scalar_terms || t.row < 0;
+      const auto k0 = terms(true);
+      const auto k = scalar_terms ? terms(false) : k0;
+      const std::size_t fields[] = {static_cast<std::size_t>(e->w), k0.first, k0.second, k.first, k.second};
+      for (unsigned f = 0; f < kEntryFields; ++f) data[at + f] = static_cast<std::uint32_t>(fields[f]);
+    }
     if (!data.empty()) table_ = constant_table(m_, data, "taylorc.compact.operands");
     if (d_.n_states > 0) {
       std::vector<std::uint32_t> der(d_.der_var.begin(), d_.der_var.end());
@@ -238,7 +331,8 @@ class CompactDriver {
     slots_ = ir_.CreateAlloca(type, nullptr, "scalars");
     for (std::size_t i = 0; i < plan_.slots.size(); ++i) {
       const auto& s = plan_.slots[i];
-      slot_values_.push_back(s.is_time ? loader_.t() : loader_.value(s.scalar));
+      llvm::Value* v = s.is_time ? loader_.t() : loader_.value(s.scalar);
+      slot_values_.push_back(s.negate ? ir_.CreateFNeg(v) : v);
       ir_.CreateStore(slot_values_.back(), slot_ptr(ir_.getInt64(i)));
     }
   }
@@ -311,6 +405,12 @@ class CompactDriver {
 
   void emit_group(const CompactPlan::Group& g, std::size_t offset, llvm::Value* k, bool zero) {
     const std::size_t n = g.entries.size();
+    if (g.op == AuxOp::LinComb) {
+      llvm::Value* entries = ir_.CreateConstInBoundsGEP1_64(ir_.getInt32Ty(), table_, offset);
+      ir_.CreateCall(lin_comb_routine(m_, cfg_, zero),
+                     {tape_, stride_, entries, ir_.getInt64(n), slots_, zero ? ir_.getInt64(0) : k, table_});
+      return;
+    }
     llvm::Function* fn = routine(m_, cfg_, g.op, zero);
     auto call_row = [&](const CompactPlan::Entry& e) {
       // The value itself, not a load from the slots the calls are passed.
@@ -386,7 +486,8 @@ class CompactDriver {
   std::vector<llvm::Value*> slot_values_;  // what slots_ holds, as values
   llvm::GlobalVariable* table_ = nullptr;
   llvm::GlobalVariable* der_table_ = nullptr;
-  std::map<const CompactPlan::Group*, std::size_t> offsets_;  // into table_
+  std::map<const CompactPlan::Group*, std::size_t> offsets_;                         // into table_
+  std::vector<std::pair<const CompactPlan::Entry*, std::size_t>> lin_comb_entries_;  // and where their records go
 };
 
 }  // namespace

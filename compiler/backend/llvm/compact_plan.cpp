@@ -54,20 +54,26 @@ class SlotTable {
     return time_;
   }
   int constant(double v) { return scalar(Scalar{Scalar::Kind::Const, v, -1}); }
-  int scalar(const Scalar& s) {
+  int scalar(const Scalar& s, bool negate = false) {
+    // -c is the constant -c (1/(-v) == -(1/v): rounding is symmetric).
+    if (negate && s.kind == Scalar::Kind::Const) {
+      Scalar minus = s;
+      minus.value = -s.value;
+      return scalar(minus);
+    }
     // Constants by bit pattern (so -0.0 and 0.0 stay distinct) and
     // reciprocal flag, others by index.
     const bool is_const = s.kind == Scalar::Kind::Const;
     const auto key = std::make_tuple(static_cast<int>(s.kind), is_const ? std::bit_cast<std::uint64_t>(s.value) : 0u,
-                                     is_const ? (s.reciprocal ? 1 : 0) : s.index);
+                                     is_const ? (s.reciprocal ? 1 : 0) : s.index, negate);
     auto [it, inserted] = ids_.emplace(key, static_cast<int>(slots_.size()));
-    if (inserted) slots_.push_back({false, s});
+    if (inserted) slots_.push_back({false, s, negate});
     return it->second;
   }
 
  private:
   std::vector<CompactPlan::Slot>& slots_;
-  std::map<std::tuple<int, std::uint64_t, int>, int> ids_;
+  std::map<std::tuple<int, std::uint64_t, int, bool>, int> ids_;
   int time_ = -1;
 };
 
@@ -115,6 +121,9 @@ CompactPlan plan_compact(const Decomposition& d) {
     if (a.op == AuxOp::Time) e.slot = slots.time();
     else if (a.op == AuxOp::Pow) e.slot = slots.constant(a.exponent);
     else if (has_scalar(a.op)) e.slot = slots.scalar(a.scalar);
+    for (const LinTerm& t : a.terms)
+      e.terms.push_back(
+          {t.var, t.var >= 0 && !t.scaled ? slots.constant(t.negate ? -1.0 : 1.0) : slots.scalar(t.scalar, t.negate)});
 
     auto [it, inserted] = group_of[li].emplace(GroupKey{a.op, guard}, L.groups.size());
     if (inserted) L.groups.push_back({a.op, guard, {}});

@@ -24,9 +24,18 @@ namespace taylorc::llvm_backend {
 
 struct CompactPlan {
   // The operand record of one row (row numbers; unused operands are 0).
+  // A LinComb row's term: (row)_k * slots[slot], or slots[slot] alone at
+  // order 0 (row < 0, a scalar term). The slot holds the term's factor with
+  // its sign (+-1 for a plain term): -(c * x) == (-c) * x and a - b ==
+  // a + (-b) exactly, so the row is the sum of these products from -0.0.
+  struct Term {
+    int row = -1;
+    int slot = 0;
+  };
   struct Entry {
     int w = 0, a = 0, b = 0, c = 0;
-    int slot = 0;  // the row's scalar operand, an index into `slots`
+    int slot = 0;             // the row's scalar operand, an index into `slots`
+    std::vector<Term> terms;  // LinComb: the terms in order
   };
   // Rows computed only while piecewise definition `piecewise` is in branch
   // `branch`, as AuxVar::guard/guard_branch; piecewise < 0: always.
@@ -54,6 +63,7 @@ struct CompactPlan {
   struct Slot {
     bool is_time = false;  // t; else `scalar`
     Scalar scalar;
+    bool negate = false;  // -scalar (a runtime scalar subtracted in a LinComb)
   };
 
   std::vector<Level> step_levels;    // rows [n_states, n_step_vars)

@@ -227,6 +227,10 @@ void check_inputs(const Decomposition& d, const InputCounts& counts) {
       case AuxOp::MulScalar:
       case AuxOp::DivScalar:
       case AuxOp::ScalarDiv: check_scalar(v, a.scalar); break;
+      case AuxOp::LinComb:
+        for (const LinTerm& t : a.terms)
+          if (t.var < 0 || t.scaled) check_scalar(v, t.scalar);
+        break;
       case AuxOp::Select:
         if (a.index < 0 || a.index >= counts.n_piecewise)
           bad_input(row_label(v) + ": piecewise index " + std::to_string(a.index));

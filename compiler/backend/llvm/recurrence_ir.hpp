@@ -82,7 +82,8 @@ class RecurrenceEmitter {
       case AuxOp::Sinh: return sin_cos(op == AuxOp::Sin, o);
       case AuxOp::Cos:
       case AuxOp::Cosh:
-      case AuxOp::Select: return;
+      case AuxOp::Select:
+      case AuxOp::LinComb: return;  // (LinComb: its terms, by the callers)
       case AuxOp::Asin: return set(o.w, zero ? math(MathFn::Asin, {a0(o.a)}) : inverse_trig_tail(o, 1.0));
       case AuxOp::Acos: return set(o.w, zero ? math(MathFn::Acos, {a0(o.a)}) : inverse_trig_tail(o, -1.0));
       case AuxOp::Atan: return set(o.w, zero ? math(MathFn::Atan, {a0(o.a)}) : inverse_trig_tail(o, 1.0));

@@ -166,6 +166,19 @@ void emit_row(UnrolledPolicy& p, RecurrenceEmitter<UnrolledPolicy>& rec, ScalarL
     p.set(v, w);
     return;
   }
+  if (a.op == AuxOp::LinComb) {
+    // The terms left to right from -0.0, as the interpreter adds them.
+    const bool zero = p.order_zero();
+    llvm::Value* acc = llvm::ConstantFP::get(p.real(), -0.0);
+    for (const LinTerm& t : a.terms) {
+      if (t.var < 0 && !zero) continue;
+      llvm::Value* x = t.var < 0 ? loader.value(t.scalar) : p.coef(t.var, p.k());
+      if (t.scaled) x = ir.CreateFMul(x, loader.value(t.scalar));
+      acc = t.negate ? ir.CreateFSub(acc, x) : ir.CreateFAdd(acc, x);
+    }
+    p.set(v, acc);
+    return;
+  }
   RowOperands<int> o = row_numbers(d, v);
   o.scalar = scalar_operand(loader, a, p.real());
   rec.emit(a.op, o);
@@ -401,6 +414,11 @@ double row_cost(const Decomposition& d, int v, int k) {
     case AuxOp::Atan2: return 3.0 * terms;
     case AuxOp::Cos:
     case AuxOp::Cosh: return 0.0;
+    case AuxOp::LinComb: {  // as the chain it replaces: an operation per term after the first
+      double ops = -1.0;
+      for (const LinTerm& t : d.var(v).terms) ops += t.scaled ? 2.0 : 1.0;
+      return ops;
+    }
     default: return 1.0;
   }
 }
