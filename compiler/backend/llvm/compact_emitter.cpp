@@ -293,8 +293,10 @@ class CompactDriver {
         for (const auto& g : level.groups) {
           offsets_[&g] = data.size();
           if (g.op == AuxOp::LinComb) {
-            for (const auto& e : g.entries) lin_comb_entries_.push_back({&e, data.size()});
-            data.resize(data.size() + kEntryFields * g.entries.size());  // filled below
+            for (const auto& e : g.entries) {
+              lin_comb_entries_.push_back({&e, data.size()});
+              data.resize(data.size() + kEntryFields);  // filled below
+            }
             continue;
           }
           if (g.entries.size() < 2) continue;
