@@ -39,7 +39,8 @@ LinearForms::LinearForms(const Dag& dag, const std::vector<int>& roots, const st
 
 bool LinearForms::absorbable(int id) const {
   const auto i = static_cast<std::size_t>(id);
-  return !dag_.node(id).is_state && !root_[i] && uses_[i] == 1;
+  // (Nodes interned after the count, the emitter's sin/cos partners, are no links.)
+  return i < uses_.size() && !dag_.node(id).is_state && !root_[i] && uses_[i] == 1;
 }
 
 bool LinearForms::chain_op(int id) const {
