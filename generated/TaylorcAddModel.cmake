@@ -17,12 +17,16 @@
 #
 # Flags of the kernel library: -O3 (also in RelWithDebInfo/MinSizeRel
 # builds), -fno-math-errno (sqrt and friends inline, no errno),
-# -ffp-contract=off: no FMA fusion even where the CPU has it, so the kernel
-# stays bit-identical to the interpreter and the JIT, and (GCC)
-# -fno-tree-slp-vectorize. No -ffast-math. NATIVE
+# -ffp-contract=off: the compiler fuses nothing on its own, so the kernel
+# stays bit-identical to the interpreter and the JIT (the recurrences' sums
+# of products are explicit fused multiply-adds, math::mul_add = std::fma, in
+# every backend), and (GCC) -fno-tree-slp-vectorize. No -ffast-math. NATIVE
 # (or the cache option TAYLORC_NATIVE_KERNELS for every model) adds
 # -march=native: only for programs that run on the machine that builds them
-# (this tree's own models/ use it unless TAYLORC_PORTABLE_KERNELS=ON).
+# (this tree's own models/ use it unless TAYLORC_PORTABLE_KERNELS=ON). Without
+# it (no -mfma) std::fma is a call to the C library's fma: the same numbers,
+# ~2x slower jets on x86-64; add -mfma (or NATIVE) where every target CPU has
+# FMA (x86-64-v3).
 # JETS_OPT O1: the optimisation level of the straight-line jets (the
 # translation unit <stem>_jets.cpp, compiled apart from the loop forms):
 # straight-line code needs no loop optimisation, and at -O1 GCC compiles a big

@@ -89,5 +89,12 @@ inline Lanes<T, W> pow(const Lanes<T, W>& x, const Lanes<T, W>& a) {
   return r;
 }
 
+template <class T, int W>
+inline Lanes<T, W> mul_add(const Lanes<T, W>& x, const Lanes<T, W>& y, const Lanes<T, W>& s) {
+  Lanes<T, W> r;
+  for (int j = 0; j < W; ++j) r.v[j] = math::mul_add(x.v[j], y.v[j], s.v[j]);
+  return r;
+}
+
 }  // namespace math
 }  // namespace taylorc

@@ -6,6 +6,11 @@
 // available. The interpreter dispatches to these and the generated C++ calls
 // them directly, so the two agree bit for bit; tests check them against an
 // independent jet type.
+//
+// Every sum of products accumulates with math::mul_add (s = fma(x, y, s) for
+// double: one rounding per term, and one instruction), term by term from +0;
+// the generated code and the JIT perform the same fused operations in the
+// same order.
 #pragma once
 
 // lanes.hpp: the math:: overloads for Lanes<T, W> (batch interpreter) must be
@@ -19,7 +24,7 @@ namespace taylorc::rec {
 template <class T>
 inline T convolution(const T* a, const T* b, int k, int lo, int hi) {
   T s = T(0);
-  for (int j = lo; j <= hi; ++j) s += a[j] * b[k - j];
+  for (int j = lo; j <= hi; ++j) s = math::mul_add(a[j], b[k - j], s);
   return s;
 }
 
@@ -27,7 +32,7 @@ inline T convolution(const T* a, const T* b, int k, int lo, int hi) {
 template <class T>
 inline T weighted_convolution(const T* a, const T* b, int k, int hi) {
   T s = T(0);
-  for (int j = 1; j <= hi; ++j) s += T(j) * a[j] * b[k - j];
+  for (int j = 1; j <= hi; ++j) s = math::mul_add(T(j) * a[j], b[k - j], s);
   return s;
 }
 
@@ -97,9 +102,9 @@ inline T scalar_div(T s, const T* a, const T* w, int k) {
 template <class T>
 inline T square(const T* a, int k) {
   T s = T(0);
-  for (int j = 0; j < (k + 1) / 2; ++j) s += a[j] * a[k - j];
+  for (int j = 0; j < (k + 1) / 2; ++j) s = math::mul_add(a[j], a[k - j], s);
   s += s;
-  if (k % 2 == 0) s += a[k / 2] * a[k / 2];
+  if (k % 2 == 0) s = math::mul_add(a[k / 2], a[k / 2], s);
   return s;
 }
 // w = a^p: w_k = (1/a_0) sum_{j=1..k} (j (p+1)/k - 1) a_j w_{k-j}
@@ -107,7 +112,7 @@ template <class T>
 inline T pow(const T* a, T p, const T* w, int k) {
   if (k == 0) return math::pow(a[0], p);
   T s = T(0);
-  for (int j = 1; j <= k; ++j) s += (T(j) * (p + T(1)) / T(k) - T(1)) * a[j] * w[k - j];
+  for (int j = 1; j <= k; ++j) s = math::mul_add((T(j) * (p + T(1)) / T(k) - T(1)) * a[j], w[k - j], s);
   return s / a[0];
 }
 // w = sqrt(a): w_k = [a_k - sum_{j=1..k-1} w_j w_{k-j}] / (2 w_0)
@@ -115,9 +120,9 @@ template <class T>
 inline T sqrt(const T* a, const T* w, int k) {
   if (k == 0) return math::sqrt(a[0]);
   T s = T(0);
-  for (int j = 1; j < (k + 1) / 2; ++j) s += w[j] * w[k - j];
+  for (int j = 1; j < (k + 1) / 2; ++j) s = math::mul_add(w[j], w[k - j], s);
   s += s;
-  if (k % 2 == 0) s += w[k / 2] * w[k / 2];
+  if (k % 2 == 0) s = math::mul_add(w[k / 2], w[k / 2], s);
   return (a[k] - s) / (T(2) * w[0]);
 }
 // w = exp(a): w_k = (1/k) sum_{j=1..k} j a_j w_{k-j}

@@ -33,6 +33,14 @@ TAYLORC_UNARY(tanh)
 TAYLORC_UNARY(fabs)
 #undef TAYLORC_UNARY
 
+// s + x y, the one multiply-add of the recurrences' sums of products, in
+// every backend at the same places. double: fused, one rounding (std::fma: an
+// instruction where the target has FMA, the C library's exact software fma
+// elsewhere). long double and __float128 have no hardware FMA on x86, and a
+// software one would make the long double reference several times slower:
+// multiply, then add.
+inline double mul_add(double x, double y, double s) { return std::fma(x, y, s); }
+inline long double mul_add(long double x, long double y, long double s) { return s + x * y; }
 inline double atan2(double y, double x) { return std::atan2(y, x); }
 inline long double atan2(long double y, long double x) { return std::atan2(y, x); }
 inline double pow(double x, double a) { return std::pow(x, a); }
@@ -60,6 +68,7 @@ inline __float128 tanh(__float128 x) { return tanhq(x); }
 inline __float128 fabs(__float128 x) { return fabsq(x); }
 inline __float128 atan2(__float128 y, __float128 x) { return atan2q(y, x); }
 inline __float128 pow(__float128 x, __float128 a) { return powq(x, a); }
+inline __float128 mul_add(__float128 x, __float128 y, __float128 s) { return s + x * y; }
 inline bool isfinite(__float128 x) { return finiteq(x) != 0; }
 inline __float128 floor(__float128 x) { return floorq(x); }
 inline __float128 ceil(__float128 x) { return ceilq(x); }

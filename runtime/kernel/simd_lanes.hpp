@@ -2,7 +2,8 @@
 // (vector_size(8 W)), the value type of the generated C++ batch kernels
 // (compiler/backend/cpp/batch_emit_cpp.hpp). The arithmetic is the
 // vector's, lane by lane IEEE (+ - * /, no FMA contraction in the kernels'
-// flags); the elementary functions are the C library's, called lane by lane
+// flags; math::mul_add is the fused multiply-add of every lane, as
+// std::fma is the scalar kernel's); the elementary functions are the C library's, called lane by lane
 // as the scalar kernels call them. So the recurrences of recurrences.hpp run
 // on VecLanes give every lane the scalar kernel's numbers, bit for bit.
 //
@@ -18,6 +19,9 @@
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
+#if defined(__FMA__)
+#include <immintrin.h>
+#endif
 
 namespace taylorc {
 
@@ -159,6 +163,50 @@ template <int W>
 inline VecLanes<W> pow(const VecLanes<W>& x, const VecLanes<W>& a) {
   VecLanes<W> r;
   for (int j = 0; j < W; ++j) r.v[j] = std::pow(double(x.v[j]), double(a.v[j]));
+  return r;
+}
+
+// Lane by lane std::fma, as the scalar kernel's math::mul_add: the vector
+// FMA instructions where the target has them (the same numbers: one rounding
+// either way), else the C library's fma per lane.
+template <int W>
+inline VecLanes<W> mul_add(const VecLanes<W>& x, const VecLanes<W>& y, const VecLanes<W>& s) {
+  VecLanes<W> r;
+#if defined(__FMA__)
+  if constexpr (W == 2) {
+    __m128d a, b, c;
+    std::memcpy(&a, &x.v, sizeof a);
+    std::memcpy(&b, &y.v, sizeof b);
+    std::memcpy(&c, &s.v, sizeof c);
+    const __m128d d = _mm_fmadd_pd(a, b, c);
+    std::memcpy(&r.v, &d, sizeof d);
+    return r;
+  }
+  if constexpr (W == 4 || W == 8) {
+    // (W = 8 without AVX-512: two halves.)
+#if defined(__AVX512F__)
+    if constexpr (W == 8) {
+      __m512d a, b, c;
+      std::memcpy(&a, &x.v, sizeof a);
+      std::memcpy(&b, &y.v, sizeof b);
+      std::memcpy(&c, &s.v, sizeof c);
+      const __m512d d = _mm512_fmadd_pd(a, b, c);
+      std::memcpy(&r.v, &d, sizeof d);
+      return r;
+    }
+#endif
+    for (int h = 0; h < W / 4; ++h) {
+      __m256d a, b, c;
+      std::memcpy(&a, reinterpret_cast<const double*>(&x.v) + 4 * h, sizeof a);
+      std::memcpy(&b, reinterpret_cast<const double*>(&y.v) + 4 * h, sizeof b);
+      std::memcpy(&c, reinterpret_cast<const double*>(&s.v) + 4 * h, sizeof c);
+      const __m256d d = _mm256_fmadd_pd(a, b, c);
+      std::memcpy(reinterpret_cast<double*>(&r.v) + 4 * h, &d, sizeof d);
+    }
+    return r;
+  }
+#endif
+  for (int j = 0; j < W; ++j) r.v[j] = std::fma(double(x.v[j]), double(y.v[j]), double(s.v[j]));
   return r;
 }
 

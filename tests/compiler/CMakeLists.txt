@@ -4,6 +4,7 @@ add_executable(compiler_tests
   cpp_backend_test.cpp
   kepler_generated_test.cpp
   batch_jet_test.cpp
+  fused_sums_test.cpp
 )
 target_link_libraries(compiler_tests PRIVATE compiler models GTest::gtest_main)
 target_compile_definitions(compiler_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

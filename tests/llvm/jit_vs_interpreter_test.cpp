@@ -160,5 +160,19 @@ TEST(JitFastMath, CloseToTheInterpreter) {
   }
 }
 
+// The unfused sums (multiply, then add: the arithmetic before the fused
+// multiply-adds) differ from the interpreter's fused ones in the last bits.
+TEST(JitUnfused, CloseToTheInterpreter) {
+  const model::Model m = load_model_file(test::model_path("functions"));
+  const auto ref = make_interpreter<double>(m);
+  for (JitShape shape : {JitShape::Unrolled, JitShape::Compact}) {
+    JitOptions o = memory_only(shape, 20);
+    o.fused_multiply_add = false;
+    const auto jit = jit_compile(m, o);
+    const auto c = compare_tapes(tape_of<double>(*jit, 20), tape_of<double>(*ref, 20), ref->info().n_vars, 20);
+    EXPECT_LE(c.worst, 1e-12) << to_string(shape);
+  }
+}
+
 }  // namespace
 }  // namespace taylorc

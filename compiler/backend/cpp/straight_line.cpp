@@ -280,8 +280,8 @@ class StraightLinePrinter {
         const std::string p1 = "(" + g_.literal(a.exponent) + " + T(1))";
         std::string sum = "T(0)";
         for (int j = 1; j <= k; ++j)
-          sum += " + (" + fp(j) + " * " + p1 + " / " + fp(k) + " - T(1)) * " + arg(0, j) + " * " + cell(v, k - j);
-        return define(v, "(" + sum + ") / " + arg(0, 0));
+          sum = mul_add("(" + fp(j) + " * " + p1 + " / " + fp(k) + " - T(1)) * " + arg(0, j), cell(v, k - j), sum);
+        return define(v, sum + " / " + arg(0, 0));
       }
       case AuxOp::Sqrt:
         if (k == 0) return define(v, "math::sqrt(" + ak(0) + ")");
@@ -336,52 +336,79 @@ class StraightLinePrinter {
   // sum_{j=lo..k} a_j b_{k-j}
   std::string convolution(int a, int b, int lo) {
     return sum(
-        lo, k_, a, b, [&](int j) { return cell(a, j) + " * " + cell(b, k_ - j); }, "");
+        lo, k_, a, b,
+        [&](int j) {
+          return Term{cell(a, j), cell(b, k_ - j)};
+        },
+        "");
   }
   // sum_{j=1..hi} T(j) a_j b_{k-j}
   std::string weighted(int a, int b, int hi) {
     return sum(
-        1, hi, a, b, [&](int j) { return fp(j) + " * " + cell(a, j) + " * " + cell(b, k_ - j); }, "kOrders[j] * ");
+        1, hi, a, b,
+        [&](int j) {
+          return Term{fp(j) + " * " + cell(a, j), cell(b, k_ - j)};
+        },
+        "kOrders[j] * ");
   }
-  // s = sum_{j=lo..(k+1)/2-1} a_j a_{k-j}; s += s; k even: s += a_{k/2}^2
-  // (a temporary, so that s is computed once).
+  // s = sum_{j=lo..(k+1)/2-1} a_j a_{k-j}; s += s; k even:
+  // s = mul_add(a_{k/2}, a_{k/2}, s) (a temporary, so that s is computed once).
   std::string symmetric_sum(int v, int a, int lo) {
     const std::string s = sum(
-        lo, (k_ + 1) / 2 - 1, a, a, [&](int j) { return cell(a, j) + " * " + cell(a, k_ - j); }, "");
+        lo, (k_ + 1) / 2 - 1, a, a,
+        [&](int j) {
+          return Term{cell(a, j), cell(a, k_ - j)};
+        },
+        "");
     const std::string tmp = "s" + std::to_string(v) + "_" + std::to_string(k_);
     line("const T " + tmp + " = " + s + ";");
-    std::string r = tmp + " + " + tmp;
-    if (k_ % 2 == 0) r += " + " + cell(a, k_ / 2) + " * " + cell(a, k_ / 2);
-    return "(" + r + ")";
+    std::string r = "(" + tmp + " + " + tmp + ")";
+    if (k_ % 2 == 0) r = mul_add(cell(a, k_ / 2), cell(a, k_ / 2), r);
+    return r;
   }
 
-  // (T(0) + term(lo) + ... + term(hi)), left to right. Expanded, or (with
+  // The factors x, y of one term of a sum of products.
+  struct Term {
+    std::string x, y;
+  };
+  // math::mul_add(x, y, s): s + x y, fused for double (recurrences.hpp).
+  static std::string mul_add(const std::string& x, const std::string& y, const std::string& s) {
+    return "math::mul_add(" + x + ", " + y + ", " + s + ")";
+  }
+
+  // s = T(0); s = mul_add(term(j).x, term(j).y, s) for j = lo..hi, as
+  // rec::convolution accumulates. Expanded, or (with
   // loop_terms_ > 0, from that many terms on) the run of terms whose cells
   // a_j, b_{k-j} are on the tape as a loop with constant bounds that the
-  // compiler must not unroll (`factor` a_j b_{k-j} its body), the terms at
+  // compiler must not unroll (`factor` a_j, b_{k-j} its body), the terms at
   // either end that read this order's locals expanded around it, into a
-  // temporary: the same additions in the same order, so the same bits.
-  std::string sum(int lo, int hi, int a, int b, const std::function<std::string(int)>& term,
-                  const std::string& factor) {
+  // temporary: the same operations in the same order, so the same bits.
+  std::string sum(int lo, int hi, int a, int b, const std::function<Term(int)>& term, const std::string& factor) {
     auto on_tape = [&](int j) { return !local_[index(a, j)] && !local_[index(b, k_ - j)]; };
     int first = lo, last = hi;  // the loop's run: [first, last]
     while (first <= hi && !on_tape(first)) ++first;
     last = first;
     while (last + 1 <= hi && on_tape(last + 1)) ++last;
+    auto accumulate = [&](int j, const std::string& s) {
+      const Term t = term(j);
+      return mul_add(t.x, t.y, s);
+    };
     if (loop_terms_ <= 0 || first > hi || last - first + 1 < loop_terms_) {
       std::string s = "T(0)";
-      for (int j = lo; j <= hi; ++j) s += " + " + term(j);
-      return "(" + s + ")";
+      for (int j = lo; j <= hi; ++j) s = accumulate(j, s);
+      return s;
     }
     for (int j = first; j <= last; ++j) (void)term(j);  // (cell() checks that they are stored)
     const std::string tmp = "t" + std::to_string(temps_++);
     std::string head = "T(0)";
-    for (int j = lo; j < first; ++j) head += " + " + term(j);
+    for (int j = lo; j < first; ++j) head = accumulate(j, head);
     line("T " + tmp + " = " + head + ";");
     line("TAYLORC_NO_UNROLL for (int j = " + std::to_string(first) + "; j <= " + std::to_string(last) + "; ++j) " +
-         tmp + " += " + factor + "tape[" + std::to_string(index(a, 0)) + " + j] * tape[" +
-         std::to_string(index(b, k_)) + " - j];");
-    for (int j = last + 1; j <= hi; ++j) line(tmp + " += " + term(j) + ";");
+         tmp + " = " +
+         mul_add(factor + "tape[" + std::to_string(index(a, 0)) + " + j]",
+                 "tape[" + std::to_string(index(b, k_)) + " - j]", tmp) +
+         ";");
+    for (int j = last + 1; j <= hi; ++j) line(tmp + " = " + accumulate(j, tmp) + ";");
     return tmp;
   }
 

@@ -57,7 +57,8 @@ CacheKey make_cache_key(const LoweredModel& lowered, const ModuleSpec& spec, con
   text += "scalar " + std::to_string(static_cast<int>(spec.config.scalar)) + " shape " +
           std::to_string(static_cast<int>(spec.shape)) + " order " + std::to_string(spec.order) + " fallback " +
           std::to_string(spec.compact_fallback) + " contract " + std::to_string(spec.config.fp_contract) + " fast " +
-          std::to_string(spec.config.fast_math) + " quick " + std::to_string(spec.quick_codegen) + "\n";
+          std::to_string(spec.config.fast_math) + " fused " + std::to_string(spec.config.fused_multiply_add) +
+          " quick " + std::to_string(spec.quick_codegen) + "\n";
   text += "inputs " + std::to_string(spec.counts.n_params) + " " + std::to_string(spec.counts.n_modes) + " " +
           std::to_string(spec.counts.n_tables) + " " + std::to_string(spec.counts.n_piecewise) + "\n";
   text += "[dynamics]\n" + canonical_text(lowered.dynamics) + "[initial]\n" + canonical_text(lowered.initial) +

@@ -14,7 +14,7 @@ namespace taylorc::llvm_backend {
 struct ModuleSpec;  // ir_emitter.hpp (LLVM-free here: the disk cache's tests include this)
 
 // Bump whenever the generated code or the disk entry layout changes.
-inline constexpr std::uint32_t kCodeFormatVersion = 7;
+inline constexpr std::uint32_t kCodeFormatVersion = 8;
 
 struct CacheKey {
   std::array<std::uint8_t, 32> digest{};  // SHA-256

@@ -70,7 +70,7 @@ llvm::Function* routine(llvm::Module& m, const EmitConfig& cfg, AuxOp op, bool z
   ir.setFastMathFlags(cfg.fast_math_flags());
   llvm::Value* k = zero ? static_cast<llvm::Value*>(ir.getInt64(0)) : f->getArg(5);
   CompactPolicy p(ir, cfg.scalar, k, zero);
-  RecurrenceEmitter<CompactPolicy> rec(p);
+  RecurrenceEmitter<CompactPolicy> rec(p, cfg.fused_multiply_add);
   rec.emit(op, {f->getArg(0), f->getArg(1), f->getArg(2), f->getArg(3), f->getArg(4)});
   ir.CreateRetVoid();
   return f;
@@ -157,7 +157,7 @@ llvm::Function* group_routine(llvm::Module& m, const EmitConfig& cfg, AuxOp op, 
     };
     llvm::Value* s = ir.CreateLoad(real, ir.CreateInBoundsGEP(real, f->getArg(4), table_field(ir, entries, i, 4)));
     CompactPolicy p(ir, cfg.scalar, k, zero);
-    RecurrenceEmitter<CompactPolicy> rec(p);
+    RecurrenceEmitter<CompactPolicy> rec(p, cfg.fused_multiply_add);
     rec.emit(op, {row(0), row(1), row(2), row(3), s});
   });
   ir.CreateRetVoid();
@@ -307,7 +307,9 @@ class CompactDriver {
 
   // Without fast-math flags the routines of several rows (batch_emitter)
   // perform each row's scalar operations in its order: the same numbers.
-  bool plain_double() const { return cfg_.scalar == ScalarType::Double && !cfg_.fp_contract && !cfg_.fast_math; }
+  bool plain_double() const {
+    return cfg_.scalar == ScalarType::Double && cfg_.fused_multiply_add && !cfg_.fp_contract && !cfg_.fast_math;
+  }
 
   void emit_group(const CompactPlan::Group& g, std::size_t offset, llvm::Value* k, bool zero) {
     const std::size_t n = g.entries.size();

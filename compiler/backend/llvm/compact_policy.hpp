@@ -56,14 +56,14 @@ class CompactPolicy {
   }
 
   template <class F>
-  llvm::Value* sum(llvm::Value* lo, llvm::Value* hi, F&& term) {
+  llvm::Value* sum(llvm::Value* lo, llvm::Value* hi, F&& step) {
     llvm::Value* zero = llvm::ConstantFP::get(real_, 0.0);
     auto* clo = llvm::dyn_cast<llvm::ConstantInt>(lo);
     auto* chi = llvm::dyn_cast<llvm::ConstantInt>(hi);
     if (clo && chi) {  // order-0 variant: bounds known
       llvm::Value* s = zero;
       for (std::int64_t j = clo->getSExtValue(); j <= chi->getSExtValue(); ++j)
-        s = ir_.CreateFAdd(s, term(ir_.getInt64(static_cast<std::uint64_t>(j))));
+        s = step(s, ir_.getInt64(static_cast<std::uint64_t>(j)));
       return s;
     }
     llvm::Function* f = ir_.GetInsertBlock()->getParent();
@@ -78,7 +78,7 @@ class CompactPolicy {
     llvm::PHINode* acc = ir_.CreatePHI(real_, 2, "acc");
     j->addIncoming(lo, pre);
     acc->addIncoming(zero, pre);
-    llvm::Value* next_acc = ir_.CreateFAdd(acc, term(j));
+    llvm::Value* next_acc = step(acc, j);
     llvm::Value* next_j = ir_.CreateAdd(j, ir_.getInt64(1), "", true, true);
     llvm::BasicBlock* latch = ir_.GetInsertBlock();
     j->addIncoming(next_j, latch);

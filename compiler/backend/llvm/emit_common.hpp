@@ -19,6 +19,11 @@ struct EmitConfig {
   ScalarType scalar = ScalarType::Double;
   bool fp_contract = false;
   bool fast_math = false;
+  // The recurrences' sums of products as llvm.fma (double), as the
+  // interpreter computes them; false: multiply, then add (the arithmetic
+  // before the fused sums; not bit-identical to the interpreter). Batch
+  // kernels are always fused.
+  bool fused_multiply_add = true;
   // 0: a scalar kernel (StepInputs<T>). W > 0: a batch kernel of W lanes
   // (double only): every value a <W x double>, the tape and the inputs
   // lane-minor (BatchInputs<double>, runtime/kernel/batch_kernel.hpp).

@@ -29,6 +29,7 @@ ModuleSpec resolve_spec(const Decomposition& dynamics, const JitOptions& opts, S
   spec.config.scalar = scalar;
   spec.config.fp_contract = opts.fp_contract || opts.fast_math;
   spec.config.fast_math = opts.fast_math;
+  spec.config.fused_multiply_add = opts.fused_multiply_add;
   spec.counts = counts;
   spec.compact_fallback = opts.compact_fallback;
 

@@ -37,9 +37,16 @@ struct JitOptions {
   // Unrolled: calls with an order other than `order` run the compact code
   // compiled into the same object; false rejects them with an exception.
   bool compact_fallback = true;
-  // Lets LLVM fuse a*b+c into FMA. Faster, but no longer bit-identical to the
-  // interpreter (last-bit differences).
+  // Lets LLVM fuse the remaining a*b+c into FMA (the sums of products are
+  // explicit fused multiply-adds anyway, as in the interpreter). No longer
+  // bit-identical to the interpreter (last-bit differences).
   bool fp_contract = false;
+  // The recurrences' sums of products as fused multiply-adds (one rounding
+  // per term), bit for bit the interpreter's. false: multiply, then add, the
+  // arithmetic of the kernels before the fused sums (for a CPU without FMA,
+  // where fma is a slow library call; last-bit differences from the
+  // interpreter).
+  bool fused_multiply_add = true;
   // Reassociation, reciprocals, approximate functions, no signed zeros
   // (implies fp_contract). NaN and infinity keep their meaning, so the
   // integrator's non-finite checks still work.

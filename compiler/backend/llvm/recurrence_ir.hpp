@@ -2,9 +2,11 @@
 // both code shapes.
 //
 // Every floating-point operation is emitted in the order the C++ template
-// performs it (sums start from +0.0 and add term by term, T(j) * a_j * b_{k-j}
-// associates left, divisions stay divisions), so with no fast-math flags the
-// JIT reproduces the interpreter bit for bit.
+// performs it (sums start from +0.0 and accumulate term by term with
+// math::mul_add: llvm.fma for double, multiply then add for long double;
+// T(j) * a_j is the first factor of a weighted term, divisions stay
+// divisions), so with no fast-math flags the JIT reproduces the interpreter
+// bit for bit.
 //
 // The shape is a policy P:
 //   P::Row, P::Index        how a row and an order are named: row numbers and
@@ -16,12 +18,13 @@
 //   k(), index(int), add(Index, int), sub(Index, Index), half(Index)
 //   fp(Index)               T(j)
 //   coef(Row, Index)        (u)_j, set(Row, v): (u)_k = v
-//   sum(lo, hi, term)       s = +0.0; for j = lo..hi: s = s + term(j)
+//   sum(lo, hi, step)       s = +0.0; for j = lo..hi: s = step(s, j)
 //   if_even_k(then, v)      k even ? then() : v
 //   if_k_is_one(a, b)       k == 1 ? a : b
 #pragma once
 
 #include <llvm/IR/IRBuilder.h>
+#include <llvm/IR/Intrinsics.h>
 
 #include "compiler/backend/llvm/math_functions.hpp"
 #include "compiler/decompose/decomposition.hpp"
@@ -46,7 +49,8 @@ class RecurrenceEmitter {
   using Row = typename P::Row;
   using Index = typename P::Index;
 
-  explicit RecurrenceEmitter(P& p) : p_(p), ir_(p.ir()) {}
+  // fused = false: the sums multiply, then add (EmitConfig::fused_multiply_add).
+  explicit RecurrenceEmitter(P& p, bool fused = true) : p_(p), ir_(p.ir()), fused_(fused) {}
 
   // Emits (w)_k (and the partner's for Sin/Sinh). Cos/Cosh rows emit nothing;
   // Select is shape-specific and handled by the callers.
@@ -97,6 +101,20 @@ class RecurrenceEmitter {
   llvm::Value* fsub(llvm::Value* x, llvm::Value* y) { return ir_.CreateFSub(x, y); }
   llvm::Value* fmul(llvm::Value* x, llvm::Value* y) { return ir_.CreateFMul(x, y); }
   llvm::Value* fdiv(llvm::Value* x, llvm::Value* y) { return ir_.CreateFDiv(x, y); }
+  // math::mul_add: s + x y, fused (one rounding) for double and its vectors.
+  llvm::Value* mul_add(llvm::Value* x, llvm::Value* y, llvm::Value* s) {
+    if (!fused_ || !x->getType()->getScalarType()->isDoubleTy()) return fadd(s, fmul(x, y));
+    return ir_.CreateIntrinsic(llvm::Intrinsic::fma, {x->getType()}, {x, y, s});
+  }
+  // s = +0.0; for j = lo..hi: s = mul_add(x(j), y(j), s)
+  template <class X, class Y>
+  llvm::Value* sum_of_products(Index lo, Index hi, X&& x, Y&& y) {
+    return p_.sum(lo, hi, [&](llvm::Value* s, Index j) {
+      llvm::Value* xj = x(j);
+      llvm::Value* yj = y(j);
+      return mul_add(xj, yj, s);
+    });
+  }
   llvm::Value* math(MathFn fn, std::initializer_list<llvm::Value*> args) {
     return call_math(ir_, p_.scalar(), fn, llvm::ArrayRef<llvm::Value*>(args.begin(), args.size()));
   }
@@ -108,33 +126,39 @@ class RecurrenceEmitter {
 
   // sum_{j=lo..k} a_j b_{k-j}
   llvm::Value* convolution(Row a, Row b, Index lo) {
-    return p_.sum(lo, p_.k(), [&](Index j) { return fmul(p_.coef(a, j), p_.coef(b, p_.sub(p_.k(), j))); });
+    return sum_of_products(
+        lo, p_.k(), [&](Index j) { return p_.coef(a, j); }, [&](Index j) { return p_.coef(b, p_.sub(p_.k(), j)); });
   }
   // sum_{j=1..hi} j a_j b_{k-j}
   llvm::Value* weighted(Row a, Row b, Index hi) {
-    return p_.sum(p_.index(1), hi,
-                  [&](Index j) { return fmul(fmul(p_.fp(j), p_.coef(a, j)), p_.coef(b, p_.sub(p_.k(), j))); });
+    return sum_of_products(
+        p_.index(1), hi, [&](Index j) { return fmul(p_.fp(j), p_.coef(a, j)); },
+        [&](Index j) { return p_.coef(b, p_.sub(p_.k(), j)); });
   }
   // rec::square (lo = 0) and the sum inside rec::sqrt (lo = 1):
-  // s = sum_{j=lo..(k+1)/2-1} a_j a_{k-j}; s += s; k even: s += a_{k/2}^2.
+  // s = sum_{j=lo..(k+1)/2-1} a_j a_{k-j}; s += s; k even: s = mul_add(a_{k/2}, a_{k/2}, s).
   llvm::Value* symmetric_sum(Row a, int lo) {
-    llvm::Value* s = p_.sum(p_.index(lo), p_.add(p_.half(p_.add(p_.k(), 1)), -1),
-                            [&](Index j) { return fmul(p_.coef(a, j), p_.coef(a, p_.sub(p_.k(), j))); });
+    llvm::Value* s = sum_of_products(
+        p_.index(lo), p_.add(p_.half(p_.add(p_.k(), 1)), -1), [&](Index j) { return p_.coef(a, j); },
+        [&](Index j) { return p_.coef(a, p_.sub(p_.k(), j)); });
     s = fadd(s, s);
     return p_.if_even_k(
         [&] {
           llvm::Value* mid = p_.coef(a, p_.half(p_.k()));
-          return fadd(s, fmul(mid, mid));
+          return mul_add(mid, mid, s);
         },
         s);
   }
   // (1/a_0) sum_{j=1..k} (T(j) (p+1) / T(k) - 1) a_j w_{k-j}
   llvm::Value* pow_tail(const RowOperands<Row>& o, llvm::Value* exponent) {
     llvm::Value* p1 = fadd(exponent, constant(1.0));
-    llvm::Value* s = p_.sum(p_.index(1), p_.k(), [&](Index j) {
-      llvm::Value* factor = fsub(fdiv(fmul(p_.fp(j), p1), fp_k()), constant(1.0));
-      return fmul(fmul(factor, p_.coef(o.a, j)), p_.coef(o.w, p_.sub(p_.k(), j)));
-    });
+    llvm::Value* s = sum_of_products(
+        p_.index(1), p_.k(),
+        [&](Index j) {
+          llvm::Value* factor = fsub(fdiv(fmul(p_.fp(j), p1), fp_k()), constant(1.0));
+          return fmul(factor, p_.coef(o.a, j));
+        },
+        [&](Index j) { return p_.coef(o.w, p_.sub(p_.k(), j)); });
     return fdiv(s, a0(o.a));
   }
   void sin_cos(bool trig, const RowOperands<Row>& o) {
@@ -164,6 +188,7 @@ class RecurrenceEmitter {
 
   P& p_;
   llvm::IRBuilder<>& ir_;
+  bool fused_;
 };
 
 // Row operands of decomposition row v, as row numbers (-1: unused).

@@ -92,9 +92,9 @@ class UnrolledPolicy {
   }
 
   template <class F>
-  llvm::Value* sum(int lo, int hi, F&& term) {
+  llvm::Value* sum(int lo, int hi, F&& step) {
     llvm::Value* s = llvm::ConstantFP::get(real_, 0.0);
-    for (int j = lo; j <= hi; ++j) s = ir_.CreateFAdd(s, term(j));
+    for (int j = lo; j <= hi; ++j) s = step(s, j);
     return s;
   }
   template <class F>
@@ -189,7 +189,7 @@ class SegmentedJet {
         head_(m.getContext()),
         body_(m.getContext()),
         p_(body_, cfg.scalar, d.n_vars(), d.n_states, order_k, cfg.lanes),
-        rec_(p_) {
+        rec_(p_, cfg.fused_multiply_add) {
     head_.setFastMathFlags(cfg.fast_math_flags());
     body_.setFastMathFlags(cfg.fast_math_flags());
   }
@@ -332,7 +332,7 @@ void emit_order_zero(llvm::IRBuilder<>& ir, const EmitConfig& cfg, ScalarLoader&
                      llvm::Value* states, llvm::Value* out) {
   llvm::Type* real = scalar_llvm_type(ir.getContext(), cfg.scalar);
   UnrolledPolicy p(ir, cfg.scalar, d.n_vars(), d.n_states, 0);
-  RecurrenceEmitter<UnrolledPolicy> rec(p);
+  RecurrenceEmitter<UnrolledPolicy> rec(p, cfg.fused_multiply_add);
   p.begin_function(nullptr);
   for (int i = 0; i < d.n_states; ++i)
     p.provide(i, 0, ir.CreateLoad(real, ir.CreateConstInBoundsGEP1_64(real, states, static_cast<std::uint64_t>(i))));
