@@ -93,9 +93,13 @@ void batch_jet(benchmark::State& state, JitShape shape) {
 }
 
 // heyoka's anchor (kepler_heyoka.cpp): the orbit of lane l at e = 0.5 + 1e-3 l.
-std::vector<double> kepler_start(int lane) {
+// Built in place (copying a 4-element buffer into a Vector makes GCC 12 warn
+// about Eigen's 8-wide AVX-512 copy path, which that size never takes).
+Vector<double> kepler_start(int lane) {
   const double e = 0.5 + 1e-3 * lane;
-  return {1 - e, 0.0, 0.0, std::sqrt((1 + e) / (1 - e))};
+  Vector<double> x(4);
+  x << 1 - e, 0.0, 0.0, std::sqrt((1 + e) / (1 - e));
+  return x;
 }
 
 TaylorOptions<double> kepler_options(int order) {
@@ -115,8 +119,7 @@ void scalar_integration(benchmark::State& state) {
   std::int64_t steps = 0;
   for (auto _ : state) {
     TaylorIntegrator<double> ti(*k, kepler_options(order));
-    const std::vector<double> x0 = kepler_start(0);
-    ti.set_state(Eigen::Map<const Vector<double>>(x0.data(), 4));
+    ti.set_state(kepler_start(0));
     steps += ti.propagate_until(kKeplerEnd).n_steps;
   }
   state.counters["ns_per_trajectory_step"] =
@@ -135,8 +138,7 @@ void batch_integration(benchmark::State& state) {
     bi.run(
         w,
         [&](int i, TaylorIntegrator<double>& lane) {
-          const std::vector<double> x0 = kepler_start(i);
-          lane.set_state(Eigen::Map<const Vector<double>>(x0.data(), 4));
+          lane.set_state(kepler_start(i));
           return kKeplerEnd;
         },
         [&](int, const TaylorIntegrator<double>&, const PropagateResult<double>& r) { steps += r.n_steps; });
