@@ -6,7 +6,7 @@ packages=(
   libboost-dev libeigen3-dev libcli11-dev nlohmann-json3-dev
   googletest libgtest-dev libbenchmark-dev
   llvm-19-dev libtbb-dev libopenmpi-dev openmpi-bin
-  clang-19 libfuzzer-19-dev  # make check-sanitize, make fuzz (docs/hardening.md)
+  clang-19 libclang-rt-19-dev libfuzzer-19-dev  # make check-sanitize (ASan/UBSan runtimes), make fuzz (docs/hardening.md)
   python3 python3-matplotlib libnlopt-cxx-dev
   python3-dev pybind11-dev python3-numpy python3-pytest
 )
