@@ -162,7 +162,9 @@ TEST(LinComb, SameCoefficientsAsTheBinaryChainWithScalars) {
       "output o = 1 - x - y - x * y + p\n",
       "lin.ode");
   same_coefficients<double>(m);
+#ifdef TAYLORC_HAS_FLOAT128  // GCC only (runtime/kernel/scalar_math.hpp)
   same_coefficients<__float128>(m);
+#endif
 }
 
 }  // namespace
