@@ -166,43 +166,49 @@ inline VecLanes<W> pow(const VecLanes<W>& x, const VecLanes<W>& a) {
   return r;
 }
 
-// Lane by lane std::fma, as the scalar kernel's math::mul_add: the vector
-// FMA instructions where the target has them (the same numbers: one rounding
+namespace detail {
+// d = fma(a, b, c) on W lanes in registers of type Reg (memcpy: a VecLanes is
+// aligned as a double only).
+template <class Reg, int W, class Fma>
+inline void fused_in_registers(const double* a, const double* b, const double* c, double* d, Fma fma) {
+  constexpr int n = sizeof(Reg) / sizeof(double);
+  for (int h = 0; h < W / n; ++h) {
+    Reg x, y, z;
+    std::memcpy(&x, a + n * h, sizeof x);
+    std::memcpy(&y, b + n * h, sizeof y);
+    std::memcpy(&z, c + n * h, sizeof z);
+    const Reg r = fma(x, y, z);
+    std::memcpy(d + n * h, &r, sizeof r);
+  }
+}
+}  // namespace detail
+
+// Lane by lane std::fma, as the scalar kernel's math::mul_add: the widest
+// vector FMA instructions the target has (the same numbers: one rounding
 // either way), else the C library's fma per lane.
 template <int W>
 inline VecLanes<W> mul_add(const VecLanes<W>& x, const VecLanes<W>& y, const VecLanes<W>& s) {
   VecLanes<W> r;
-#if defined(__FMA__)
-  if constexpr (W == 2) {
-    __m128d a, b, c;
-    std::memcpy(&a, &x.v, sizeof a);
-    std::memcpy(&b, &y.v, sizeof b);
-    std::memcpy(&c, &s.v, sizeof c);
-    const __m128d d = _mm_fmadd_pd(a, b, c);
-    std::memcpy(&r.v, &d, sizeof d);
+  [[maybe_unused]] const auto* a = reinterpret_cast<const double*>(&x.v);
+  [[maybe_unused]] const auto* b = reinterpret_cast<const double*>(&y.v);
+  [[maybe_unused]] const auto* c = reinterpret_cast<const double*>(&s.v);
+  [[maybe_unused]] auto* d = reinterpret_cast<double*>(&r.v);
+#if defined(__AVX512F__)
+  if constexpr (W % 8 == 0) {
+    detail::fused_in_registers<__m512d, W>(a, b, c, d,
+                                           [](__m512d p, __m512d q, __m512d o) { return _mm512_fmadd_pd(p, q, o); });
     return r;
   }
-  if constexpr (W == 4 || W == 8) {
-    // (W = 8 without AVX-512: two halves.)
-#if defined(__AVX512F__)
-    if constexpr (W == 8) {
-      __m512d a, b, c;
-      std::memcpy(&a, &x.v, sizeof a);
-      std::memcpy(&b, &y.v, sizeof b);
-      std::memcpy(&c, &s.v, sizeof c);
-      const __m512d d = _mm512_fmadd_pd(a, b, c);
-      std::memcpy(&r.v, &d, sizeof d);
-      return r;
-    }
 #endif
-    for (int h = 0; h < W / 4; ++h) {
-      __m256d a, b, c;
-      std::memcpy(&a, reinterpret_cast<const double*>(&x.v) + 4 * h, sizeof a);
-      std::memcpy(&b, reinterpret_cast<const double*>(&y.v) + 4 * h, sizeof b);
-      std::memcpy(&c, reinterpret_cast<const double*>(&s.v) + 4 * h, sizeof c);
-      const __m256d d = _mm256_fmadd_pd(a, b, c);
-      std::memcpy(reinterpret_cast<double*>(&r.v) + 4 * h, &d, sizeof d);
-    }
+#if defined(__FMA__)
+  if constexpr (W % 4 == 0) {
+    detail::fused_in_registers<__m256d, W>(a, b, c, d,
+                                           [](__m256d p, __m256d q, __m256d o) { return _mm256_fmadd_pd(p, q, o); });
+    return r;
+  }
+  if constexpr (W % 2 == 0) {
+    detail::fused_in_registers<__m128d, W>(a, b, c, d,
+                                           [](__m128d p, __m128d q, __m128d o) { return _mm_fmadd_pd(p, q, o); });
     return r;
   }
 #endif
