@@ -37,6 +37,27 @@ class Dag {
   const Node& node(int id) const { return nodes_[static_cast<std::size_t>(id)]; }
   int size() const { return static_cast<int>(nodes_.size()); }
 
+  // Calls on_node(id) once for each node reachable from `roots` (depth first,
+  // root by root; iterative, as models such as HORUS make deep DAGs) and
+  // returns which nodes were reached. The DAG also holds dead nodes.
+  template <class F>
+  std::vector<bool> visit_reachable(const std::vector<int>& roots, F&& on_node) const {
+    std::vector<bool> seen(nodes_.size(), false);
+    std::vector<int> stack;
+    for (int root : roots) {
+      stack.push_back(root);
+      while (!stack.empty()) {
+        const int id = stack.back();
+        stack.pop_back();
+        if (seen[static_cast<std::size_t>(id)]) continue;
+        seen[static_cast<std::size_t>(id)] = true;
+        on_node(id);
+        for (int a : node(id).args) stack.push_back(a);
+      }
+    }
+    return seen;
+  }
+
  private:
   std::vector<Node> nodes_;
   std::unordered_map<Node, int, NodeHash> ids_;

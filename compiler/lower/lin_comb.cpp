@@ -18,23 +18,11 @@ LinearForms::LinearForms(const Dag& dag, const std::vector<int>& roots, const st
   const auto n = static_cast<std::size_t>(dag.size());
   uses_.assign(n, 0);
   root_.assign(n, false);
-  std::vector<bool> seen(n, false);
-  std::vector<int> stack;
-  for (int r : roots) {
-    root_[static_cast<std::size_t>(r)] = true;
-    stack.push_back(r);
-  }
-  // Uses by the nodes the roots reach (the DAG also holds dead nodes).
-  while (!stack.empty()) {
-    const int id = stack.back();
-    stack.pop_back();
-    if (seen[static_cast<std::size_t>(id)]) continue;
-    seen[static_cast<std::size_t>(id)] = true;
-    for (int a : dag_.node(id).args) {
-      ++uses_[static_cast<std::size_t>(a)];
-      stack.push_back(a);
-    }
-  }
+  for (int r : roots) root_[static_cast<std::size_t>(r)] = true;
+  // Uses by the nodes the roots reach.
+  dag_.visit_reachable(roots, [&](int id) {
+    for (int a : dag_.node(id).args) ++uses_[static_cast<std::size_t>(a)];
+  });
 }
 
 bool LinearForms::absorbable(int id) const {

@@ -40,12 +40,13 @@ class Reassociation {
     std::unordered_map<int, int> reciprocal_of;
     for (int id = 0; id < n0_; ++id)
       if (is_reciprocal(dag_.node(id))) reciprocal_of.emplace(dag_.node(id).args[0], id);
-    reachable_.assign(n, false);
     divisor_.assign(n, -1);
     users_.assign(n, {});
     root_use_.assign(n, false);
     for (int r : roots) root_use_[static_cast<std::size_t>(r)] = true;
-    for (int r : roots) mark(r);
+    reachable_ = dag_.visit_reachable(roots, [&](int id) {
+      for (int a : dag_.node(id).args) users_[static_cast<std::size_t>(a)].push_back(id);
+    });
     for (int id = 0; id < n0_; ++id) {
       const Node& nd = dag_.node(id);
       if (!reachable_[static_cast<std::size_t>(id)] || nd.is_state || nd.op != AuxOp::Div) continue;
@@ -95,20 +96,6 @@ class Reassociation {
     std::vector<int> series;     // sorted, repeated by multiplicity
     std::vector<int> constants;  // factors constant over a step
   };
-
-  void mark(int root) {
-    std::vector<int> stack{root};
-    while (!stack.empty()) {
-      const int id = stack.back();
-      stack.pop_back();
-      if (reachable_[static_cast<std::size_t>(id)]) continue;
-      reachable_[static_cast<std::size_t>(id)] = true;
-      for (int a : dag_.node(id).args) {
-        users_[static_cast<std::size_t>(a)].push_back(id);
-        stack.push_back(a);
-      }
-    }
-  }
 
   // A product whose value is needed as such (not only inside one other product).
   bool required(int id) const {
