@@ -99,14 +99,8 @@ class BodyPrinter {
   // order 0 only): one expression, no loop, no call.
   std::string lin_comb(const AuxVar& a, const std::string& lhs) const {
     auto sum = [&](bool order_zero) {
-      std::string e;
-      for (const LinTerm& t : a.terms) {
-        if (t.var < 0 && !order_zero) continue;
-        std::string x = t.var < 0 ? scalar(t.scalar) : row_name(t.var) + "[k]";
-        if (t.scaled) x = "(" + x + " * " + scalar(t.scalar) + ")";
-        e += e.empty() ? (t.negate ? "-" : "") + x : (t.negate ? " - " : " + ") + x;
-      }
-      return e;
+      return cpp_lin_comb(
+          a, order_zero, [&](int v) { return row_name(v) + "[k]"; }, [&](const Scalar& sc) { return scalar(sc); });
     };
     bool scalars = false;
     for (const LinTerm& t : a.terms) scalars = scalars || t.var < 0;

@@ -338,17 +338,9 @@ class StraightLinePrinter {
     line("{ const int k = " + std::to_string(k) + "; " + g_.statement(v) + " }");
   }
 
-  // A LinComb's terms left to right, as the interpreter adds them (scalar
-  // terms at order 0 only).
   std::string lin_comb(const AuxVar& a, int k) {
-    std::string e;
-    for (const LinTerm& t : a.terms) {
-      if (t.var < 0 && k != 0) continue;
-      std::string x = t.var < 0 ? scalar(t.scalar) : cell(t.var, k);
-      if (t.scaled) x = "(" + x + " * " + scalar(t.scalar) + ")";
-      e += e.empty() ? (t.negate ? "-" : "") + x : (t.negate ? " - " : " + ") + x;
-    }
-    return e;
+    return cpp_lin_comb(
+        a, k == 0, [&](int v) { return cell(v, k); }, [&](const Scalar& sc) { return scalar(sc); });
   }
 
   // sum_{j=lo..k} a_j b_{k-j}
@@ -478,6 +470,18 @@ class StraightLinePrinter {
 };
 
 }  // namespace
+
+std::string cpp_lin_comb(const AuxVar& a, bool order_zero, const std::function<std::string(int v)>& coefficient,
+                         const std::function<std::string(const Scalar&)>& scalar) {
+  std::string e;
+  for (const LinTerm& t : a.terms) {
+    if (t.var < 0 && !order_zero) continue;
+    std::string x = t.var < 0 ? scalar(t.scalar) : coefficient(t.var);
+    if (t.scaled) x = "(" + x + " * " + scalar(t.scalar) + ")";
+    e += e.empty() ? (t.negate ? "-" : "") + x : (t.negate ? " - " : " + ") + x;
+  }
+  return e;
+}
 
 void print_straight_line_jet(std::ostream& o, const Decomposition& d, int order, const GenericRowText& generic,
                              const std::string& indent) {

@@ -35,6 +35,13 @@ struct GenericRowText {
   std::function<std::string(double)> literal;  // T(...)
 };
 
+// A LinComb row's coefficient as one C++ expression: its terms left to right,
+// as the interpreter adds them; `coefficient(v)` names row v's coefficient of
+// the order printed, and the scalar terms count only when `order_zero`. Both
+// C++ forms (loop and straight-line) print it.
+std::string cpp_lin_comb(const AuxVar& a, bool order_zero, const std::function<std::string(int v)>& coefficient,
+                         const std::function<std::string(const Scalar&)>& scalar);
+
 // Prints the body of `void f(T* __restrict tape, const StepInputs<T>& in)`
 // (T a type alias in scope) computing orders 0..order of every row, the
 // output-only rows unless in.skip_outputs; `indent` prefixes every line.
