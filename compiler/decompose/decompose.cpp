@@ -1,6 +1,7 @@
 // Decomposition: the DAG's reachable nodes in evaluation order, as
 // auxiliary variables. Unreachable (dead) nodes are never emitted; sin/cos
 // and sinh/cosh are emitted as adjacent pairs however they were used.
+#include <algorithm>
 #include <charconv>
 #include <stdexcept>
 #include <unordered_map>
@@ -115,10 +116,15 @@ class Emitter {
       v.op = AuxOp::Scale;
       if (is_constant(v.args[0])) std::swap(v.args[0], v.args[1]);
     }
+    // The operand whose order-k coefficient is ready last goes first: a
+    // product's convolution sums a_j b_{k-j} from j = 0, so its last term
+    // a_k b_0 then reads it, and the chain of the sum does not wait for it.
+    if (v.op == AuxOp::Mul && ready_after(v.args[1], v.args[0])) std::swap(v.args[0], v.args[1]);
     v.text = render(v);
     d_.aux.push_back(std::move(v));
     constant_.resize(static_cast<std::size_t>(d_.n_vars()), false);
     constant_.back() = constant;
+    note_depth(d_.aux.back());
     return d_.n_vars() - 1;
   }
 
@@ -138,8 +144,40 @@ class Emitter {
     }
     v.text = render(v);
     constant_.back() = constant;
+    note_depth(v);
     return row;
   }
+
+  // Recurrence rows (products, divisions, functions) between the states and
+  // a row's order-k coefficient: which operand of a product is ready last.
+  // Linear rows add none, so folding them into linear combinations (or not)
+  // gives the same order of operands, hence the same coefficients.
+  int depth(int row) const {
+    return row < d_.n_states || is_constant(row) ? 0 : depth_.at(static_cast<std::size_t>(row - d_.n_states));
+  }
+  void note_depth(const AuxVar& v) {
+    int deepest = 0;
+    for (int a : v.args) deepest = std::max(deepest, depth(a));
+    depth_.resize(d_.aux.size(), 0);
+    depth_.back() = deepest + (is_linear(v.op) ? 0 : 1);
+  }
+  static bool is_linear(AuxOp op) {
+    switch (op) {
+      case AuxOp::Add:
+      case AuxOp::AddScalar:
+      case AuxOp::Sub:
+      case AuxOp::SubScalar:
+      case AuxOp::ScalarSub:
+      case AuxOp::Neg:
+      case AuxOp::MulScalar:
+      case AuxOp::DivScalar:
+      case AuxOp::Scale:
+      case AuxOp::LinComb: return true;
+      default: return false;
+    }
+  }
+  // Whether a's order-k coefficient comes after b's (deeper, else later).
+  bool ready_after(int a, int b) const { return depth(a) != depth(b) ? depth(a) > depth(b) : a > b; }
 
   bool is_constant(int row) const {
     return row >= d_.n_states && static_cast<std::size_t>(row) < constant_.size() &&
@@ -229,6 +267,7 @@ class Emitter {
   std::unordered_map<int, Form> form_;  // per node visited
   std::unordered_map<int, int> rows_;
   std::vector<bool> constant_;  // per row: constant over a step
+  std::vector<int> depth_;      // per auxiliary row: depth()
 };
 
 Decomposition decompose_dynamics(const model::Model& m, bool linear_combinations) {

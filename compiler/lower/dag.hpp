@@ -89,12 +89,16 @@ class Lowering {
   Value with_scalar(AuxOp op, int a, const Scalar& s);
   Value integer_power(int base, long n);
   int reciprocal(int x);
+  Value power_row(int base, double exponent);
+  int inverse_power(int denominator);
   Value table(int table, const Value& arg, const SourceLoc& loc, bool derivative = false);
 
   const model::Model& model_;
   Dag& dag_;
   std::unordered_map<const model::Expr*, Value> memo_;  // lets are shared subtrees
   std::vector<int> table_args_;
+  // Nodes that are sqrt(s)^n with n odd, |n| >= 3: s and n/2 (see inverse_power).
+  std::unordered_map<int, std::pair<int, double>> root_powers_;
 };
 
 // Re-associates the products reachable from `roots` so that shared pairs of

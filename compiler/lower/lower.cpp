@@ -123,6 +123,31 @@ Value Lowering::integer_power(int base, long n) {
   return n % 2 == 0 ? sq : binary(AuxOp::Mul, sq.node, base);
 }
 
+Value Lowering::power_row(int base, double exponent) {
+  Node n;
+  n.op = AuxOp::Pow;
+  n.args = {base};
+  n.exponent = exponent;
+  return Value{false, {}, dag_.intern(std::move(n))};
+}
+
+// The node of 1 / d as one Pow row when d is a power s^p (written as such,
+// or an odd power of sqrt(s)), else -1. a / r^3 with r = sqrt(s) is then
+// a * s^-1.5: the power's recurrence and a product instead of a square root,
+// a product and a division, and a shorter dependent chain per order.
+int Lowering::inverse_power(int denominator) {
+  const Node& d = dag_.node(denominator);
+  if (!d.is_state && d.op == AuxOp::Pow) {
+    const int base = d.args[0];
+    return power_row(base, -d.exponent).node;
+  }
+  if (auto it = root_powers_.find(denominator); it != root_powers_.end()) {
+    const auto [base, exponent] = it->second;
+    return power_row(base, -exponent).node;
+  }
+  return -1;
+}
+
 Value Lowering::table(int table, const Value& arg, const SourceLoc& loc, bool derivative) {
   // The runtime tracks one active segment per table, so every use of a
   // table must have the same argument (after CSE).
@@ -230,21 +255,31 @@ Value Lowering::call(Func f, const std::vector<Value>& a, double exponent) {
           const int sq = unary(AuxOp::Square, reciprocal(den.args[0])).node;
           return is_const(a[0], 1.0) ? Value{false, {}, sq} : with_scalar(AuxOp::MulScalar, sq, a[0].scalar);
         }
+        if (const int inv = inverse_power(a[1].node); inv >= 0)
+          return is_const(a[0], 1.0) ? Value{false, {}, inv} : with_scalar(AuxOp::MulScalar, inv, a[0].scalar);
         return with_scalar(AuxOp::ScalarDiv, a[1].node, a[0].scalar);
       }
+      if (const int inv = inverse_power(a[1].node); inv >= 0) return binary(AuxOp::Mul, a[0].node, inv);
       return binary(AuxOp::Div, a[0].node, a[1].node);
     case Func::Neg: return unary(AuxOp::Neg, as_node(a[0]));
     case Func::Pow: {
       if (exponent == 0.0) return scalar_value(constant(1.0));
       if (exponent == 1.0) return a[0];
       if (exponent == 0.5) return unary(AuxOp::Sqrt, as_node(a[0]));
-      if (exponent == std::trunc(exponent) && std::fabs(exponent) <= 64.0)
-        return integer_power(as_node(a[0]), static_cast<long>(exponent));
-      Node n;
-      n.op = AuxOp::Pow;
-      n.args = {as_node(a[0])};
-      n.exponent = exponent;
-      return Value{false, {}, dag_.intern(std::move(n))};
+      const int base = as_node(a[0]);
+      if (exponent == std::trunc(exponent) && std::fabs(exponent) <= 64.0) {
+        const long n = static_cast<long>(exponent);
+        const Node& b = dag_.node(base);
+        if (b.is_state || b.op != AuxOp::Sqrt || n % 2 == 0 || (n > -3 && n < 3)) return integer_power(base, n);
+        // sqrt(s)^n, n odd: s^(n/2) as one row when negative, else the
+        // product of powers, remembered for a division by it.
+        const int s = b.args[0];
+        if (n < 0) return power_row(s, 0.5 * static_cast<double>(n));
+        const Value v = integer_power(base, n);
+        root_powers_.emplace(v.node, std::pair<int, double>{s, 0.5 * static_cast<double>(n)});
+        return v;
+      }
+      return power_row(base, exponent);
     }
     case Func::Sqrt: return unary(AuxOp::Sqrt, as_node(a[0]));
     case Func::Exp: return unary(AuxOp::Exp, as_node(a[0]));

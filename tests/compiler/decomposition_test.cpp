@@ -52,6 +52,41 @@ TEST(Decomposition, LetsSharedNotCopied) {
   EXPECT_EQ(count(d, AuxOp::Square), 1) << to_string(d);
 }
 
+TEST(Decomposition, DivisionByAnOddPowerOfARootIsAPower) {
+  // Kepler's x / r^3 with r = sqrt(x^2 + y^2) is x (x^2 + y^2)^-1.5, and
+  // r^-3 is the same row: one Pow, no root, no division.
+  const auto d = dynamics(
+      "model kepler\nstate x = 1\nstate y = 0.5\nlet r = sqrt(x^2 + y^2)\n"
+      "der x = -x / r^3\nder y = y * r^-3 + 2 / r^5\n");
+  EXPECT_EQ(count(d, AuxOp::Pow), 2) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Sqrt), 0) << to_string(d);
+  EXPECT_EQ(count(d, AuxOp::Div) + count(d, AuxOp::ScalarDiv), 0) << to_string(d);
+  std::vector<double> exponents;
+  for (const AuxVar& a : d.aux)
+    if (a.op == AuxOp::Pow) exponents.push_back(a.exponent);
+  std::sort(exponents.begin(), exponents.end());
+  EXPECT_EQ(exponents, (std::vector<double>{-2.5, -1.5})) << to_string(d);
+  // A root used as such stays; a power not divided by stays a product.
+  const auto q = dynamics("model root\nstate x = 1\nlet r = sqrt(x^2 + 1)\nder x = r^3 + r\n");
+  EXPECT_EQ(count(q, AuxOp::Pow), 0) << to_string(q);
+  EXPECT_EQ(count(q, AuxOp::Sqrt), 1) << to_string(q);
+}
+
+TEST(Decomposition, ProductsReadTheirLatestOperandLast) {
+  // The convolution's last term is a_k b_0: the operand computed after more
+  // recurrence rows is a. Kepler: (x^2 + y^2)^-1.5 first, -x second.
+  const auto d = dynamics(
+      "model kepler\nstate x = 1\nstate y = 0.5\nstate vx = 0\nstate vy = 1\n"
+      "let r = sqrt(x^2 + y^2)\nder x = vx\nder y = vy\nder vx = -x / r^3\nder vy = -y / r^3\n");
+  int products = 0;
+  for (const AuxVar& a : d.aux) {
+    if (a.op != AuxOp::Mul) continue;
+    ++products;
+    EXPECT_EQ(d.var(a.args[0]).op, AuxOp::Pow) << to_string(d);
+  }
+  EXPECT_EQ(products, 2) << to_string(d);
+}
+
 TEST(Decomposition, ProductsShareTheirCommonPairs) {
   // As HORUS's V sin(chi) cos(gamma), V cos(chi) cos(gamma), V cos(gamma):
   // V cos(gamma) once, then one product each (left to right: two each).

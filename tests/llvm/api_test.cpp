@@ -32,7 +32,7 @@ TEST(JitApi, EmitsReadableIrBeforeAndAfterOptimisation) {
     EXPECT_NE(opt.find("define void @taylorc_jet("), std::string::npos);
     // The unrolled module holds no compact code: its fallback for other
     // orders is a module of its own, compiled on first use.
-    if (shape == JitShape::Compact) EXPECT_NE(raw.find("@taylorc.rec.div.k("), std::string::npos);
+    if (shape == JitShape::Compact) EXPECT_NE(raw.find("@taylorc.rec.pow.k("), std::string::npos) << raw;
     else EXPECT_EQ(raw.find("@taylorc.rec."), std::string::npos) << raw;
   }
 }
