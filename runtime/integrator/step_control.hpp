@@ -27,14 +27,11 @@
 // NaN: the controller falls back to the other order's estimate, and returns
 // +inf when neither bounds the step (the integrator then grows the last
 // step, see taylor_integrator.cpp). Powers are exp(-log(N)/j); JorbaZou takes
-// the minimum in log space, so a step costs one exp and two logs, or one
-// where a cheap bracket of both decides the minimum (log_bracket.hpp).
+// the minimum in log space, so a step costs two logs and one exp.
 #pragma once
 
 #include <cmath>
-#include <type_traits>
 
-#include "runtime/integrator/log_bracket.hpp"
 #include "runtime/integrator/taylor_options.hpp"
 #include "runtime/kernel/scalar_math.hpp"
 
@@ -98,7 +95,9 @@ class StepController {
     }
     // min of the two estimates in log space: one exp. log(0) = -inf gives
     // +inf, i.e. no bound from that order.
-    return {math::exp(min_log_step(n_km1, n_k)), true};
+    const T log_h_km1 = log_safety_km1_ - math::log(n_km1) * inv_km1_;
+    const T log_h_k = log_safety_k_ - math::log(n_k) * inv_k_;
+    return {math::exp(log_h_k < log_h_km1 ? log_h_k : log_h_km1), true};
   }
 
   int order() const { return order_; }
@@ -106,30 +105,6 @@ class StepController {
 
  private:
   static T max(T a, T b) { return a < b ? b : a; }
-
-  T log_step_km1(T log_n) const { return log_safety_km1_ - log_n * inv_km1_; }
-  T log_step_k(T log_n) const { return log_safety_k_ - log_n * inv_k_; }
-
-  // The smaller of the two estimates' logs. Where brackets of both log(N_j)
-  // already decide which one it is, only that one's log is computed: the
-  // estimates fall as log(N_j) grows and rounding is monotonic, so the
-  // brackets' ends put through the same operations bound the computed
-  // estimates (the gap covers an operation fused differently), and the
-  // result is the very number that computing both logs gives.
-  T min_log_step(T n_km1, T n_k) const {
-    if constexpr (std::is_same_v<T, double>) {
-      double lo_km1, hi_km1, lo_k, hi_k;
-      if (log_bracket(n_km1, lo_km1, hi_km1) && log_bracket(n_k, lo_k, hi_k)) {
-        const double upper_km1 = log_step_km1(lo_km1), lower_km1 = log_step_km1(hi_km1);
-        const double upper_k = log_step_k(lo_k), lower_k = log_step_k(hi_k);
-        if (upper_k + 1e-12 * (1.0 + std::fabs(upper_k)) < lower_km1) return log_step_k(math::log(n_k));
-        if (upper_km1 + 1e-12 * (1.0 + std::fabs(upper_km1)) < lower_k) return log_step_km1(math::log(n_km1));
-      }
-    }
-    const T log_h_km1 = log_step_km1(math::log(n_km1));
-    const T log_h_k = log_step_k(math::log(n_k));
-    return log_h_k < log_h_km1 ? log_h_k : log_h_km1;
-  }
   static T tolerance(T abs_x, T abs_tol, T rel_tol) { return max(rel_tol * abs_x, abs_tol); }
 
   // Eq. 27: min_i eps_i / (|x_{K-1}| + K |x_K| h0), as a power 1/(K-1).

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <limits>
-#include <random>
 #include <vector>
 
 #include "runtime/integrator/step_control.hpp"
@@ -30,77 +29,6 @@ Tape example_tape() {
     t.at(1, k) = -std::pow(0.8, k);
   }
   return t;
-}
-
-TEST(LogBracket, ContainsTheLibmLogarithm) {
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> exponent(-1000.0, 1000.0);
-  std::vector<double> xs = {1.0,
-                            2.0,
-                            0.5,
-                            std::nextafter(1.0, 0.0),
-                            std::nextafter(1.0, 2.0),
-                            std::nextafter(2.0, 0.0),
-                            0x1p-1022,
-                            0x1.fffffffffffffp+1023,
-                            1e-15,
-                            1e15};
-  for (int i = 0; i < 200000; ++i) xs.push_back(std::exp2(exponent(rng)));
-  for (double x : xs) {
-    double lo = 0.0, hi = 0.0;
-    ASSERT_TRUE(log_bracket(x, lo, hi)) << x;
-    const double l = std::log(x);
-    EXPECT_LE(lo, l) << x;
-    EXPECT_GE(hi, l) << x;
-    EXPECT_LT(hi - lo, 1e-4) << x;
-  }
-  double lo = 0.0, hi = 0.0;
-  for (double x : {0.0, -1.0, 0x1p-1074, kInf, std::nan("")}) EXPECT_FALSE(log_bracket(x, lo, hi)) << x;
-}
-
-// The one-log choice gives the very step of the two-log formula (computed
-// here as the header describes it: h = exp(min_j (log safety_j - log(N_j)/j))),
-// on random tapes whose two estimates are close (ties within 1e-14 ... 10 %).
-TEST(StepController, OneLogIsBitIdenticalToTwoLogs) {
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  for (int order : {5, 11, 19}) {
-    for (bool automatic : {false, true}) {
-      const double eps = 1e-15, abs_tol[2] = {eps, eps}, rel_tol[2] = {eps, eps};
-      StepController<double> c(StepControl::JorbaZou, order, eps, automatic);
-      const double inv_km1 = 1.0 / (order - 1), inv_k = 1.0 / order;
-      const double log_eps = std::log(eps);
-      const double log_f = automatic ? -2.0 : log_eps * inv_km1;
-      const double log_safety = -0.7 * inv_km1;
-      const double c_km1 = log_safety + log_f - log_eps * inv_km1, c_k = log_safety + log_f - log_eps * inv_k;
-      std::vector<double> tape(2 * (order + 1), 0.0);
-      for (int i = 0; i < 20000; ++i) {
-        const double x0 = std::exp2(8.0 * unit(rng)), x1 = std::exp2(8.0 * unit(rng));
-        tape[0] = x0;
-        tape[order + 1] = x1;
-        // State 0 dominates both norms; N_K is chosen so that the two
-        // estimates differ by tie (relative 1e-14 ... 0.1, either sign).
-        auto eps_of = [&](double x) { return std::max(eps * std::abs(x), eps); };
-        const double a = std::exp2(40.0 * unit(rng)) * eps_of(x0);
-        const double log_h_target = c_km1 - std::log(a / eps_of(x0)) * inv_km1;
-        const double tie = std::pow(10.0, -14.0 + 13.0 * std::abs(unit(rng))) * (i % 3 ? 1.0 : -1.0);
-        const double b = std::exp((c_k - log_h_target * (1.0 + tie)) * order) * eps_of(x0);
-        tape[order - 1] = i % 2 ? -a : a;
-        tape[order] = b;
-        tape[order + 1 + order - 1] = a * 1e-3 * eps_of(x1) / eps_of(x0);
-        tape[order + 1 + order] = -b * 1e-3 * eps_of(x1) / eps_of(x0);
-        const double n_km1 = std::max(std::abs(tape[order - 1]) * (1.0 / eps_of(x0)),
-                                      std::abs(tape[order + 1 + order - 1]) * (1.0 / eps_of(x1)));
-        const double n_k = std::max(std::abs(tape[order]) * (1.0 / eps_of(x0)),
-                                    std::abs(tape[order + 1 + order]) * (1.0 / eps_of(x1)));
-        const double log_h_km1 = c_km1 - std::log(n_km1) * inv_km1, log_h_k = c_k - std::log(n_k) * inv_k;
-        const double expected = std::exp(log_h_k < log_h_km1 ? log_h_k : log_h_km1);
-        const StepEstimate<double> est = c.estimate(tape.data(), 2, abs_tol, rel_tol);
-        ASSERT_TRUE(est.finite);
-        ASSERT_EQ(est.h, expected) << "order " << order << " case " << i;
-      }
-    }
-  }
 }
 
 TEST(AutomaticOrder, JorbaZouFormula) {
