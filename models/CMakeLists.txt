@@ -49,10 +49,9 @@ file(GLOB TAYLORC_HORUS_PARTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/horu
 # 1e-14 (7, 8, 10, 11, 13, 15, 18: runtime/integrator/step_control.hpp)
 # straight-line, split by order, in <stem>_jets.cpp at -O1 (a fraction of
 # -O3's compile time for ~2 % more instructions); the loop form at other
-# orders. At 15 and 18 the sums print as loops with constant bounds
-# (emit_cpp's kLoopSumsCells): fully expanded these orders were 470 and 660
-# KiB of code per jet, more than this CPU's L2, and ran 2x slower in wall
-# time (docs/benchmarks.md, "kcpp").
+# orders. With fused sums the expanded orders 15 and 18 are 346 and 478 KB
+# of code per jet and run faster than their sums as loops (emit_cpp's
+# kLoopSumsCells; docs/benchmarks.md, "kcpp" and "khigh").
 set(TAYLORC_HORUS_ORDERS UNROLL_ORDERS 7 8 10 11 13 15 18 JETS_OPT O1)
 taylorc_add_model(model_horus horus.ode DEPENDS ${TAYLORC_HORUS_PARTS} ${TAYLORC_HORUS_ORDERS} ${TAYLORC_SHIPPED_NATIVE})
 taylorc_add_model(model_horus_wind horus_wind.ode DEPENDS ${TAYLORC_HORUS_PARTS} ${TAYLORC_HORUS_ORDERS} ${TAYLORC_SHIPPED_NATIVE})

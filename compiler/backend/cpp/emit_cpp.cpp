@@ -160,11 +160,12 @@ class BodyPrinter {
   static constexpr int kSplitRows = 100;
   // Split jets of more than this many rows x (order + 1)^2 print their sums
   // of kLoopTerms or more terms as loops (print_straight_line_functions'
-  // loop_terms): HORUS's fully expanded orders 15 and 18 were 470 and 660
-  // KiB of code, more than the L2 of the machine that measured them, and 2x
-  // slower in wall time than the loop form; with the sums as loops (unrolled
-  // by 4) they beat it (docs/benchmarks.md, "kcpp").
-  static constexpr long kLoopSumsCells = 80000;
+  // loop_terms). With unfused sums HORUS's expanded orders 15 and 18 were 470
+  // and 660 KiB, beyond the L2 of the machine that measured them, and slower
+  // than loops ("kcpp" in docs/benchmarks.md); with fused sums they are 346
+  // and 478 KB, as small as the loops, and 1.3-1.4x faster per flight on a
+  // 1 MB L2 ("khigh"), so only bigger jets (HORUS beyond order ~24) loop.
+  static constexpr long kLoopSumsCells = 200000;
   static constexpr int kLoopTerms = 4;
 
   // An order-0 program (initial values, event actions): no state recurrence.
