@@ -44,11 +44,14 @@ struct ModuleSpec {
 // compile time (unrolled_cost, in sum terms, over the rate of the code
 // generation that applies) fits JitOptions::auto_compile_budget_s. Explicit
 // Unrolled is refused beyond a hard limit, where compile time and memory
-// would explode. Rates measured on the 2.1 GHz EPYC of docs/benchmarks.md:
-// O3 ~0.1 s per 1000 terms (kepler at order 19 is ~1600 terms); quick code
-// generation ~1 s per 27000 (horus_wind at order 13: 25800 terms).
+// would explode. O3: ~0.1 s per 1000 terms (kepler at order 19 is ~1600
+// terms), measured on the 2.1 GHz EPYC of docs/benchmarks.md. Quick code
+// generation: ~31000 terms a second, the slowest of the fastest cold
+// compiles of HORUS at 15 and 18 and horus_wind at 13 (21,300, 29,000 and
+// 25,100 terms: 0.67, 0.90, 0.81 s) on the AVX-512 EPYC ("khigh"); the
+// same compiles of the code before that round ran at ~28,000.
 inline constexpr double kO3TermsPerSecond = 10000.0;
-inline constexpr double kQuickTermsPerSecond = 27000.0;
+inline constexpr double kQuickTermsPerSecond = 31000.0;
 // From this size on JitOptions::quick_codegen applies (smaller unrolled
 // code compiles in well under 0.5 s with O3 anyway).
 inline constexpr double kQuickCodegenMinCost = 5000.0;

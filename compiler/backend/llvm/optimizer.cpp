@@ -66,8 +66,20 @@ void optimise_module(llvm::Module& m, llvm::TargetMachine& tm, bool slp_vectoris
       f->addFnAttr("tune-cpu", "generic");
     }
   }
-  llvm::ModulePassManager mpm = pb.buildPerModuleDefaultPipeline(llvm::OptimizationLevel::O3);
-  mpm.run(m, mam);
+  if (light.empty()) {
+    llvm::ModulePassManager mpm = pb.buildPerModuleDefaultPipeline(llvm::OptimizationLevel::O3);
+    mpm.run(m, mam);
+  } else {
+    // The module pipeline's interprocedural passes (IPSCCP, called-value
+    // propagation, GlobalOpt) walk every function, optnone or not: for
+    // HORUS at order 18 they took more time than the light passes. What
+    // else a quick module holds (the jets' calls of their segments, initial
+    // values, actions) is small: O3's function simplification suffices.
+    llvm::ModulePassManager mpm;
+    mpm.addPass(llvm::createModuleToFunctionPassAdaptor(
+        pb.buildFunctionSimplificationPipeline(llvm::OptimizationLevel::O3, llvm::ThinOrFullLTOPhase::None)));
+    mpm.run(m, mam);
+  }
   // Code generation then treats them like every other function. (O3 may
   // have replaced them, e.g. dead-argument elimination: look them up again.)
   if (!light.empty())
