@@ -167,9 +167,12 @@ BENCHMARK_CAPTURE(compile, kepler_compact_memory, "kepler", JitShape::Compact, 2
     ->Unit(benchmark::kMicrosecond);
 
 // HORUS at compare.py's loosest tolerance (1e-5: order 7): quick code
-// generation (as Auto compiles it) and O3 throughout.
+// generation (as Auto compiles it) and O3 throughout; quick also at 18
+// (1e-14), the order whose estimate (kQuickTermsPerSecond) is closest to
+// Auto's 1 s budget.
 BENCHMARK_CAPTURE(compile, horus_unrolled_cold, "horus", JitShape::Unrolled, 0)
     ->Arg(7)
+    ->Arg(18)
     ->Iterations(2)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(compile, horus_unrolled_o3_cold, "horus", JitShape::Unrolled, 0, false)
