@@ -112,8 +112,9 @@ Campaign::Campaign(const CampaignOptions& o) : o_(o) {
 
 std::string Campaign::model() const { return o_.wind ? "horus_wind" : o_.cartesian ? "horus_cartesian" : "horus"; }
 
-FlightSpec Campaign::spec(std::int64_t index) const {
-  const TrajectoryDraw d = draw_trajectory(o_, index);
+FlightSpec Campaign::spec(std::int64_t index) const { return spec(draw_trajectory(o_, index)); }
+
+FlightSpec Campaign::spec(const TrajectoryDraw& d) const {
   FlightSpec spec;
   spec.profile = d.profile;
   spec.integrator = o_.integrator;
@@ -153,7 +154,7 @@ CampaignRow Campaign::fly(std::int64_t index) const {
   const double c0 = thread_cpu_seconds();
   CampaignRow row;
   try {
-    const FlightSpec s = spec(index);
+    const FlightSpec s = spec(d);
     const double c1 = thread_cpu_seconds();
     const FlightResult r = sim_->fly(s);
     row = make_row(index, s, d.wind_seed, r);

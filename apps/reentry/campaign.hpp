@@ -95,6 +95,8 @@ class Campaign {
 
   // The flight of trajectory i (its wind generated here), as simulate flies it.
   FlightSpec spec(std::int64_t index) const;
+  // The same from its draw (draw_trajectory(options(), index)), drawn once.
+  FlightSpec spec(const TrajectoryDraw& draw) const;
   // Flies trajectory i. Never throws for a failing flight: its row says so.
   CampaignRow fly(std::int64_t index) const;
   // Flies trajectories first .. first+count-1: batch_width() at a time in

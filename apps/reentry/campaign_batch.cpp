@@ -4,6 +4,7 @@
 // TaylorIntegrator, the jets of all lanes computed in one batch kernel call
 // per round, so every row equals the one Campaign::fly gives (the batch
 // kernel's lanes are the scalar kernel bit for bit).
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -27,6 +28,18 @@ struct LaneFlight {
   std::string error;  // the flight threw: its message
 };
 
+// A trajectory drawn ahead of the lanes.
+struct DrawnFlight {
+  TrajectoryDraw draw;
+  FlightSpec spec;
+  std::string error;  // Campaign::spec threw: its message
+};
+
+// Trajectories drawn at a time: the draws and winds are not flight time (as
+// in Campaign::fly), and timing them one by one cost two clock reads
+// (system calls) per trajectory.
+constexpr std::int64_t kDrawBlock = 32;
+
 }  // namespace
 
 std::vector<CampaignRow> Campaign::fly_batch(std::int64_t first, std::int64_t count) const {
@@ -44,6 +57,27 @@ std::vector<CampaignRow> Campaign::fly_batch(std::int64_t first, std::int64_t co
   bi.read_rows(recorded);
 
   double spec_cpu = 0;  // drawing the trajectories and their winds
+  std::vector<DrawnFlight> drawn;
+  std::int64_t drawn_first = 0;  // chunk position of drawn[0]
+  const auto drawn_flight = [&](std::int64_t k) -> DrawnFlight& {
+    if (k >= drawn_first + static_cast<std::int64_t>(drawn.size())) {
+      const double s0 = thread_cpu_seconds();
+      drawn_first = k;
+      drawn.assign(static_cast<std::size_t>(std::min(kDrawBlock, count - k)), DrawnFlight{});
+      for (std::size_t i = 0; i < drawn.size(); ++i) {
+        DrawnFlight& d = drawn[i];
+        d.draw = draw_trajectory(o_, first + k + static_cast<std::int64_t>(i));
+        try {
+          d.spec = spec(d.draw);
+        } catch (const std::exception& e) {
+          d.error = e.what();
+          if (d.error.empty()) d.error = "error";
+        }
+      }
+      spec_cpu += thread_cpu_seconds() - s0;
+    }
+    return drawn[static_cast<std::size_t>(k - drawn_first)];
+  };
   const auto fail = [](LaneFlight& f, const std::exception& e) {
     f.flight.reset();
     f.error = e.what();
@@ -57,11 +91,14 @@ std::vector<CampaignRow> Campaign::fly_batch(std::int64_t first, std::int64_t co
         f.error.clear();
         f.result = FlightResult{};
         f.index = first + k;
-        f.draw = draw_trajectory(o_, f.index);
+        DrawnFlight& d = drawn_flight(k);
+        f.draw = std::move(d.draw);
+        if (!d.error.empty()) {
+          f.error = std::move(d.error);
+          return false;
+        }
         try {
-          const double s0 = thread_cpu_seconds();
-          f.spec = spec(f.index);
-          spec_cpu += thread_cpu_seconds() - s0;  // not flight time, as in Campaign::fly
+          f.spec = std::move(d.spec);
           f.start = sim_->start(f.spec);
           f.result.bank_sign0 = f.start.bank_sign0;
           f.result.integrator = to_string(f.spec.integrator);

@@ -26,8 +26,10 @@ template <class T>
 void OutputEvaluatorT<T>::set_tables(std::vector<std::shared_ptr<const tables::Table>> tables) {
   if (tables.size() != kernel_->info().tables.size()) throw std::invalid_argument("OutputEvaluator: table count");
   tables_ = std::move(tables);
-  for (std::size_t i = 0; i < tables_.size(); ++i)
+  for (std::size_t i = 0; i < tables_.size(); ++i) {
     tables_[i]->write_segment(0, segments_.data() + i * kTableSegmentStride);
+    segment_index_[i] = 0;
+  }
 }
 
 template <class T>
@@ -59,7 +61,9 @@ void OutputEvaluatorT<T>::evaluate(T t, const T* x, const T* params, const T* mo
       const T a = tape_[static_cast<std::size_t>(info.tables[i].arg_var)];
       if (a != a) continue;
       const int s = tables_[i]->segment(static_cast<double>(a));
-      if (pass == 0 || s != segment_index_[i]) {
+      // segments_ holds segment_index_'s data: a pass that changes no
+      // segment and no branch computed the tape from its own choices.
+      if (s != segment_index_[i]) {
         segment_index_[i] = s;
         tables_[i]->write_segment(s, segments_.data() + i * kTableSegmentStride);
         changed = true;
