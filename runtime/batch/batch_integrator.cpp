@@ -1,5 +1,7 @@
 #include "runtime/batch/batch_integrator.hpp"
 
+#include "runtime/batch/lane_rows.hpp"
+
 #include <stdexcept>
 #include <utility>
 
@@ -81,7 +83,15 @@ void BatchTaylorIntegrator<T>::compute_jets() {
   in.skip_outputs = 1;
   kernel_->jet(tape_.data(), order_, in);
   ++stats_.rounds;
-  for (Lane& lane : lanes_) lane.kernel->ready(tape_.data(), order_);
+  // Every lane's rows at once (lane_rows.hpp); all lanes read the same rows.
+  const std::vector<int>& rows = lanes_.front().kernel->rows();
+  const std::size_t per_lane = rows.size() * static_cast<std::size_t>(order_ + 1);
+  if (lane_rows_.size() != per_lane * lanes_.size()) lane_rows_.assign(per_lane * lanes_.size(), T(0));
+  std::vector<T*>& dst = lane_row_ptrs_;
+  dst.resize(lanes_.size());
+  for (std::size_t j = 0; j < lanes_.size(); ++j) dst[j] = lane_rows_.data() + j * per_lane;
+  split_lane_rows(tape_.data(), rows, order_, width_, dst.data());
+  for (std::size_t j = 0; j < lanes_.size(); ++j) lanes_[j].kernel->ready(dst[j], order_);
 }
 
 template <class T>

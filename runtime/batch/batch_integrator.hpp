@@ -110,7 +110,9 @@ class BatchTaylorIntegrator {
   int order_ = 0;
   int n_states_ = 0;
   std::vector<Lane> lanes_;
-  BatchVector<T> tape_;  // the batch tape, lane-minor
+  BatchVector<T> tape_;       // the batch tape, lane-minor
+  BatchVector<T> lane_rows_;  // per lane the rows its step reads (LaneKernel::ready)
+  std::vector<T*> lane_row_ptrs_;
   BatchVector<T> t_, params_, modes_, segments_;
   BatchVector<std::int32_t> branches_;
   BatchStats stats_;

@@ -52,6 +52,11 @@ class LaneKernel final : public Kernel<T> {
       if (v >= 0 && v < batch_->info().n_step_vars) rows_.push_back(v);
     std::sort(rows_.begin(), rows_.end());
     rows_.erase(std::unique(rows_.begin(), rows_.end()), rows_.end());
+    // Runs of consecutive rows (the states, most event functions): one copy each.
+    runs_.clear();
+    for (std::size_t i = 0; i < rows_.size(); ++i)
+      if (i > 0 && rows_[i] == rows_[i - 1] + 1) ++runs_.back().count;
+      else runs_.push_back({rows_[i], i, 1});
   }
 
   const KernelInfo& info() const override { return batch_->info(); }
@@ -71,17 +76,21 @@ class LaneKernel final : public Kernel<T> {
     copy(segments_, in.table_segments);
     pending_ = true;
   }
-  // The batch jet is in `tape` (order `order`, skip_outputs set).
-  void ready(const T* tape, int order) {
-    tape_ = tape;
+  // The rows this lane reads (rows()) of the batch jet, order `order`
+  // (skip_outputs set): row rows()[i], coefficient k at lane_rows[i (order + 1) + k].
+  void ready(const T* lane_rows, int order) {
+    lane_rows_ = lane_rows;
     order_ = order;
   }
+  const std::vector<int>& rows() const { return rows_; }
   void cancel() { pending_ = false; }
   bool pending() const { return pending_; }
 
   void jet(T* tape, int order, const StepInputs<T>& in) const override {
-    if (pending_ && tape_ != nullptr && order == order_ && in.skip_outputs && matches(tape, order, in)) {
-      gather_rows(tape_, rows_, order, batch_->width(), lane_, tape);
+    if (pending_ && lane_rows_ != nullptr && order == order_ && in.skip_outputs && matches(tape, order, in)) {
+      const std::size_t n = static_cast<std::size_t>(order + 1);
+      for (const Run& r : runs_)
+        std::memcpy(tape + static_cast<std::size_t>(r.row) * n, lane_rows_ + r.at * n, r.count * n * sizeof(T));
       pending_ = false;
       ++served_;
       return;
@@ -112,10 +121,16 @@ class LaneKernel final : public Kernel<T> {
   const BatchKernel<T>* batch_;
   int lane_;
   std::vector<int> rows_;  // served from the batch tape, ascending
+  struct Run {
+    int row;            // first row
+    std::size_t at;     // its index in rows_
+    std::size_t count;  // consecutive rows
+  };
+  std::vector<Run> runs_;
   std::vector<T> state_, params_, modes_, segments_;
   std::vector<std::int32_t> branches_;
   T t_ = T(0);
-  const T* tape_ = nullptr;
+  const T* lane_rows_ = nullptr;
   int order_ = -1;
   mutable bool pending_ = false;
   mutable std::int64_t served_ = 0, fallbacks_ = 0;
