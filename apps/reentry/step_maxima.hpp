@@ -73,17 +73,52 @@ class UnitPolynomial {
     for (int j = 1; j <= n; ++j) {
       const double u1 = static_cast<double>(j) / n, d1 = slope(u1);
       if (d0 > 0.0 && d1 <= 0.0) {
-        double a = u0, b = u1;
-        for (int it = 0; it < 60 && b - a > 1e-16; ++it) {
-          const double m = 0.5 * (a + b);
-          (slope(m) > 0.0 ? a : b) = m;
-        }
-        const double um = 0.5 * (a + b);
+        const double um = bisect_slope(dq, u0, u1);
         f(value(um), um);
       }
       u0 = u1;
       d0 = d1;
     }
+  }
+
+  // The bisection of p' (coefficients dq) on [a, b], p'(a) > 0 >= p'(b):
+  // halve while b - a > 1e-16, at most 60 times, keeping the half where p'
+  // changes sign; returns the last midpoint. kLevels halvings at a time: the
+  // midpoints of every path through them (a binary tree of 2^kLevels - 1
+  // intervals, each midpoint 0.5 (lo + hi) of its interval, the numbers one
+  // halving at a time would form) are evaluated together -- independent
+  // Horner chains, where one halving at a time waits on each -- and the
+  // signs then walk the tree. Bit for bit the one-at-a-time bisection.
+  double bisect_slope(const double* dq, double a, double b) const {
+    constexpr int kLevels = 4, kNodes = 1 << kLevels;  // node i's halves: 2i, 2i + 1
+    double lo[kNodes], hi[kNodes], mid[kNodes], d[kNodes];
+    for (int it = 0; it < 60 && b - a > 1e-16;) {
+      lo[1] = a;
+      hi[1] = b;
+      for (int i = 1; i < kNodes; ++i) {
+        mid[i] = 0.5 * (lo[i] + hi[i]);
+        if (2 * i + 1 < kNodes) {
+          lo[2 * i] = lo[i];
+          hi[2 * i] = mid[i];
+          lo[2 * i + 1] = mid[i];
+          hi[2 * i + 1] = hi[i];
+        }
+      }
+      mid[0] = mid[1];  // a padding lane
+      for (int i = 0; i < kNodes; ++i) d[i] = dq[K_ - 1];
+      for (int k = K_ - 2; k >= 0; --k)
+        for (int i = 0; i < kNodes; ++i) d[i] = d[i] * mid[i] + dq[k];
+      for (int node = 1, level = 0; level < kLevels && it < 60 && b - a > 1e-16; ++level, ++it) {
+        if (d[node] > 0.0) {
+          a = mid[node];
+          node = 2 * node + 1;
+        } else {
+          b = mid[node];
+          node = 2 * node;
+        }
+      }
+    }
+    return 0.5 * (a + b);
   }
 
  private:
