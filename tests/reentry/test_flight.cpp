@@ -218,6 +218,39 @@ TEST(Maxima, StepPolynomialShortcutsHoldOnAGrid) {
   EXPECT_NEAR(v, 0.25, 1e-15);
 }
 
+// The bisection of p' several halvings at a time ends on the number the
+// plain one-at-a-time bisection ends on (the recorded maxima depend on its
+// last bit), and on the critical point of a known quadratic.
+TEST(Maxima, BisectionSeveralHalvingsAtATimeIsThePlainBisection) {
+  const auto plain = [](const double* dq, int K, double a, double b) {
+    const auto slope = [&](double u) {
+      double s = dq[K - 1];
+      for (int k = K - 2; k >= 0; --k) s = s * u + dq[k];
+      return s;
+    };
+    for (int it = 0; it < 60 && b - a > 1e-16; ++it) {
+      const double m = 0.5 * (a + b);
+      (slope(m) > 0.0 ? a : b) = m;
+    }
+    return 0.5 * (a + b);
+  };
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> normal;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int K = 2 + trial % 20;
+    double c[32], dq[32];
+    for (int k = 0; k <= K; ++k) c[k] = normal(rng) * std::pow(10.0, normal(rng));
+    for (int k = 1; k <= K; ++k) dq[k - 1] = k * c[k];
+    const detail::UnitPolynomial p(c, K, 1.0);
+    const double a = 0.3 * std::abs(normal(rng));
+    const double b = a + std::abs(normal(rng)) * (trial % 3 == 0 ? 1e-14 : 0.5);
+    ASSERT_EQ(p.bisect_slope(dq, a, b), plain(dq, K, a, b)) << "trial " << trial;
+  }
+  const double hump[3] = {0.0, 0.6, -1.0};  // 0.6 u - u^2: p' = 0.6 - 2 u, zero at 0.3
+  const double dq[2] = {0.6, -2.0};
+  EXPECT_NEAR(detail::UnitPolynomial(hump, 2, 1.0).bisect_slope(dq, 0.0, 1.0), 0.3, 1e-15);
+}
+
 // A profile that breaks the limits: every violation interval from the
 // record events brackets the samples above the limit, none outside.
 TEST(Violations, IntervalsMatchTheDenseSamples) {
