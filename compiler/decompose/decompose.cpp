@@ -176,8 +176,10 @@ class Emitter {
       default: return false;
     }
   }
-  // Whether a's order-k coefficient comes after b's (deeper, else later).
-  bool ready_after(int a, int b) const { return depth(a) != depth(b) ? depth(a) > depth(b) : a > b; }
+  // Whether a's order-k coefficient comes after b's: deeper. A tie keeps the
+  // operands' order (the later row first on ties changed 23 more of HORUS's
+  // products for no measured gain).
+  bool ready_after(int a, int b) const { return depth(a) > depth(b); }
 
   bool is_constant(int row) const {
     return row >= d_.n_states && static_cast<std::size_t>(row) < constant_.size() &&
