@@ -43,8 +43,35 @@ inline double mul_add(double x, double y, double s) { return std::fma(x, y, s); 
 inline long double mul_add(long double x, long double y, long double s) { return s + x * y; }
 inline double atan2(double y, double x) { return std::atan2(y, x); }
 inline long double atan2(long double y, long double x) { return std::atan2(y, x); }
-inline double pow(double x, double a) { return std::pow(x, a); }
-inline long double pow(long double x, long double a) { return std::pow(x, a); }
+
+// x^a for the exponents +-1.5 (Kepler's and N-body's r^-3 is (r^2)^-1.5)
+// from a square root, a product and, for -1.5, a division, as heyoka does:
+// libm's pow was ~10 % of a Kepler step. Within 2 ulp (pow: within 1);
+// pow's values at +-0 and +inf, NaN at -inf where pow gives +inf. (+-2.5
+// the same way would be 3 ulp: left to pow.) Every backend evaluates the
+// same operations in the same order (the JIT: llvm_backend::call_math).
+// false: another exponent, pow's.
+template <class T, class Sqrt>
+inline bool pow_by_root(T x, T a, Sqrt sqrt, T& r) {
+  if (a == T(1.5)) r = x * sqrt(x);
+  else if (a == T(-1.5)) r = T(1) / (x * sqrt(x));
+  else return false;
+  return true;
+}
+inline double pow(double x, double a) {
+  double r;
+  return pow_by_root(
+             x, a, [](double v) { return std::sqrt(v); }, r)
+             ? r
+             : std::pow(x, a);
+}
+inline long double pow(long double x, long double a) {
+  long double r;
+  return pow_by_root(
+             x, a, [](long double v) { return std::sqrt(v); }, r)
+             ? r
+             : std::pow(x, a);
+}
 inline bool isfinite(double x) { return std::isfinite(x); }
 inline bool isfinite(long double x) { return std::isfinite(x); }
 inline double floor(double x) { return std::floor(x); }
@@ -67,7 +94,13 @@ inline __float128 cosh(__float128 x) { return coshq(x); }
 inline __float128 tanh(__float128 x) { return tanhq(x); }
 inline __float128 fabs(__float128 x) { return fabsq(x); }
 inline __float128 atan2(__float128 y, __float128 x) { return atan2q(y, x); }
-inline __float128 pow(__float128 x, __float128 a) { return powq(x, a); }
+inline __float128 pow(__float128 x, __float128 a) {
+  __float128 r;
+  return pow_by_root(
+             x, a, [](__float128 v) { return sqrtq(v); }, r)
+             ? r
+             : powq(x, a);
+}
 inline __float128 mul_add(__float128 x, __float128 y, __float128 s) { return s + x * y; }
 inline bool isfinite(__float128 x) { return finiteq(x) != 0; }
 inline __float128 floor(__float128 x) { return floorq(x); }

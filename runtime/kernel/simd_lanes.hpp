@@ -19,6 +19,8 @@
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
+
+#include "runtime/kernel/scalar_math.hpp"
 #if defined(__FMA__)
 #include <immintrin.h>
 #endif
@@ -162,7 +164,7 @@ inline VecLanes<W> atan2(const VecLanes<W>& y, const VecLanes<W>& x) {
 template <int W>
 inline VecLanes<W> pow(const VecLanes<W>& x, const VecLanes<W>& a) {
   VecLanes<W> r;
-  for (int j = 0; j < W; ++j) r.v[j] = std::pow(double(x.v[j]), double(a.v[j]));
+  for (int j = 0; j < W; ++j) r.v[j] = math::pow(double(x.v[j]), double(a.v[j]));
   return r;
 }
 

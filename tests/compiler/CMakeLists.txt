@@ -6,6 +6,7 @@ add_executable(compiler_tests
   batch_jet_test.cpp
   lin_comb_test.cpp
   fused_sums_test.cpp
+  pow_by_root_test.cpp
 )
 target_link_libraries(compiler_tests PRIVATE compiler models GTest::gtest_main)
 target_compile_definitions(compiler_tests PRIVATE TAYLORC_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")

@@ -15,8 +15,9 @@ struct ModuleSpec;  // ir_emitter.hpp (LLVM-free here: the disk cache's tests in
 
 // Bump whenever the generated code or the disk entry layout changes (9: the
 // n-ary linear rows and the fused sums together; 8 was either one alone;
-// 10: quick modules without the O3 module pipeline).
-inline constexpr std::uint32_t kCodeFormatVersion = 10;
+// 10: quick modules without the O3 module pipeline; 11: pow of +-1.5 from
+// a root).
+inline constexpr std::uint32_t kCodeFormatVersion = 11;
 
 struct CacheKey {
   std::array<std::uint8_t, 32> digest{};  // SHA-256

@@ -2,7 +2,9 @@
 // library's (sin, sinl, ...), resolved from the process when the object is
 // linked, so the JIT and the interpreter (which calls the same libm through
 // std::sin) agree bit for bit. sqrt is the LLVM intrinsic: a correctly
-// rounded instruction, like std::sqrt.
+// rounded instruction, like std::sqrt. pow of the exponents +-1.5 is
+// math::pow's root, product and division (scalar_math.hpp), inline for
+// a constant exponent, else in a module function that tests the exponent.
 #pragma once
 
 #include <llvm/ADT/ArrayRef.h>
