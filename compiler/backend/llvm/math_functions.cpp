@@ -89,12 +89,8 @@ llvm::Function* runtime_pow(llvm::Module& m, ScalarType s) {
 }  // namespace
 
 llvm::Value* call_math(llvm::IRBuilder<>& ir, ScalarType s, MathFn fn, llvm::ArrayRef<llvm::Value*> args) {
-  llvm::Module& m = *ir.GetInsertBlock()->getModule();
-  if (fn == MathFn::Sqrt) {
-    // Vectors (batch lanes) too: sqrt is correctly rounded in every lane.
-    llvm::Function* f = llvm::Intrinsic::getDeclaration(&m, llvm::Intrinsic::sqrt, {args[0]->getType()});
-    return ir.CreateCall(f, args);
-  }
+  // Vectors (batch lanes) too: sqrt is correctly rounded in every lane.
+  if (fn == MathFn::Sqrt) return sqrt_of(ir, args[0]);
   if (auto* vec = llvm::dyn_cast<llvm::FixedVectorType>(args[0]->getType())) {
     // Batch lanes: the C library's function lane by lane, as the scalar code.
     llvm::Value* out = llvm::PoisonValue::get(vec);
@@ -113,7 +109,7 @@ llvm::Value* call_math(llvm::IRBuilder<>& ir, ScalarType s, MathFn fn, llvm::Arr
         if (c->isExactlyValue(e)) return pow_by_root(ir, args[0], e);
       return call_c_library(ir, s, fn, args);
     }
-    return ir.CreateCall(runtime_pow(m, s), args);
+    return ir.CreateCall(runtime_pow(*ir.GetInsertBlock()->getModule(), s), args);
   }
   return call_c_library(ir, s, fn, args);
 }
